@@ -1,0 +1,34 @@
+# libcelkit: core types and I/O, the Vulkan compute layer, and the operators (CPU reference + GPU).
+
+set(CELKIT_CORE_SOURCES
+  src/core/image_io.cpp
+  src/core/png_io.cpp
+  src/core/exr_io.cpp
+  src/core/pfm_io.cpp
+)
+
+set(CELKIT_GPU_SOURCES
+  src/gpu/check.cpp
+  src/gpu/context.cpp
+  src/gpu/memory.cpp
+  src/gpu/kernel.cpp
+  src/gpu/kernels.cpp
+  src/gpu/recorder.cpp
+  src/gpu/gpu_image.cpp
+)
+
+set(CELKIT_OPS_SOURCES
+  src/ops/backend.cpp
+  src/ops/filter_kernels.cpp
+  src/ops/separable_cpu.cpp
+  src/ops/gaussian_blur_cpu.cpp
+  src/ops/gaussian_blur_gpu.cpp
+  src/ops/log_filter_cpu.cpp
+  src/ops/log_filter_gpu.cpp
+)
+
+add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES})
+target_include_directories(celkit PUBLIC include PRIVATE src)
+target_link_libraries(celkit
+  PUBLIC Vulkan::Vulkan
+  PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen)

@@ -1,0 +1,126 @@
+// The Vulkan context: instance, validation layer and its error-counting messenger, physical-device
+// choice (discrete > integrated > virtual > CPU, overridable by CELKIT_DEVICE), one compute queue, and
+// the record of device capabilities and quirks that code paths read.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "celkit/gpu/check.hpp"
+
+namespace celkit::gpu {
+
+class Allocator;
+class Kernel;
+struct KernelDecl;
+
+// Everything code paths may branch on, read once at device creation.
+struct DeviceCaps {
+    std::string name;
+    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+    std::uint32_t api_version = 0;
+    std::uint32_t vendor_id = 0;
+    std::uint32_t subgroup_size = 1;
+    std::uint32_t max_shared_memory = 0;          // bytes per workgroup
+    std::uint32_t max_workgroup_size[3] = {1, 1, 1};
+    std::uint32_t max_workgroup_invocations = 1;
+    std::uint32_t max_workgroup_count[3] = {1, 1, 1};
+    std::uint32_t max_storage_buffer_range = 0;
+    VkDeviceSize min_storage_buffer_offset_alignment = 1;
+    bool timestamps = false;                      // compute-queue timestamps usable
+    float timestamp_period_ns = 0.0f;             // ns per tick
+    std::uint32_t timestamp_valid_bits = 0;
+    bool storage_image_r32f = false;              // optimal-tiling STORAGE_IMAGE for R32_SFLOAT
+    bool storage_image_rgba32f = false;
+    bool storage_image_rgba8 = false;
+    bool sampled_linear_rgba32f = false;          // linear filtering of sampled RGBA32F
+    bool unified_memory = false;                  // device-local memory is host-visible (CPU drivers, iGPUs)
+    bool is_cpu() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+};
+
+struct DeviceInfo {
+    std::uint32_t index = 0;
+    std::string name;
+    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+    bool has_compute = false;
+};
+
+const char* device_type_name(VkPhysicalDeviceType type);
+
+struct ContextOptions {
+    bool validation = false;      // enable VK_LAYER_KHRONOS_validation (required if true)
+    std::string device_override;  // index or name substring; empty: the CELKIT_DEVICE environment variable
+};
+
+class Context {
+public:
+    explicit Context(const ContextOptions& options = {});
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance() const { return instance_; }
+    VkPhysicalDevice physical_device() const { return physical_device_; }
+    VkDevice device() const { return device_; }
+    VkQueue queue() const { return queue_; }
+    std::uint32_t queue_family() const { return queue_family_; }
+    std::uint32_t device_index() const { return device_index_; }
+    const DeviceCaps& caps() const { return caps_; }
+    Allocator& allocator() { return *allocator_; }
+
+    const std::vector<DeviceInfo>& devices() const { return devices_; }
+    bool validation_enabled() const { return validation_; }
+    // Validation-layer errors reported since creation (warnings are not counted).
+    std::uint32_t validation_errors() const { return validation_errors_.load(); }
+    std::string last_validation_message() const;
+
+    void wait_idle() const;
+
+    // The pipeline of a declared kernel, built on first use and cached for the context's lifetime
+    // (pipeline compilation costs milliseconds, far more than a dispatch).
+    const Kernel& kernel(const KernelDecl& decl);
+
+private:
+    static VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                         VkDebugUtilsMessageTypeFlagsEXT types,
+                                                         const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                         void* user);
+    void create_instance();
+    void choose_device(const std::string& override_spec);
+    void read_caps();
+    void create_device();
+
+    bool validation_ = false;
+    VkInstance instance_ = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkQueue queue_ = VK_NULL_HANDLE;
+    std::uint32_t queue_family_ = 0;
+    std::uint32_t device_index_ = 0;
+    DeviceCaps caps_;
+    std::vector<DeviceInfo> devices_;
+    std::unique_ptr<Allocator> allocator_;
+    std::mutex kernel_mutex_;
+    std::unordered_map<const KernelDecl*, std::unique_ptr<Kernel>> kernels_;
+    std::atomic<std::uint32_t> validation_errors_{0};
+    mutable std::mutex message_mutex_;
+    std::string last_message_;
+};
+
+// Lists the devices the loader sees (for `celkit devices`) without creating a logical device.
+std::vector<DeviceInfo> enumerate_devices();
+
+// The device celkit uses: `override_spec` (an index, or a case-insensitive name substring) if given,
+// else the first of discrete > integrated > virtual > CPU with a compute queue. InvalidArgument when
+// the override matches nothing; VulkanUnavailable when no device can compute.
+std::uint32_t choose_device_index(const std::vector<DeviceInfo>& devices, const std::string& override_spec);
+
+}  // namespace celkit::gpu

@@ -1,0 +1,132 @@
+// Records a frame's passes (dispatches, uploads, readbacks) into one command buffer, inserts a barrier
+// only where a pass depends on an earlier one (read-after-write, write-after-write, write-after-read
+// on the same buffer or image), submits once, waits on a fence and reports per-pass GPU times from
+// timestamps when the device has them.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <unordered_set>
+#include <vector>
+
+#include "celkit/gpu/memory.hpp"
+
+namespace celkit::gpu {
+
+class Context;
+class Kernel;
+struct KernelDecl;
+
+enum class Access { read, write, read_write };
+
+// One descriptor of a dispatch, in binding order.
+struct Binding {
+    static Binding buffer(const Buffer& b, Access a, VkDeviceSize offset = 0, VkDeviceSize range = VK_WHOLE_SIZE)
+    {
+        return {&b, nullptr, nullptr, a, offset, range};
+    }
+    static Binding storage_image(Image2D& i, Access a) { return {nullptr, &i, nullptr, a, 0, 0}; }
+    static Binding sampled_image(Image2D& i, const Sampler& s) { return {nullptr, &i, &s, Access::read, 0, 0}; }
+
+    const Buffer* buf;
+    Image2D* image;
+    const Sampler* sampler;
+    Access access;
+    VkDeviceSize offset;
+    VkDeviceSize range;
+};
+
+struct PassTime {
+    std::string name;
+    double gpu_ms;  // from timestamps; negative when the device has none
+};
+
+class Recorder {
+public:
+    explicit Recorder(Context& context, std::uint32_t max_timed_passes = 256);
+    ~Recorder();
+    Recorder(const Recorder&) = delete;
+    Recorder& operator=(const Recorder&) = delete;
+
+    Context& context() { return context_; }
+
+    void dispatch(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const void* push,
+                  std::size_t push_size, std::array<std::uint32_t, 3> groups, const char* pass_name);
+    template <typename Push>
+    void dispatch(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const Push& push,
+                  std::array<std::uint32_t, 3> groups, const char* pass_name)
+    {
+        static_assert(std::is_trivially_copyable_v<Push>);
+        dispatch(kernel, bindings, &push, sizeof(Push), groups, pass_name);
+    }
+
+    // Host data -> buffer through a staging buffer owned by the recorder until submit().
+    void upload(const Buffer& dst, std::span<const std::byte> data, VkDeviceSize dst_offset = 0);
+    // Buffer -> host memory: `dst` is filled when submit() returns and must stay alive until then.
+    void download(const Buffer& src, std::span<std::byte> dst, VkDeviceSize src_offset = 0);
+    void fill(const Buffer& dst, std::uint32_t value);
+    void copy_buffer_to_image(const Buffer& src, Image2D& dst);
+    void copy_image_to_buffer(Image2D& src, const Buffer& dst);
+
+    // An object (scratch buffer, GPU image) kept alive until submit() has finished with it.
+    template <typename T, typename... Args>
+    T& transient(Args&&... args)
+    {
+        auto object = std::make_shared<T>(std::forward<Args>(args)...);
+        T& ref = *object;
+        transients_.push_back(std::move(object));
+        return ref;
+    }
+    // A storage buffer holding `values`, uploaded in this recording (filter weights and the like).
+    const Buffer& constants(std::span<const float> values);
+
+    // Ends recording, submits once, waits, completes downloads; returns one entry per timed pass.
+    std::vector<PassTime> submit();
+    std::size_t barrier_count() const { return barriers_; }
+
+private:
+    struct Use {
+        const void* resource;
+        Access access;
+    };
+    void destroy();
+    void sync(std::initializer_list<Use> uses);
+    void sync_uses(std::span<const Use> uses);
+    void begin_pass();
+    void end_pass(const char* name);
+    void touch_image_layout(Image2D& image);
+    VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+
+    Context& context_;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+    VkFence fence_ = VK_NULL_HANDLE;
+    VkQueryPool queries_ = VK_NULL_HANDLE;
+    std::uint32_t max_queries_ = 0;
+    std::uint32_t query_count_ = 0;
+    std::vector<std::string> timed_names_;
+    std::vector<VkDescriptorPool> descriptor_pools_;
+    std::uint32_t sets_in_pool_ = 0;
+    std::vector<Buffer> staging_;
+    std::vector<std::shared_ptr<void>> transients_;
+    struct Readback {
+        std::size_t staging;
+        std::span<std::byte> dst;
+    };
+    std::vector<Readback> readbacks_;
+    std::unordered_set<const void*> written_;  // resources written since the last barrier
+    std::unordered_set<const void*> read_;     // resources read since the last barrier
+    std::size_t barriers_ = 0;
+    bool submitted_ = false;
+};
+
+}  // namespace celkit::gpu

@@ -1,0 +1,34 @@
+// Sampled 1D kernels shared by the CPU and GPU filters, so both paths convolve with the same weights.
+//
+// Gaussian: g[k] = exp(-k^2 / (2 sigma^2)) for |k| <= r = ceil(3 sigma), normalised to sum 1.
+// LoG: both kernels over |k| <= ceil(4 sigma): the second derivative's fourth moment needs the longer
+// tail (at 3 sigma the truncation inflates a by 3-11%, at 4 sigma by under 0.6%, for sigma 1-4).
+// Second derivative: d[k] = -sigma^2 * a * (k^2 - b) * g[k] with b = sum k^2 g and a chosen so that
+// sum d = 0 (a constant image gives exactly 0) and sum k^2 d / 2 = -sigma^2 (the response to x^2 is
+// exactly -2 sigma^2, as for the continuous operator); for large sigma a -> 1/sigma^4 and d tends to the
+// sampled continuous -sigma^2 g''.
+#pragma once
+
+#include <vector>
+
+namespace celkit::ops {
+
+inline constexpr float kMinSigma = 0.1f;    // below this every kernel is the identity to float precision
+inline constexpr float kMaxSigma = 100.0f;  // radius 300 px; larger is almost surely a mistake
+
+// InvalidArgument unless kMinSigma <= sigma <= kMaxSigma (NaN and infinities rejected).
+void check_sigma(float sigma);
+// ceil(3 sigma); sigma may exceed kMaxSigma here (dense-grid sigmas of the 4x LoG).
+int filter_radius(float sigma);
+
+std::vector<float> gaussian_weights(float sigma);
+
+int log_radius(float sigma);
+
+struct LogWeights {
+    std::vector<float> smooth;  // g
+    std::vector<float> second;  // d, already scaled by -sigma^2
+};
+LogWeights log_weights(float sigma);
+
+}  // namespace celkit::ops

@@ -1,0 +1,50 @@
+// VkResult names and the VulkanError message.
+#include "celkit/gpu/check.hpp"
+
+namespace celkit::gpu {
+
+const char* result_name(VkResult result)
+{
+    switch (result) {
+#define CELKIT_RESULT(r) \
+    case r: return #r;
+        CELKIT_RESULT(VK_SUCCESS)
+        CELKIT_RESULT(VK_NOT_READY)
+        CELKIT_RESULT(VK_TIMEOUT)
+        CELKIT_RESULT(VK_EVENT_SET)
+        CELKIT_RESULT(VK_EVENT_RESET)
+        CELKIT_RESULT(VK_INCOMPLETE)
+        CELKIT_RESULT(VK_ERROR_OUT_OF_HOST_MEMORY)
+        CELKIT_RESULT(VK_ERROR_OUT_OF_DEVICE_MEMORY)
+        CELKIT_RESULT(VK_ERROR_INITIALIZATION_FAILED)
+        CELKIT_RESULT(VK_ERROR_DEVICE_LOST)
+        CELKIT_RESULT(VK_ERROR_MEMORY_MAP_FAILED)
+        CELKIT_RESULT(VK_ERROR_LAYER_NOT_PRESENT)
+        CELKIT_RESULT(VK_ERROR_EXTENSION_NOT_PRESENT)
+        CELKIT_RESULT(VK_ERROR_FEATURE_NOT_PRESENT)
+        CELKIT_RESULT(VK_ERROR_INCOMPATIBLE_DRIVER)
+        CELKIT_RESULT(VK_ERROR_TOO_MANY_OBJECTS)
+        CELKIT_RESULT(VK_ERROR_FORMAT_NOT_SUPPORTED)
+        CELKIT_RESULT(VK_ERROR_FRAGMENTED_POOL)
+        CELKIT_RESULT(VK_ERROR_UNKNOWN)
+        CELKIT_RESULT(VK_ERROR_OUT_OF_POOL_MEMORY)
+        CELKIT_RESULT(VK_ERROR_INVALID_EXTERNAL_HANDLE)
+        CELKIT_RESULT(VK_ERROR_FRAGMENTATION)
+        CELKIT_RESULT(VK_ERROR_INVALID_OPAQUE_CAPTURE_ADDRESS)
+        CELKIT_RESULT(VK_ERROR_SURFACE_LOST_KHR)
+        CELKIT_RESULT(VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
+        CELKIT_RESULT(VK_SUBOPTIMAL_KHR)
+        CELKIT_RESULT(VK_ERROR_OUT_OF_DATE_KHR)
+        CELKIT_RESULT(VK_ERROR_VALIDATION_FAILED_EXT)
+#undef CELKIT_RESULT
+        default: return "VK_RESULT_UNKNOWN";
+    }
+}
+
+VulkanError::VulkanError(VkResult result, const char* call, const char* file, int line)
+    : Error(std::string(call) + " failed with " + result_name(result) + " (" + file + ":" + std::to_string(line) + ")"),
+      result_(result)
+{
+}
+
+}  // namespace celkit::gpu

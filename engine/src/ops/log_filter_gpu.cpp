@@ -1,0 +1,117 @@
+// GPU LoG: optional upsample4x, then log_rows (smooth and second-derivative rows from one read) and
+// log_cols (their cross sum); the packed LoG-negative mask (shaders/log_*.comp, upsample4x.comp).
+#include <cstring>
+
+#include "celkit/gpu/kernels.hpp"
+#include "celkit/ops/filter_kernels.hpp"
+#include "celkit/ops/log_filter.hpp"
+#include "gpu_run.hpp"
+
+namespace celkit::ops {
+
+namespace k = gpu::kernels;
+using gpu::Access;
+using gpu::Binding;
+
+namespace {
+
+void check_shape(const gpu::GpuImage& src, const gpu::GpuImage& dst, int scale)
+{
+    if (dst.width() != src.width() * scale || dst.height() != src.height() * scale || dst.channels() != src.channels())
+        throw InvalidArgument("GPU filter: destination shape does not match the source and supersample factor");
+}
+
+void log_passes(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst, float sigma)
+{
+    const LogWeights lw = log_weights(sigma);
+    std::vector<float> packed(lw.smooth);
+    packed.insert(packed.end(), lw.second.begin(), lw.second.end());
+    const gpu::Buffer& weights = rec.constants(packed);
+    gpu::Context& ctx = rec.context();
+    const auto& smooth = rec.transient<gpu::GpuImage>(ctx, src.width(), src.height(), src.channels());
+    const auto& second = rec.transient<gpu::GpuImage>(ctx, src.width(), src.height(), src.channels());
+    const k::FilterPush push{src.width(), src.height(), log_radius(sigma), 0};
+    const auto w = static_cast<std::uint32_t>(src.width()), h = static_cast<std::uint32_t>(src.height()),
+               c = static_cast<std::uint32_t>(src.channels());
+    rec.dispatch(k::log_rows,
+                 {Binding::buffer(src.buffer(), Access::read), Binding::buffer(smooth.buffer(), Access::write),
+                  Binding::buffer(second.buffer(), Access::write), Binding::buffer(weights, Access::read)},
+                 push, gpu::groups_for(k::log_rows, w, h, c, {k::kRowOutputsPerInvocation, 1, 1}), "log_rows");
+    rec.dispatch(k::log_cols,
+                 {Binding::buffer(smooth.buffer(), Access::read), Binding::buffer(second.buffer(), Access::read),
+                  Binding::buffer(dst.buffer(), Access::write), Binding::buffer(weights, Access::read)},
+                 push, gpu::groups_for(k::log_cols, w, h, c, {1, k::kColOutputsPerInvocation, 1}), "log_cols");
+}
+
+}  // namespace
+
+void upsample4x_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst)
+{
+    check_shape(src, dst, 4);
+    const k::UpsamplePush push{src.width(), src.height(), 0, 0};
+    rec.dispatch(k::upsample4x, {Binding::buffer(src.buffer(), Access::read), Binding::buffer(dst.buffer(), Access::write)},
+                 push,
+                 gpu::groups_for(k::upsample4x, static_cast<std::uint32_t>(src.width()),
+                                 static_cast<std::uint32_t>(src.height()), static_cast<std::uint32_t>(src.channels())),
+                 "upsample4x");
+}
+
+void log_filter_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst, const LogParams& params)
+{
+    check_sigma(params.sigma);
+    if (params.supersample == 1) {
+        check_shape(src, dst, 1);
+        log_passes(rec, src, dst, params.sigma);
+        return;
+    }
+    if (params.supersample != 4)
+        throw InvalidArgument("LoG supersample must be 1 or 4 (got " + std::to_string(params.supersample) + ")");
+    check_shape(src, dst, 4);
+    const auto& dense = rec.transient<gpu::GpuImage>(rec.context(), dst.width(), dst.height(), dst.channels());
+    upsample4x_gpu(rec, src, dense);
+    log_passes(rec, dense, dst, params.sigma * 4.0f);
+}
+
+ImageF log_filter(const ImageF& image, const LogParams& params, const Exec& exec)
+{
+    if (exec.backend == Backend::cpu) return log_filter_cpu(image, params);
+    check_sigma(params.sigma);
+    const int s = params.supersample;
+    return detail::run_gpu(exec, image, image.width() * s, image.height() * s, image.channels(),
+                           [&](gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst) {
+                               log_filter_gpu(rec, src, dst, params);
+                           });
+}
+
+void log_negative_mask_gpu(gpu::Recorder& rec, const gpu::GpuImage& response, const gpu::Buffer& dst,
+                           const LogMaskParams& params)
+{
+    const std::uint32_t count = response.plane_elements();
+    if (dst.size() < (count + 3) / 4 * 4) throw InvalidArgument("LoG mask buffer too small");
+    const k::MaskPush push{static_cast<std::int32_t>(count), params.threshold, 0, 0};
+    rec.dispatch(k::log_negative_mask,
+                 {Binding::buffer(response.buffer(), Access::read), Binding::buffer(dst, Access::write)}, push,
+                 gpu::groups_for(k::log_negative_mask, (count + 3) / 4), "log_negative_mask");
+}
+
+ImageU8 log_negative_mask(const ImageF& response, const LogMaskParams& params, const Exec& exec)
+{
+    if (exec.backend == Backend::cpu) return log_negative_mask_cpu(response, params);
+    gpu::Context& ctx = detail::require_context(exec);
+    gpu::Recorder rec(ctx);
+    gpu::GpuImage src(ctx, response.width(), response.height(), 1);
+    const std::size_t count = src.plane_elements();
+    // Only the first channel is masked: upload just that plane.
+    rec.upload(src.buffer(), std::as_bytes(response.plane(0)));
+    gpu::Buffer packed(ctx, (count + 3) / 4 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                       gpu::MemoryUsage::device_local);
+    log_negative_mask_gpu(rec, src, packed, params);
+    std::vector<std::byte> bytes((count + 3) / 4 * 4);
+    rec.download(packed, bytes);
+    detail::report_times(exec, rec.submit());
+    ImageU8 mask(response.width(), response.height(), 1);
+    std::memcpy(mask.plane(0).data(), bytes.data(), count);
+    return mask;
+}
+
+}  // namespace celkit::ops

@@ -1,0 +1,15 @@
+# One GoogleTest binary; every test is its own ctest entry so ctest -j runs them in parallel.
+include(GoogleTest)
+
+add_executable(celkit_tests
+  test_main.cpp
+  test_image_io.cpp
+  test_gpu_core.cpp
+  test_filter_kernels.cpp
+  test_filters_cpu.cpp
+  test_filters_conformance.cpp
+)
+target_link_libraries(celkit_tests PRIVATE celkit GTest::gtest)
+# Test code mixes integer pixel coordinates into float formulas on purpose.
+target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
+gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")

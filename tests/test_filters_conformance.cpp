@@ -1,0 +1,84 @@
+// CPU-vs-GPU conformance of every filter operator on lavapipe (or the chosen device) at sizes that are
+// not multiples of any workgroup size, validation layer on. Tolerance per sample:
+// |gpu - cpu| <= 1e-5 * scale + 1e-4 * |cpu|, with scale = max(1, max |cpu|) (fp32, different
+// summation order and FMA contraction on the GPU).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "celkit/ops/gaussian_blur.hpp"
+#include "celkit/ops/log_filter.hpp"
+#include "gpu_test.hpp"
+#include "test_util.hpp"
+
+namespace celkit::test {
+namespace {
+
+using ops::Exec;
+
+struct Size {
+    int w, h;
+};
+
+class Conformance : public GpuTest, public ::testing::WithParamInterface<Size> {
+protected:
+    static ::testing::AssertionResult conforms(const ImageF& gpu, const ImageF& cpu)
+    {
+        float scale = 1.0f;
+        for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
+        return images_near(gpu, cpu, 1e-5f * scale, 1e-4f);
+    }
+};
+
+TEST_P(Conformance, GaussianBlur)
+{
+    const auto [w, h] = GetParam();
+    for (int channels : {1, 3, 4}) {
+        const ImageF img = test_image(w, h, channels, 11);
+        for (float sigma : {0.8f, 2.5f}) {
+            const ImageF cpu = ops::gaussian_blur(img, {sigma}, Exec::cpu());
+            const ImageF gpu = ops::gaussian_blur(img, {sigma}, Exec::gpu(context()));
+            EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h << "x" << channels << " sigma " << sigma;
+        }
+    }
+}
+
+TEST_P(Conformance, Log)
+{
+    const auto [w, h] = GetParam();
+    const ImageF img = test_image(w, h, 1, 12);
+    for (float sigma : {0.7f, 1.5f, 4.0f}) {
+        const ImageF cpu = ops::log_filter(img, {sigma, 1}, Exec::cpu());
+        const ImageF gpu = ops::log_filter(img, {sigma, 1}, Exec::gpu(context()));
+        EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h << " sigma " << sigma;
+    }
+}
+
+TEST_P(Conformance, Log4x)
+{
+    const auto [w, h] = GetParam();
+    const ImageF img = test_image(w, h, 1, 13);
+    const ImageF cpu = ops::log_filter(img, {1.0f, 4}, Exec::cpu());
+    const ImageF gpu = ops::log_filter(img, {1.0f, 4}, Exec::gpu(context()));
+    EXPECT_EQ(gpu.width(), 4 * w);
+    EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h;
+}
+
+TEST_P(Conformance, LogNegativeMask)
+{
+    const auto [w, h] = GetParam();
+    const ImageF response = ops::log_filter(test_image(w, h, 1, 14), {1.0f, 1}, Exec::cpu());
+    const ops::LogMaskParams params{1e-3f};
+    const ImageU8 cpu = ops::log_negative_mask(response, params, Exec::cpu());
+    const ImageU8 gpu = ops::log_negative_mask(response, params, Exec::gpu(context()));
+    // Same input on both sides, so the masks must agree exactly.
+    EXPECT_TRUE(std::equal(cpu.data().begin(), cpu.data().end(), gpu.data().begin())) << w << "x" << h;
+}
+
+INSTANTIATE_TEST_SUITE_P(OddSizes, Conformance,
+                         ::testing::Values(Size{1, 1}, Size{17, 5}, Size{333, 257}, Size{720, 576}),
+                         [](const auto& p) { return std::to_string(p.param.w) + "x" + std::to_string(p.param.h); });
+
+}  // namespace
+}  // namespace celkit::test
