@@ -2,18 +2,21 @@
 #extension GL_GOOGLE_include_directive : require
 // Bilinear 4x super-resolution: dense pixel X samples the input at u = (X + 0.5) / 4 - 0.5 (pixel
 // centres aligned), clamp-to-edge. One invocation per input pixel writes its 4x4 dense block; the
-// sub-pixel offsets -0.375, -0.125, 0.125, 0.375 make the bilinear weights constants.
+// sub-pixel offsets -0.375, -0.125, 0.125, 0.375 make the bilinear weights constants. Only input rows
+// [row0, row0 + rows) are produced (a band, for images whose dense grid exceeds one binding); reads
+// clamp to the whole input, so a band equals the same rows of the full result.
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Src { float src[]; };
 layout(std430, set = 0, binding = 1) writeonly buffer Dst { float dst[]; };
-layout(push_constant) uniform Push { int width; int height; int pad0; int pad1; } pc;
+layout(push_constant) uniform Push { int width; int height; int row0; int rows; } pc;
 
 void main()
 {
     const int x = int(gl_GlobalInvocationID.x);
-    const int y = int(gl_GlobalInvocationID.y);
-    if (x >= pc.width || y >= pc.height) return;
+    const int band_y = int(gl_GlobalInvocationID.y);
+    if (x >= pc.width || band_y >= pc.rows) return;
+    const int y = pc.row0 + band_y;
     const int c = int(gl_GlobalInvocationID.z);
     const int plane = c * pc.width * pc.height;
     float v[3][3];
@@ -24,11 +27,11 @@ void main()
     const int lo[4] = int[4](0, 0, 1, 1);
     const float f[4] = float[4](0.625, 0.875, 0.125, 0.375);
     const int dense_w = 4 * pc.width;
-    const int dense_plane = c * dense_w * 4 * pc.height;
+    const int dense_plane = c * dense_w * 4 * pc.rows;
     for (int sy = 0; sy < 4; ++sy) {
         float row[3];
         for (int i = 0; i < 3; ++i) row[i] = mix(v[lo[sy]][i], v[lo[sy] + 1][i], f[sy]);
-        const int out_row = dense_plane + (4 * y + sy) * dense_w + 4 * x;
+        const int out_row = dense_plane + (4 * band_y + sy) * dense_w + 4 * x;
         for (int sx = 0; sx < 4; ++sx) dst[out_row + sx] = mix(row[lo[sx]], row[lo[sx] + 1], f[sx]);
     }
 }

@@ -65,6 +65,22 @@ TEST_P(Conformance, Log4x)
     EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h;
 }
 
+// Forced small bands exercise the banded path (used for dense grids over maxStorageBufferRange):
+// halos, the shorter last band and clamping at the true image edges.
+TEST_F(GpuTest, Log4xBandedEqualsCpu)
+{
+    for (auto [w, h, band] : {std::tuple{17, 5, 3}, {333, 257, 50}}) {
+        const ImageF img = test_image(w, h, 2, 15);
+        ops::LogParams params{1.0f, 4};
+        const ImageF cpu = ops::log_filter(img, params, Exec::cpu());
+        params.gpu_band_rows = band;
+        const ImageF gpu = ops::log_filter(img, params, Exec::gpu(context()));
+        float scale = 1.0f;
+        for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
+        EXPECT_TRUE(images_near(gpu, cpu, 1e-5f * scale, 1e-4f)) << w << "x" << h << " band " << band;
+    }
+}
+
 TEST_P(Conformance, LogNegativeMask)
 {
     const auto [w, h] = GetParam();

@@ -43,7 +43,10 @@ Bytes get_file(const fs::path& path)
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void append(Bytes& bytes, const std::string& text) { bytes.insert(bytes.end(), text.begin(), text.end()); }
+void append(Bytes& bytes, const std::string& text)
+{
+    bytes.insert(bytes.end(), text.begin(), text.end());
+}
 
 void append_float(Bytes& bytes, float v, bool big_endian)
 {
@@ -85,9 +88,18 @@ std::string io_error_of(F&& f, const fs::path& file)
 // Arbitrary floats that a lossy or clamping path would change: signs, huge, tiny, denormal, inf, NaN.
 float awkward_float(int i)
 {
-    static const float values[] = {0.0f,   -0.0f,  1.0f,   -1.5f,  3.14159265f, 1e30f,
-                                   -7e-8f, 65504.f, 1e-40f, std::numeric_limits<float>::infinity(),
-                                   std::numeric_limits<float>::quiet_NaN(), 123456.789f};
+    static const float values[] = {0.0f,
+                                   -0.0f,
+                                   1.0f,
+                                   -1.5f,
+                                   3.14159265f,
+                                   1e30f,
+                                   -7e-8f,
+                                   65504.f,
+                                   1e-40f,
+                                   std::numeric_limits<float>::infinity(),
+                                   std::numeric_limits<float>::quiet_NaN(),
+                                   123456.789f};
     return values[i % 12] * (i % 5 == 4 ? -3.0f : 1.0f);
 }
 
@@ -96,8 +108,8 @@ protected:
     void SetUp() override
     {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("celkit_io_" + std::string(info->test_suite_name()) + "_" +
-                                            info->name() + "_" + std::to_string(::getpid()));
+        dir_ = fs::temp_directory_path() / ("celkit_io_" + std::string(info->test_suite_name()) + "_" + info->name() +
+                                            "_" + std::to_string(::getpid()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -174,8 +186,8 @@ TEST_F(ImageIo, Png16BitRoundTripIsExactForAllChannelCounts)
 TEST_F(ImageIo, PngWriteClampsRoundsAndZeroesNan)
 {
     ImageF image(6, 1, 1);
-    const float in[] = {-0.5f, 1.5f, std::numeric_limits<float>::quiet_NaN(), 10.4f / 255.0f, 10.6f / 255.0f,
-                        std::numeric_limits<float>::infinity()};
+    const float in[] = {-0.5f,          1.5f,           std::numeric_limits<float>::quiet_NaN(),
+                        10.4f / 255.0f, 10.6f / 255.0f, std::numeric_limits<float>::infinity()};
     const float expected[] = {0.0f, 1.0f, 0.0f, 10.0f / 255.0f, 11.0f / 255.0f, 1.0f};
     std::copy(std::begin(in), std::end(in), image.data().begin());
     write_png(dir_ / "clamp.png", image);
@@ -419,19 +431,19 @@ TEST_F(ImageIo, TruncatedFilesAreIoErrors)
 TEST_F(ImageIo, PfmWithBadHeadersIsAnIoError)
 {
     const std::pair<std::string, std::size_t> cases[] = {
-        {"PF\n100000000 100000000\n-1.0\n", 64},       // absurd size
-        {"PF\n65536 65536\n-1.0\n", 64},               // each side allowed, total pixels not
-        {"PF\n99999999999999999999999 1\n-1.0\n", 12}, // would overflow a 64-bit integer
-        {"Pf\n4 4\n-1.0\n", 15 * 4},                   // header promises 16 floats, file has 15
-        {"Pf\n4 4\n-1.0\n", 17 * 4},                   // or 17
-        {"Pf\n0 4\n-1.0\n", 0},                        // zero width
-        {"Pf\n-4 4\n-1.0\n", 64},                      // negative width
-        {"Pf\nfour 4\n-1.0\n", 64},                    // not a number
-        {"Pf\n4 4\n0.0\n", 64},                        // zero scale has no byte order
-        {"Pf\n4 4\nnan\n", 64},                        // nor has NaN
-        {"Pf\n4 4\n-1.0", 0},                          // no whitespace after the scale
-        {"Pf 4 4", 0},                                 // header cut short
-        {"PX\n4 4\n-1.0\n", 64},                       // bad magic
+        {"PF\n100000000 100000000\n-1.0\n", 64},        // absurd size
+        {"PF\n65536 65536\n-1.0\n", 64},                // each side allowed, total pixels not
+        {"PF\n99999999999999999999999 1\n-1.0\n", 12},  // would overflow a 64-bit integer
+        {"Pf\n4 4\n-1.0\n", 15 * 4},                    // header promises 16 floats, file has 15
+        {"Pf\n4 4\n-1.0\n", 17 * 4},                    // or 17
+        {"Pf\n0 4\n-1.0\n", 0},                         // zero width
+        {"Pf\n-4 4\n-1.0\n", 64},                       // negative width
+        {"Pf\nfour 4\n-1.0\n", 64},                     // not a number
+        {"Pf\n4 4\n0.0\n", 64},                         // zero scale has no byte order
+        {"Pf\n4 4\nnan\n", 64},                         // nor has NaN
+        {"Pf\n4 4\n-1.0", 0},                           // no whitespace after the scale
+        {"Pf 4 4", 0},                                  // header cut short
+        {"PX\n4 4\n-1.0\n", 64},                        // bad magic
     };
     for (const auto& [header, data_bytes] : cases) {
         SCOPED_TRACE(header);

@@ -73,8 +73,7 @@ void check_chunks(const std::string& name, const EXRHeader& h, std::span<const u
     if (table > bytes.size() || (bytes.size() - table) / 8 < chunks) throw corrupt("offset table cut short");
 
     std::size_t pixel_bytes = 0;
-    for (int c = 0; c < h.num_channels; ++c)
-        pixel_bytes += h.channels[c].pixel_type == TINYEXR_PIXELTYPE_HALF ? 2 : 4;
+    for (int c = 0; c < h.num_channels; ++c) pixel_bytes += h.channels[c].pixel_type == TINYEXR_PIXELTYPE_HALF ? 2 : 4;
     const std::size_t width = static_cast<std::size_t>(h.data_window.max_x - h.data_window.min_x) + 1;
 
     for (std::size_t i = 0; i < chunks; ++i) {
@@ -86,7 +85,8 @@ void check_chunks(const std::string& name, const EXRHeader& h, std::span<const u
         if (line < 0 || line >= height) throw corrupt("chunk for a row outside the data window");
         if (length <= 0 || static_cast<std::uint64_t>(length) > bytes.size() - 8 - offset)
             throw corrupt("chunk data cut short");
-        if (h.compression_type == TINYEXR_COMPRESSIONTYPE_NONE && static_cast<std::size_t>(length) < width * pixel_bytes)
+        if (h.compression_type == TINYEXR_COMPRESSIONTYPE_NONE &&
+            static_cast<std::size_t>(length) < width * pixel_bytes)
             throw corrupt("uncompressed chunk shorter than a scanline");
     }
 }
@@ -130,8 +130,7 @@ LoadedImage decode_exr(const std::string& name, std::span<const unsigned char> b
     if (ParseEXRHeaderFromMemory(&h, &version, bytes.data(), bytes.size(), &err) != TINYEXR_SUCCESS)
         throw IoError(name + ": corrupt or truncated EXR header (" + take_message(err) + ")");
     if (h.num_channels < 1 || h.num_channels > 4)
-        throw IoError(name + ": EXR file has " + std::to_string(h.num_channels) +
-                      " channels; celkit reads 1-4");
+        throw IoError(name + ": EXR file has " + std::to_string(h.num_channels) + " channels; celkit reads 1-4");
     for (int c = 0; c < h.num_channels; ++c) {
         if (h.channels[c].x_sampling != 1 || h.channels[c].y_sampling != 1)
             throw IoError(name + ": EXR channel '" + h.channels[c].name + "' is subsampled (not supported)");

@@ -20,7 +20,10 @@
 namespace celkit::io {
 namespace {
 
-std::string errno_text(int error) { return std::generic_category().message(error); }
+std::string errno_text(int error)
+{
+    return std::generic_category().message(error);
+}
 
 // errno is captured by the caller before any string is built, since allocation may change it.
 [[noreturn]] void fail(const std::string& name, const std::string& what, int error)
@@ -31,10 +34,14 @@ std::string errno_text(int error) { return std::generic_category().message(error
 const char* format_name(FileFormat format)
 {
     switch (format) {
-    case FileFormat::png: return "PNG";
-    case FileFormat::jpeg: return "JPEG";
-    case FileFormat::exr: return "EXR";
-    case FileFormat::pfm: return "PFM";
+        case FileFormat::png:
+            return "PNG";
+        case FileFormat::jpeg:
+            return "JPEG";
+        case FileFormat::exr:
+            return "EXR";
+        case FileFormat::pfm:
+            return "PFM";
     }
     return "unknown";
 }
@@ -155,8 +162,7 @@ namespace detail {
 
 void check_dimensions(const std::string& name, std::int64_t width, std::int64_t height)
 {
-    if (width <= 0 || height <= 0 || width > max_dimension || height > max_dimension ||
-        width * height > max_pixels)
+    if (width <= 0 || height <= 0 || width > max_dimension || height > max_dimension || width * height > max_pixels)
         throw IoError(name + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
                       " is outside the supported range (1-" + std::to_string(max_dimension) + " per side, " +
                       std::to_string(max_pixels) + " pixels in all; corrupt header?)");
@@ -167,7 +173,8 @@ void check_dimensions(const std::string& name, std::int64_t width, std::int64_t 
 FileFormat format_from_path(const std::filesystem::path& path)
 {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".png") return FileFormat::png;
     if (ext == ".jpg" || ext == ".jpeg") return FileFormat::jpeg;
     if (ext == ".exr") return FileFormat::exr;
@@ -187,10 +194,13 @@ LoadedImage read_image(const std::filesystem::path& path)
         throw IoError(name + ": holds " + format_name(*content) + " data but its extension says " +
                       format_name(format));
     switch (format) {
-    case FileFormat::png:
-    case FileFormat::jpeg: return detail::decode_png_jpeg(name, bytes, format);
-    case FileFormat::exr: return detail::decode_exr(name, bytes);
-    case FileFormat::pfm: return detail::decode_pfm(name, bytes);
+        case FileFormat::png:
+        case FileFormat::jpeg:
+            return detail::decode_png_jpeg(name, bytes, format);
+        case FileFormat::exr:
+            return detail::decode_exr(name, bytes);
+        case FileFormat::pfm:
+            return detail::decode_pfm(name, bytes);
     }
     throw IoError(name + ": unsupported format");
 }
@@ -201,8 +211,8 @@ void write_png(const std::filesystem::path& path, const ImageF& image, int bit_d
         throw InvalidArgument(path.string() + ": PNG bit_depth must be 8 or 16 (got " + std::to_string(bit_depth) +
                               ")");
     require_pixels(path, image);
-    const auto bytes = bit_depth == 8 ? detail::encode_png8(path.string(), image)
-                                      : detail::encode_png16(path.string(), image);
+    const auto bytes =
+        bit_depth == 8 ? detail::encode_png8(path.string(), image) : detail::encode_png16(path.string(), image);
     write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
 
@@ -217,8 +227,7 @@ void write_pfm(const std::filesystem::path& path, const ImageF& image)
 {
     require_pixels(path, image);
     if (image.channels() != 1 && image.channels() != 3)
-        throw IoError(path.string() + ": PFM holds 1 or 3 channels, the image has " +
-                      std::to_string(image.channels()));
+        throw IoError(path.string() + ": PFM holds 1 or 3 channels, the image has " + std::to_string(image.channels()));
     const auto bytes = detail::encode_pfm(image);
     write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
@@ -226,11 +235,14 @@ void write_pfm(const std::filesystem::path& path, const ImageF& image)
 void write_image(const std::filesystem::path& path, const ImageF& image, int png_bit_depth)
 {
     switch (format_from_path(path)) {
-    case FileFormat::png: return write_png(path, image, png_bit_depth);
-    case FileFormat::exr: return write_exr(path, image);
-    case FileFormat::pfm: return write_pfm(path, image);
-    case FileFormat::jpeg:
-        throw IoError(path.string() + ": JPEG output not supported (lossy formats are input only)");
+        case FileFormat::png:
+            return write_png(path, image, png_bit_depth);
+        case FileFormat::exr:
+            return write_exr(path, image);
+        case FileFormat::pfm:
+            return write_pfm(path, image);
+        case FileFormat::jpeg:
+            throw IoError(path.string() + ": JPEG output not supported (lossy formats are input only)");
     }
 }
 
@@ -270,23 +282,25 @@ ImageF to_luminance(const ImageF& image)
     // Alpha composites over white paper: c' = a*c + (1 - a).
     const auto over_white = [](float c, float a) { return a * c + (1.0f - a); };
     switch (image.channels()) {
-    case 1: std::copy(c0.begin(), c0.end(), lum.begin()); break;
-    case 2: {
-        const auto alpha = image.plane(1);
-        for (std::size_t i = 0; i < lum.size(); ++i) lum[i] = over_white(c0[i], alpha[i]);
-        break;
-    }
-    case 3: {
-        const auto g = image.plane(1), b = image.plane(2);
-        for (std::size_t i = 0; i < lum.size(); ++i) lum[i] = wr * c0[i] + wg * g[i] + wb * b[i];
-        break;
-    }
-    default: {
-        const auto g = image.plane(1), b = image.plane(2), alpha = image.plane(3);
-        for (std::size_t i = 0; i < lum.size(); ++i)
-            lum[i] = wr * over_white(c0[i], alpha[i]) + wg * over_white(g[i], alpha[i]) +
-                     wb * over_white(b[i], alpha[i]);
-    }
+        case 1:
+            std::copy(c0.begin(), c0.end(), lum.begin());
+            break;
+        case 2: {
+            const auto alpha = image.plane(1);
+            for (std::size_t i = 0; i < lum.size(); ++i) lum[i] = over_white(c0[i], alpha[i]);
+            break;
+        }
+        case 3: {
+            const auto g = image.plane(1), b = image.plane(2);
+            for (std::size_t i = 0; i < lum.size(); ++i) lum[i] = wr * c0[i] + wg * g[i] + wb * b[i];
+            break;
+        }
+        default: {
+            const auto g = image.plane(1), b = image.plane(2), alpha = image.plane(3);
+            for (std::size_t i = 0; i < lum.size(); ++i)
+                lum[i] = wr * over_white(c0[i], alpha[i]) + wg * over_white(g[i], alpha[i]) +
+                         wb * over_white(b[i], alpha[i]);
+        }
     }
     return out;
 }

@@ -10,7 +10,10 @@
 namespace celkit::io::detail {
 namespace {
 
-bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+bool is_space(unsigned char c)
+{
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
 
 class HeaderParser {
 public:
@@ -98,11 +101,10 @@ LoadedImage decode_pfm(const std::string& name, std::span<const unsigned char> b
     for (int y = image.height() - 1; y >= 0; --y) {
         for (int x = 0; x < image.width(); ++x) {
             for (int c = 0; c < channels; ++c, p += 4) {
-                const std::uint32_t bits =
-                    little_endian ? std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 |
-                                        std::uint32_t{p[3]} << 24
-                                  : std::uint32_t{p[3]} | std::uint32_t{p[2]} << 8 | std::uint32_t{p[1]} << 16 |
-                                        std::uint32_t{p[0]} << 24;
+                const std::uint32_t bits = little_endian ? std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 |
+                                                               std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24
+                                                         : std::uint32_t{p[3]} | std::uint32_t{p[2]} << 8 |
+                                                               std::uint32_t{p[1]} << 16 | std::uint32_t{p[0]} << 24;
                 image.at(x, y, c) = std::bit_cast<float>(bits);
             }
         }
@@ -112,8 +114,8 @@ LoadedImage decode_pfm(const std::string& name, std::span<const unsigned char> b
 
 std::vector<unsigned char> encode_pfm(const ImageF& image)
 {
-    const std::string header = std::string(image.channels() == 3 ? "PF" : "Pf") + "\n" +
-                               std::to_string(image.width()) + " " + std::to_string(image.height()) + "\n-1.0\n";
+    const std::string header = std::string(image.channels() == 3 ? "PF" : "Pf") + "\n" + std::to_string(image.width()) +
+                               " " + std::to_string(image.height()) + "\n-1.0\n";
     std::vector<unsigned char> out(header.begin(), header.end());
     out.reserve(header.size() + image.data().size() * 4);
     for (int y = image.height() - 1; y >= 0; --y) {

@@ -39,8 +39,7 @@ LoadedImage planar_from_interleaved(const T* samples, int width, int height, int
     const std::size_t n = loaded.pixels.plane_size();
     for (int c = 0; c < channels; ++c) {
         auto plane = loaded.pixels.plane(c);
-        for (std::size_t i = 0; i < n; ++i)
-            plane[i] = static_cast<float>(samples[i * channels + c]) * scale;
+        for (std::size_t i = 0; i < n; ++i) plane[i] = static_cast<float>(samples[i * channels + c]) * scale;
     }
     return loaded;
 }
@@ -142,14 +141,12 @@ LoadedImage decode_png_jpeg(const std::string& name, std::span<const unsigned ch
     if (stbi_is_16_bit_from_memory(bytes.data(), length)) {
         std::unique_ptr<stbi_us, StbFree> pixels(
             stbi_load_16_from_memory(bytes.data(), length, &width, &height, &channels, 0));
-        if (!pixels)
-            throw IoError(name + ": corrupt or truncated " + kind + " file (" + stbi_failure_reason() + ")");
+        if (!pixels) throw IoError(name + ": corrupt or truncated " + kind + " file (" + stbi_failure_reason() + ")");
         return planar_from_interleaved(pixels.get(), width, height, channels, 16, format);
     }
     std::unique_ptr<stbi_uc, StbFree> pixels(
         stbi_load_from_memory(bytes.data(), length, &width, &height, &channels, 0));
-    if (!pixels)
-        throw IoError(name + ": corrupt or truncated " + kind + " file (" + stbi_failure_reason() + ")");
+    if (!pixels) throw IoError(name + ": corrupt or truncated " + kind + " file (" + stbi_failure_reason() + ")");
     return planar_from_interleaved(pixels.get(), width, height, channels, 8, format);
 }
 
@@ -160,12 +157,11 @@ std::vector<unsigned char> encode_png8(const std::string& name, const ImageF& im
     std::vector<unsigned char> interleaved(n * channels);
     for (int c = 0; c < channels; ++c) {
         auto plane = image.plane(c);
-        for (std::size_t i = 0; i < n; ++i)
-            interleaved[i * channels + c] = quantise<unsigned char>(plane[i], 255.0f);
+        for (std::size_t i = 0; i < n; ++i) interleaved[i * channels + c] = quantise<unsigned char>(plane[i], 255.0f);
     }
     StbSink sink;
-    if (!stbi_write_png_to_func(append_to_sink, &sink, image.width(), image.height(), channels,
-                                interleaved.data(), image.width() * channels) ||
+    if (!stbi_write_png_to_func(append_to_sink, &sink, image.width(), image.height(), channels, interleaved.data(),
+                                image.width() * channels) ||
         sink.failed)
         throw IoError(name + ": stb_image_write could not encode the PNG");
     return std::move(sink.bytes);

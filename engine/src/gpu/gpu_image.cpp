@@ -13,12 +13,10 @@ namespace {
 VkDeviceSize bytes_for(Context& context, int w, int h, int c)
 {
     if (w <= 0 || h <= 0 || c < 1 || c > 4) throw InvalidArgument("GPU image size must be positive with 1-4 channels");
-    const VkDeviceSize bytes = VkDeviceSize(w) * VkDeviceSize(h) * VkDeviceSize(c) * sizeof(float);
-    if (bytes > context.caps().max_storage_buffer_range)
-        throw InvalidArgument("image of " + std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(c) +
-                              " floats exceeds the device's storage buffer range (" +
-                              std::to_string(context.caps().max_storage_buffer_range) + " bytes)");
-    return bytes;
+    // May exceed maxStorageBufferRange: such images are filled by copies (banded operators), and a
+    // dispatch that binds too much is refused by the recorder with the numbers.
+    (void)context;
+    return VkDeviceSize(w) * VkDeviceSize(h) * VkDeviceSize(c) * sizeof(float);
 }
 
 }  // namespace

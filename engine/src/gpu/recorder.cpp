@@ -185,6 +185,11 @@ void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> b
         const BindingKind kind = decl.bindings[i];
         if (kind == BindingKind::storage_buffer) {
             if (!b.buf) throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " needs a buffer");
+            const VkDeviceSize span = b.range == VK_WHOLE_SIZE ? b.buf->size() - b.offset : b.range;
+            if (span > context_.caps().max_storage_buffer_range)
+                throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " spans " +
+                            std::to_string(span) + " bytes, over the device's maxStorageBufferRange of " +
+                            std::to_string(context_.caps().max_storage_buffer_range));
             buffer_infos[i] = {b.buf->handle(), b.offset, b.range};
             w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             w.pBufferInfo = &buffer_infos[i];
@@ -251,6 +256,17 @@ void Recorder::fill(const Buffer& dst, std::uint32_t value)
     begin_pass();
     vkCmdFillBuffer(cmd_, dst.handle(), 0, VK_WHOLE_SIZE, value);
     end_pass("fill");
+}
+
+void Recorder::copy(const Buffer& src, VkDeviceSize src_offset, const Buffer& dst, VkDeviceSize dst_offset,
+                    VkDeviceSize size)
+{
+    if (src_offset + size > src.size() || dst_offset + size > dst.size()) throw Error("recorder: copy out of bounds");
+    sync({{src.handle(), Access::read}, {dst.handle(), Access::write}});
+    begin_pass();
+    const VkBufferCopy region{src_offset, dst_offset, size};
+    vkCmdCopyBuffer(cmd_, src.handle(), dst.handle(), 1, &region);
+    end_pass("copy");
 }
 
 void Recorder::copy_buffer_to_image(const Buffer& src, Image2D& dst)

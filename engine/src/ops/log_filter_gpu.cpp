@@ -1,5 +1,6 @@
 // GPU LoG: optional upsample4x, then log_rows (smooth and second-derivative rows from one read) and
 // log_cols (their cross sum); the packed LoG-negative mask (shaders/log_*.comp, upsample4x.comp).
+#include <algorithm>
 #include <cstring>
 
 #include "celkit/gpu/kernels.hpp"
@@ -45,15 +46,24 @@ void log_passes(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImag
 
 }  // namespace
 
+void upsample4x_band_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst, int row0)
+{
+    const int rows = dst.height() / 4;
+    if (dst.width() != 4 * src.width() || dst.height() != 4 * rows || dst.channels() != src.channels() || row0 < 0 ||
+        row0 + rows > src.height())
+        throw InvalidArgument("upsample4x: band outside the source image");
+    const k::UpsamplePush push{src.width(), src.height(), row0, rows};
+    rec.dispatch(k::upsample4x, {Binding::buffer(src.buffer(), Access::read), Binding::buffer(dst.buffer(), Access::write)},
+                 push,
+                 gpu::groups_for(k::upsample4x, static_cast<std::uint32_t>(src.width()), static_cast<std::uint32_t>(rows),
+                                 static_cast<std::uint32_t>(src.channels())),
+                 "upsample4x");
+}
+
 void upsample4x_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst)
 {
     check_shape(src, dst, 4);
-    const k::UpsamplePush push{src.width(), src.height(), 0, 0};
-    rec.dispatch(k::upsample4x, {Binding::buffer(src.buffer(), Access::read), Binding::buffer(dst.buffer(), Access::write)},
-                 push,
-                 gpu::groups_for(k::upsample4x, static_cast<std::uint32_t>(src.width()),
-                                 static_cast<std::uint32_t>(src.height()), static_cast<std::uint32_t>(src.channels())),
-                 "upsample4x");
+    upsample4x_band_gpu(rec, src, dst, 0);
 }
 
 void log_filter_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst, const LogParams& params)
@@ -67,9 +77,47 @@ void log_filter_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::Gpu
     if (params.supersample != 4)
         throw InvalidArgument("LoG supersample must be 1 or 4 (got " + std::to_string(params.supersample) + ")");
     check_shape(src, dst, 4);
-    const auto& dense = rec.transient<gpu::GpuImage>(rec.context(), dst.width(), dst.height(), dst.channels());
-    upsample4x_gpu(rec, src, dense);
-    log_passes(rec, dense, dst, params.sigma * 4.0f);
+    const float dense_sigma = params.sigma * 4.0f;
+    const int halo = (log_radius(dense_sigma) + 3) / 4;  // input rows whose dense rows the filter reaches
+    const int h = src.height(), c = src.channels();
+    const VkDeviceSize row_bytes = VkDeviceSize(16) * src.width() * c * sizeof(float);  // 4 dense rows, all planes
+    int band = params.gpu_band_rows;
+    if (band <= 0) {
+        const auto fit = static_cast<long long>(rec.context().caps().max_storage_buffer_range / row_bytes);
+        if (fit >= h) {  // the whole dense grid fits one binding
+            const auto& dense = rec.transient<gpu::GpuImage>(rec.context(), dst.width(), dst.height(), c);
+            upsample4x_gpu(rec, src, dense);
+            log_passes(rec, dense, dst, dense_sigma);
+            return;
+        }
+        if (fit <= 2 * halo)
+            throw InvalidArgument("image too wide for the 4x LoG on this device (" + std::to_string(src.width()) +
+                                  " px at sigma " + std::to_string(params.sigma) + ")");
+        band = static_cast<int>(fit) - 2 * halo;
+    }
+    // Bands of `band` output rows, each computed with `halo` extra input rows on both sides (fewer at the
+    // image edges, where clamping is the true border rule) and copied into place.
+    const int computed_rows = std::min(h, band + 2 * halo);
+    gpu::Context& ctx = rec.context();
+    const auto& dense = rec.transient<gpu::GpuImage>(ctx, dst.width(), 4 * computed_rows, c);
+    const auto& filtered = rec.transient<gpu::GpuImage>(ctx, dst.width(), 4 * computed_rows, c);
+    const VkDeviceSize dense_row = VkDeviceSize(dst.width()) * sizeof(float);
+    for (int y0 = 0; y0 < h; y0 += band) {
+        const int y1 = std::min(h, y0 + band);
+        const int a = std::max(0, y0 - halo), b = std::min(h, y1 + halo);
+        // Band images of exactly 4(b - a) dense rows: views of the scratch buffers would need their own
+        // shapes, so the last, shorter bands get their own scratch images.
+        const bool full = b - a == computed_rows;
+        const auto& band_dense = full ? dense : rec.transient<gpu::GpuImage>(ctx, dst.width(), 4 * (b - a), c);
+        const auto& band_out = full ? filtered : rec.transient<gpu::GpuImage>(ctx, dst.width(), 4 * (b - a), c);
+        upsample4x_band_gpu(rec, src, band_dense, a);
+        log_passes(rec, band_dense, band_out, dense_sigma);
+        for (int ch = 0; ch < c; ++ch) {
+            const VkDeviceSize src_off = (VkDeviceSize(ch) * 4 * (b - a) + 4 * (y0 - a)) * dense_row;
+            const VkDeviceSize dst_off = (VkDeviceSize(ch) * dst.height() + 4 * y0) * dense_row;
+            rec.copy(band_out.buffer(), src_off, dst.buffer(), dst_off, 4 * (y1 - y0) * dense_row);
+        }
+    }
 }
 
 ImageF log_filter(const ImageF& image, const LogParams& params, const Exec& exec)

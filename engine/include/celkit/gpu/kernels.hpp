@@ -21,7 +21,8 @@ inline constexpr std::uint32_t kRowOutputsPerInvocation = 4;
 inline constexpr std::uint32_t kColOutputsPerInvocation = 4;
 
 struct UpsamplePush {
-    std::int32_t width, height, pad0, pad1;  // input size
+    std::int32_t width, height;  // whole input
+    std::int32_t row0, rows;     // input rows produced (a band)
 };
 static_assert(sizeof(UpsamplePush) == 16);
 

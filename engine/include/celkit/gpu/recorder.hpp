@@ -74,6 +74,8 @@ public:
     // Buffer -> host memory: `dst` is filled when submit() returns and must stay alive until then.
     void download(const Buffer& src, std::span<std::byte> dst, VkDeviceSize src_offset = 0);
     void fill(const Buffer& dst, std::uint32_t value);
+    // Buffer -> buffer copy; not limited by maxStorageBufferRange (stitches banded results together).
+    void copy(const Buffer& src, VkDeviceSize src_offset, const Buffer& dst, VkDeviceSize dst_offset, VkDeviceSize size);
     void copy_buffer_to_image(const Buffer& src, Image2D& dst);
     void copy_image_to_buffer(Image2D& src, const Buffer& dst);
 

@@ -18,8 +18,12 @@
 namespace celkit::ops {
 
 struct LogParams {
-    float sigma = 1.0f;  // in input pixels
-    int supersample = 1; // 1 or 4
+    float sigma = 1.0f;   // in input pixels
+    int supersample = 1;  // 1 or 4
+    // GPU, supersample 4: input rows per band (0 = as many as one storage-buffer binding holds). Dense
+    // grids larger than maxStorageBufferRange (128 MiB on lavapipe: 2048x2048 at 4x is 256 MiB) are
+    // filtered in bands with a halo of ceil(r/4) input rows and stitched by copies; same result.
+    int gpu_band_rows = 0;
 };
 
 // Output size: input size times supersample; each channel filtered independently.
@@ -31,6 +35,8 @@ ImageF log_filter(const ImageF& image, const LogParams& params, const Exec& exec
 // Bilinear 4x super-resolution used by supersample = 4 (exposed for tests and later pipelines).
 ImageF upsample4x_cpu(const ImageF& image);
 void upsample4x_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, const gpu::GpuImage& dst);
+// Input rows [row0, row0 + dst.height() / 4) only (dst is that band of the dense grid).
+void upsample4x_band_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, const gpu::GpuImage& dst, int row0);
 
 // The LoG-negative mask of outline detection: 1 where response < -threshold, else 0 (first channel).
 // The threshold keeps float noise in flat areas (|response| ~ 1e-7) out of the mask.
