@@ -1,1 +1,31 @@
-int main(){}
+// `celkit`: the command line of the toolkit. Errors from the engine are caught here and printed as one
+// line on stderr with a non-zero exit.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"celkit - texturing, shading and re-composition of hand-drawn cartoons (Vulkan compute)"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "celkit 0.1.0");
+    const std::vector<celkit::cli::Command> commands{celkit::cli::add_devices_command(app), celkit::cli::add_filter_command(app),
+                                       celkit::cli::add_bench_command(app)};
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        for (const auto& command : commands)
+            if (command.app->parsed()) return command.run();
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "celkit: error: %s\n", e.what());
+        return 1;
+    }
+}

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <optional>
 #include <random>
+#include <string_view>
 #include <system_error>
 
 #include "codecs.hpp"
@@ -25,10 +26,11 @@ std::string errno_text(int error)
     return std::generic_category().message(error);
 }
 
-// errno is captured by the caller before any string is built, since allocation may change it.
-[[noreturn]] void fail(const std::string& name, const std::string& what, int error)
+// Callers pass errno straight in: `what` is a view, so building the arguments allocates nothing that
+// could change errno before it is read.
+[[noreturn]] void fail(const std::string& name, std::string_view what, int error)
 {
-    throw IoError(name + ": " + what + " (" + errno_text(error) + ")");
+    throw IoError(name + ": " + std::string(what) + " (" + errno_text(error) + ")");
 }
 
 const char* format_name(FileFormat format)
@@ -46,20 +48,17 @@ const char* format_name(FileFormat format)
     return "unknown";
 }
 
+// Read side only; the write side is TempFile, which must also check close().
 class UniqueFd {
 public:
     explicit UniqueFd(int fd) : fd_(fd) {}
-    ~UniqueFd() { reset(); }
+    ~UniqueFd()
+    {
+        if (fd_ >= 0) ::close(fd_);
+    }
     UniqueFd(const UniqueFd&) = delete;
     UniqueFd& operator=(const UniqueFd&) = delete;
     int get() const { return fd_; }
-    // Closes now and reports the result, which matters for writes (NFS reports errors at close).
-    int reset()
-    {
-        const int rc = fd_ >= 0 ? ::close(fd_) : 0;
-        fd_ = -1;
-        return rc;
-    }
 
 private:
     int fd_;
@@ -120,7 +119,8 @@ public:
         for (int attempt = 0; attempt < 100; ++attempt) {
             std::string suffix(8, '0');
             for (char& c : suffix) c = digits[engine() % (sizeof digits - 1)];
-            path_ = dir / ("." + target.filename().string() + ".tmp-" + suffix);
+            // The stem is shortened so that a long target name still leaves a valid (<= 255 byte) name.
+            path_ = dir / ("." + target.filename().string().substr(0, 200) + ".tmp-" + suffix);
             fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
             error = errno;
             if (fd_ >= 0 || error != EEXIST) break;

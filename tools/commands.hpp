@@ -1,0 +1,33 @@
+// The `celkit` subcommands: each registers its options on the CLI11 app and runs when selected.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "celkit/gpu/context.hpp"
+#include "celkit/ops/backend.hpp"
+
+namespace celkit::cli {
+
+struct Command {
+    CLI::App* app;
+    std::function<int()> run;  // called after parsing when this subcommand was chosen
+};
+
+Command add_devices_command(CLI::App& app);
+Command add_filter_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
+
+// Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a
+// note on stderr), "cpu" or "gpu". CELKIT_VALIDATION=1 turns the validation layer on.
+struct BackendChoice {
+    std::string name = "auto";
+    void add_option(CLI::App& command);
+    // Resolves the choice; creates the context for the GPU (kept in `context`).
+    ops::Exec resolve(std::unique_ptr<gpu::Context>& context) const;
+};
+
+}  // namespace celkit::cli

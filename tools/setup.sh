@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs every system dependency of celkit from Debian 12 packages (run as root, or it uses sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
+  libglm-dev libglfw3-dev libeigen3-dev libstb-dev libpng-dev
+  nlohmann-json3-dev libcli11-dev libtinyexr-dev
+  libgtest-dev libgmock-dev
+)
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${packages[@]}"
