@@ -13,3 +13,6 @@ target_link_libraries(celkit_tests PRIVATE celkit GTest::gtest)
 # Test code mixes integer pixel coordinates into float formulas on purpose.
 target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
 gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")
+
+add_test(NAME cli_end_to_end
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:celkit_cli> ${PROJECT_SOURCE_DIR}/assets)

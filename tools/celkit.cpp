@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
@@ -13,6 +14,10 @@ int main(int argc, char** argv)
     CLI::App app{"celkit - texturing, shading and re-composition of hand-drawn cartoons (Vulkan compute)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "celkit 0.1.0");
+    // One line per error, as for engine errors below.
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        return std::string("celkit: error: ") + e.what() + " (see --help)\n";
+    });
     const std::vector<celkit::cli::Command> commands{celkit::cli::add_devices_command(app), celkit::cli::add_filter_command(app),
                                        celkit::cli::add_bench_command(app)};
     try {

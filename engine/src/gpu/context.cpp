@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -221,6 +222,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debug_callback(VkDebugUtilsMessageSeveri
         self->validation_errors_.fetch_add(1);
         std::lock_guard lock(self->message_mutex_);
         self->last_message_ = data && data->pMessage ? data->pMessage : "(no message)";
+        std::fprintf(stderr, "celkit: vulkan validation error: %s\n", self->last_message_.c_str());
     }
     return VK_FALSE;
 }

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# End-to-end checks of the `celkit` command line as a user meets it: help, the bundled sample, and bad
+# input (one clear line on stderr, non-zero exit, no output file, an existing file left untouched).
+# Usage: cli_test.sh CELKIT ASSETS_DIR
+set -u
+celkit=$1
+assets=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export CELKIT_VALIDATION=1
+failures=0
+pass=0
+
+check() {  # check NAME CONDITION...
+    local name=$1; shift
+    if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+
+# expect_fail NAME OUTPUT_PATH PATTERN ARGS...: non-zero exit, one stderr line matching PATTERN, no OUTPUT.
+expect_fail() {
+    local name=$1 out=$2 pattern=$3; shift 3
+    "$celkit" "$@" >"$work/stdout" 2>"$work/stderr"
+    local rc=$?
+    check "$name: non-zero exit" test "$rc" -ne 0
+    check "$name: message matches '$pattern'" grep -qiE -- "$pattern" "$work/stderr"
+    check "$name: one line on stderr" test "$(wc -l <"$work/stderr")" -le 1
+    if [ -n "$out" ]; then check "$name: no output file" test ! -e "$out"; fi
+}
+
+sample="$assets/clipart/crawfish1_bw_ganson.png"
+
+check "help" "$celkit" --help >/dev/null
+"$celkit" filter --help >"$work/help" 2>&1
+check "filter help lists --sigma" grep -q -- "--sigma" "$work/help"
+check "bench help" "$celkit" bench --help >/dev/null
+check "devices" "$celkit" devices >"$work/devices"
+check "devices marks the chosen one" grep -q '^\*' "$work/devices"
+
+for op in gaussian log log4x; do
+    for backend in cpu gpu; do
+        out="$work/$op-$backend.exr"
+        "$celkit" filter "$op" --sigma 1.5 --backend "$backend" "$sample" "$out" >/dev/null 2>"$work/stderr"
+        check "$op $backend runs" test -s "$out"
+        check "$op $backend: no validation errors" test ! -s "$work/stderr"
+    done
+done
+"$celkit" filter log --sigma 1 "$sample" "$work/view.png" >/dev/null && check "png view written" test -s "$work/view.png"
+"$celkit" filter log --mask --sigma 1 "$sample" "$work/mask.pfm" >/dev/null && check "mask written" test -s "$work/mask.pfm"
+
+expect_fail "missing input" "$work/o1.exr" "no such file" filter log --sigma 1 "$work/nope.png" "$work/o1.exr"
+expect_fail "unknown output extension" "$work/o2.tiff" "extension" filter log --sigma 1 "$sample" "$work/o2.tiff"
+expect_fail "jpeg output" "$work/o3.jpg" "jpeg" filter log --sigma 1 "$sample" "$work/o3.jpg"
+expect_fail "sigma zero" "$work/o4.exr" "sigma" filter gaussian --sigma 0 "$sample" "$work/o4.exr"
+expect_fail "sigma absurd" "$work/o5.exr" "sigma" filter gaussian --sigma 1e6 "$sample" "$work/o5.exr"
+expect_fail "sigma not a number" "$work/o6.exr" "sigma" filter gaussian --sigma abc "$sample" "$work/o6.exr"
+expect_fail "unknown backend" "$work/o7.exr" "backend" filter log --sigma 1 --backend tpu "$sample" "$work/o7.exr"
+expect_fail "unknown operator" "$work/o8.exr" "operator|gaussian" filter sobel --sigma 1 "$sample" "$work/o8.exr"
+head -c 3000 /dev/urandom >"$work/corrupt.png"
+expect_fail "corrupt input" "$work/o9.exr" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/o9.exr"
+head -c 200 "$sample" >"$work/truncated.png"
+expect_fail "truncated input" "$work/o10.exr" "corrupt|truncated|not a" filter log --sigma 1 "$work/truncated.png" "$work/o10.exr"
+expect_fail "output directory missing" "" "" filter log --sigma 1 "$sample" "$work/missing/dir/out.exr"
+check "nothing created in a missing directory" test ! -e "$work/missing"
+
+echo "keep me" >"$work/existing.exr"
+expect_fail "failure keeps existing output" "" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/existing.exr"
+check "existing output untouched" grep -q "keep me" "$work/existing.exr"
+check "no temporary files left" test -z "$(find "$work" -name '*.tmp*' -o -name '.*celkit*' | head -1)"
+
+echo "$pass passed, $failures failed"
+[ "$failures" -eq 0 ]
