@@ -230,7 +230,7 @@ TEST_F(ImageIo, ExrRoundTripIsBitExactForAllChannelCounts)
         ImageF image(5, 19, channels);  // 19 rows: more than one 16-line ZIP chunk, the last one short
         for (std::size_t i = 0; i < image.data().size(); ++i)
             image.data()[i] = awkward_float(static_cast<int>(i)) + static_cast<float>(i % 7);
-        const fs::path path = dir_ / ("c" + std::to_string(channels) + ".exr");
+        const fs::path path = dir_ / (std::string("c") += std::to_string(channels) + ".exr");
         write_exr(path, image);
         const LoadedImage loaded = read_image(path);
         EXPECT_EQ(loaded.bit_depth, 32);

@@ -120,7 +120,12 @@ public:
             std::string suffix(8, '0');
             for (char& c : suffix) c = digits[engine() % (sizeof digits - 1)];
             // The stem is shortened so that a long target name still leaves a valid (<= 255 byte) name.
-            path_ = dir / ("." + target.filename().string().substr(0, 200) + ".tmp-" + suffix);
+            // Built by append: GCC 12 warns falsely (-Wrestrict, bug 105329) on "literal" + std::string&&.
+            std::string name = ".";
+            name += target.filename().string().substr(0, 200);
+            name += ".tmp-";
+            name += suffix;
+            path_ = dir / name;
             fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
             error = errno;
             if (fd_ >= 0 || error != EEXIST) break;
