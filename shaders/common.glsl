@@ -8,5 +8,5 @@ int clamp_index(int i, int n) { return clamp(i, 0, n - 1); }
 
 // Consecutive outputs per invocation of the filter passes: along x in the rows passes, along y in the
 // column passes.
-const int ROW_BLOCK = 8;
-const int COL_BLOCK = 8;
+const int ROW_BLOCK = 16;
+const int COL_BLOCK = 16;

@@ -2,43 +2,60 @@
 #extension GL_GOOGLE_include_directive : require
 // Horizontal pass of the separable Laplacian of Gaussian: from one read of each tap, the Gaussian-
 // smoothed row (g) and the scaled second-derivative row (d), weights [g..., d...] (see log_filter.hpp).
+// Same sliding-window scheme as conv_rows.comp: ROW_BLOCK consecutive outputs per invocation from a
+// register window, weights from push constants when they fit (uniform loads there are cheap on
+// lavapipe, buffer loads inside a loop are per-lane).
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Src { float src[]; };
 layout(std430, set = 0, binding = 1) writeonly buffer Smooth { float smooth_rows[]; };
 layout(std430, set = 0, binding = 2) writeonly buffer Second { float second_rows[]; };
 layout(std430, set = 0, binding = 3) readonly buffer Weights { float weights[]; };
-layout(push_constant) uniform Push { int width; int height; int radius; int pad; } pc;
+layout(push_constant) uniform Push {
+    int width, height, radius;
+    // 1: g[r + i] = w[i] (symmetric half) and d[r + i] = g[r + i] * (w[26] * i^2 + w[27]) (the form of
+    // d in filter_kernels.hpp, coefficients fitted to the float weights on the host); 0: the buffer.
+    int inline_weights;
+    float w[28];
+} pc;
 
-const int PER = 4;
+const int NV = ROW_BLOCK / 4;
 
 void main()
 {
     const int y = int(gl_GlobalInvocationID.y);
-    if (y >= pc.height) return;
+    const int x0 = int(gl_GlobalInvocationID.x) * ROW_BLOCK;
+    if (y >= pc.height || x0 >= pc.width) return;
     const int row = (int(gl_GlobalInvocationID.z) * pc.height + y) * pc.width;
-    const int lanes = int(gl_WorkGroupSize.x);
-    const int taps = 2 * pc.radius + 1;
-    const int first = int(gl_WorkGroupID.x) * lanes * PER + int(gl_LocalInvocationID.x);
-    for (int i = 0; i < PER; ++i) {
-        const int x = first + i * lanes;
-        if (x >= pc.width) return;
-        float g = 0.0;
-        float d = 0.0;
-        if (x >= pc.radius && x + pc.radius < pc.width) {
-            for (int k = 0; k < taps; ++k) {
-                const float v = src[row + x - pc.radius + k];
-                g += weights[k] * v;
-                d += weights[taps + k] * v;
-            }
-        } else {
-            for (int k = 0; k < taps; ++k) {
-                const float v = src[row + clamp_index(x - pc.radius + k, pc.width)];
-                g += weights[k] * v;
-                d += weights[taps + k] * v;
-            }
-        }
-        smooth_rows[row + x] = g;
-        second_rows[row + x] = d;
+    const int r = pc.radius, taps = 2 * r + 1;
+    const int first = x0 - r;
+    vec4 win[NV], g[NV], d[NV];
+    for (int i = 0; i < NV; ++i) {
+        const int p = first + 4 * i;
+        win[i] = vec4(src[row + clamp_index(p, pc.width)], src[row + clamp_index(p + 1, pc.width)],
+                      src[row + clamp_index(p + 2, pc.width)], src[row + clamp_index(p + 3, pc.width)]);
+        g[i] = vec4(0.0);
+        d[i] = vec4(0.0);
     }
+#define TAPS(WG, WD)                                                                                     \
+    for (int k = 0; k < taps; ++k) {                                                                     \
+        const float wg = WG, wd = WD;                                                                    \
+        for (int i = 0; i < NV; ++i) {                                                                   \
+            g[i] += wg * win[i];                                                                         \
+            d[i] += wd * win[i];                                                                         \
+        }                                                                                                \
+        for (int i = 0; i < NV - 1; ++i) win[i] = vec4(win[i].yzw, win[i + 1].x);                        \
+        win[NV - 1] = vec4(win[NV - 1].yzw, src[row + clamp_index(first + k + ROW_BLOCK, pc.width)]);     \
+    }
+    if (pc.inline_weights != 0) {
+        TAPS(pc.w[abs(k - r)], wg * (pc.w[26] * float((k - r) * (k - r)) + pc.w[27]))
+    } else {
+        TAPS(weights[k], weights[taps + k])
+    }
+    for (int i = 0; i < NV; ++i)
+        for (int j = 0; j < 4; ++j)
+            if (x0 + 4 * i + j < pc.width) {
+                smooth_rows[row + x0 + 4 * i + j] = g[i][j];
+                second_rows[row + x0 + 4 * i + j] = d[i][j];
+            }
 }

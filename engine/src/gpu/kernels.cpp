@@ -14,9 +14,12 @@ namespace {
 constexpr BindingKind B = BindingKind::storage_buffer;
 }
 
-const KernelDecl conv_rows{"conv_rows", celkit_spirv_conv_rows, {B, B, B}, sizeof(FilterPush), {64, 1, 1}};
+// Filter passes: rows passes 8x8 (x lanes each own 16 outputs, so a 64-wide row of groups would span
+// 1024 pixels and leave lanes idle on narrow images), column passes 64 lanes along x (coalesced);
+// measured on lavapipe, where other shapes were within noise or slower.
+const KernelDecl conv_rows{"conv_rows", celkit_spirv_conv_rows, {B, B, B}, sizeof(FilterPush), {8, 8, 1}};
 const KernelDecl conv_cols{"conv_cols", celkit_spirv_conv_cols, {B, B, B}, sizeof(FilterPush), {64, 1, 1}};
-const KernelDecl log_rows{"log_rows", celkit_spirv_log_rows, {B, B, B, B}, sizeof(FilterPush), {64, 1, 1}};
+const KernelDecl log_rows{"log_rows", celkit_spirv_log_rows, {B, B, B, B}, sizeof(FilterPush), {8, 8, 1}};
 const KernelDecl log_cols{"log_cols", celkit_spirv_log_cols, {B, B, B, B}, sizeof(FilterPush), {64, 1, 1}};
 const KernelDecl upsample4x{"upsample4x", celkit_spirv_upsample4x, {B, B}, sizeof(UpsamplePush), {16, 4, 1}};
 const KernelDecl log_negative_mask{"log_negative_mask", celkit_spirv_log_negative_mask, {B, B}, sizeof(MaskPush), {64, 1, 1}};

@@ -15,7 +15,12 @@ void gaussian_blur_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::
     const std::vector<float> g = gaussian_weights(params.sigma);
     const gpu::Buffer& weights = rec.constants(g);
     const auto& tmp = rec.transient<gpu::GpuImage>(rec.context(), src.width(), src.height(), src.channels());
-    const k::FilterPush push{src.width(), src.height(), filter_radius(params.sigma), 0};
+    const int r = filter_radius(params.sigma);
+    k::FilterPush push{src.width(), src.height(), r, 0, {}};
+    if (r <= k::kInlineGaussianRadius) {  // push constants: cheap uniform loads (see kernels.hpp)
+        push.inline_weights = 1;
+        for (int i = 0; i <= r; ++i) push.w[i] = g[r + i];
+    }
     const auto w = static_cast<std::uint32_t>(src.width()), h = static_cast<std::uint32_t>(src.height()),
                c = static_cast<std::uint32_t>(src.channels());
     rec.dispatch(k::conv_rows,

@@ -31,7 +31,19 @@ void log_passes(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImag
     gpu::Context& ctx = rec.context();
     const auto& smooth = rec.transient<gpu::GpuImage>(ctx, src.width(), src.height(), src.channels());
     const auto& second = rec.transient<gpu::GpuImage>(ctx, src.width(), src.height(), src.channels());
-    const k::FilterPush push{src.width(), src.height(), log_radius(sigma), 0};
+    const int r = log_radius(sigma);
+    k::FilterPush push{src.width(), src.height(), r, 0, {}};
+    // Push constants (cheap uniform loads on lavapipe, where buffer loads in a loop are per-lane): the
+    // Gaussian half and d/g = alpha i^2 + beta, which reproduces d to about an ulp per weight.
+    if (r <= k::kInlineLogRadius) {
+        push.inline_weights = 1;
+        for (int i = 0; i <= r; ++i) push.w[i] = lw.smooth[r + i];
+        const double beta = double(lw.second[r]) / lw.smooth[r];
+        // alpha from the outermost tap: the longest baseline, so the fit error stays near one ulp
+        push.w[26] = r >= 1 ? static_cast<float>((double(lw.second[2 * r]) / lw.smooth[2 * r] - beta) / (double(r) * r))
+                            : 0.0f;
+        push.w[27] = static_cast<float>(beta);
+    }
     const auto w = static_cast<std::uint32_t>(src.width()), h = static_cast<std::uint32_t>(src.height()),
                c = static_cast<std::uint32_t>(src.channels());
     rec.dispatch(k::log_rows,

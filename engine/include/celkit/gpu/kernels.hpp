@@ -10,15 +10,26 @@
 namespace celkit::gpu::kernels {
 
 // conv_rows, conv_cols, log_rows, log_cols: separable filter passes.
+// Small kernels travel in the push constants (inline_weights = 1): on lavapipe a weight read from a
+// buffer inside the tap loop is a per-lane loop with bounds checks, a push constant one scalar load
+// (about 20-50% of a pass); on GPUs push constants are the fastest uniform data too. 128 bytes is the
+// guaranteed minimum (and lavapipe's maximum). Larger kernels read the weights buffer.
+//   conv_*: w[i] = weight at offset i (symmetric half), radius <= kInlineGaussianRadius.
+//   log_*:  w[i] = smooth weight at offset i, w[26], w[27] = alpha, beta with second = smooth *
+//           (alpha i^2 + beta) (the form of d in filter_kernels.hpp), radius <= kInlineLogRadius.
 struct FilterPush {
-    std::int32_t width, height, radius, pad;
+    std::int32_t width, height, radius;
+    std::int32_t inline_weights;
+    float w[28];
 };
-static_assert(sizeof(FilterPush) == 16);
+static_assert(sizeof(FilterPush) == 128);
+inline constexpr int kInlineGaussianRadius = 27;
+inline constexpr int kInlineLogRadius = 25;
 
-// Rows passes: one invocation per 4 outputs (spaced by the workgroup width) of one row.
-inline constexpr std::uint32_t kRowOutputsPerInvocation = 4;
-// Column passes: one invocation per 4 consecutive rows of one column.
-inline constexpr std::uint32_t kColOutputsPerInvocation = 4;
+// Rows passes: one invocation per 16 consecutive outputs of one row (ROW_BLOCK in common.glsl).
+inline constexpr std::uint32_t kRowOutputsPerInvocation = 16;
+// Column passes: one invocation per 16 consecutive rows of one column (COL_BLOCK in common.glsl).
+inline constexpr std::uint32_t kColOutputsPerInvocation = 16;
 
 struct UpsamplePush {
     std::int32_t width, height;  // whole input
