@@ -11,7 +11,7 @@ function(celkit_add_shaders target)
     add_custom_command(
       OUTPUT ${header}
       COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 --quiet
-              -I${CMAKE_CURRENT_SOURCE_DIR}
+              -I${CMAKE_CURRENT_SOURCE_DIR} -I${PROJECT_SOURCE_DIR}/shaders
               --vn celkit_spirv_${name}
               --depfile ${header}.d
               -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${src}

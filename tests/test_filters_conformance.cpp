@@ -67,6 +67,23 @@ TEST_P(Conformance, Log4x)
 
 // Forced small bands exercise the banded path (used for dense grids over maxStorageBufferRange):
 // halos, the shorter last band and clamping at the true image edges.
+// Radii past the push-constant limit (kernels.hpp) read the weights buffer instead: both paths tested.
+TEST_F(GpuTest, LargeRadiiUseTheWeightsBuffer)
+{
+    const ImageF img = test_image(333, 257, 2, 16);
+    for (float sigma : {9.0f, 9.4f, 30.0f}) {  // gaussian radius 27 (inline), 29, 90
+        const ImageF cpu = ops::gaussian_blur(img, {sigma}, Exec::cpu());
+        EXPECT_TRUE(images_near(ops::gaussian_blur(img, {sigma}, Exec::gpu(context())), cpu, 1e-5f, 1e-4f)) << sigma;
+    }
+    for (float sigma : {6.25f, 6.3f, 20.0f}) {  // LoG radius 25 (inline), 26, 80
+        const ImageF cpu = ops::log_filter(img, {sigma, 1}, Exec::cpu());
+        float scale = 1.0f;
+        for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
+        EXPECT_TRUE(images_near(ops::log_filter(img, {sigma, 1}, Exec::gpu(context())), cpu, 1e-5f * scale, 1e-4f))
+            << sigma;
+    }
+}
+
 TEST_F(GpuTest, Log4xBandedEqualsCpu)
 {
     for (auto [w, h, band] : {std::tuple{17, 5, 3}, {333, 257, 50}}) {

@@ -2,6 +2,8 @@
 // images, error reporting, and that the validation messenger really counts errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 
@@ -10,6 +12,7 @@
 #include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
+#include "celkit/shaders/sample_image.spv.h"
 #include "gpu_test.hpp"
 
 namespace celkit::test {
@@ -181,6 +184,58 @@ TEST_F(GpuCore, ImageRoundTripThroughBuffers)
     rec.submit();
     EXPECT_EQ(back, data);
     EXPECT_EQ(image.layout(), VK_IMAGE_LAYOUT_GENERAL);
+}
+
+const gpu::KernelDecl sample_image_kernel{
+    "sample_image",
+    celkit_spirv_sample_image,
+    {gpu::BindingKind::sampled_image, gpu::BindingKind::storage_image, gpu::BindingKind::storage_buffer},
+    16,
+    {8, 8, 1}};
+
+TEST_F(GpuCore, SampledAndStorageImagesInADispatch)
+{
+    const std::uint32_t tw = 5, th = 3, w = 10, h = 6;  // 2x magnification: texel offsets of 1/4 and 3/4
+    std::vector<float> texels(tw * th);
+    for (std::uint32_t i = 0; i < texels.size(); ++i) texels[i] = static_cast<float>((i * 7) % 11) / 10.0f;
+    gpu::Image2D texture(context(), tw, th, VK_FORMAT_R32_SFLOAT);
+    gpu::Image2D stored(context(), w, h, VK_FORMAT_R32_SFLOAT);
+    const gpu::Sampler sampler(context(), VK_FILTER_LINEAR);
+    const VkBufferUsageFlags usage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    gpu::Buffer staging(context(), texels.size() * 4, usage, gpu::MemoryUsage::device_local);
+    gpu::Buffer out(context(), w * h * 4, usage, gpu::MemoryUsage::device_local);
+    gpu::Buffer stored_copy(context(), w * h * 4, usage, gpu::MemoryUsage::device_local);
+    std::vector<float> sampled(w * h), from_image(w * h);
+    gpu::Recorder rec(context());
+    rec.upload(staging, std::as_bytes(std::span(texels)));
+    rec.copy_buffer_to_image(staging, texture);
+    const std::int32_t push[4] = {static_cast<std::int32_t>(w), static_cast<std::int32_t>(h), 0, 0};
+    rec.dispatch(sample_image_kernel,
+                 {gpu::Binding::sampled_image(texture, sampler), gpu::Binding::storage_image(stored, gpu::Access::write),
+                  gpu::Binding::buffer(out, gpu::Access::write)},
+                 push, sizeof push, gpu::groups_for(sample_image_kernel, w, h), "sample");
+    rec.copy_image_to_buffer(stored, stored_copy);
+    rec.download(out, std::as_writable_bytes(std::span(sampled)));
+    rec.download(stored_copy, std::as_writable_bytes(std::span(from_image)));
+    rec.submit();
+
+    VkPhysicalDeviceProperties props{};
+    vkGetPhysicalDeviceProperties(context().physical_device(), &props);
+    const float tol = 1.0f / static_cast<float>(1u << props.limits.subTexelPrecisionBits) + 1e-6f;  // range is 1
+    auto texel = [&](int x, int y) {
+        return texels[std::clamp(y, 0, int(th) - 1) * tw + std::clamp(x, 0, int(tw) - 1)];
+    };
+    for (std::uint32_t y = 0; y < h; ++y)
+        for (std::uint32_t x = 0; x < w; ++x) {
+            const float u = (x + 0.5f) / 2.0f - 0.5f, v = (y + 0.5f) / 2.0f - 0.5f;
+            const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+            const float fx = u - x0, fy = v - y0;
+            const float expect = (texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy) +
+                                 (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy;
+            EXPECT_NEAR(sampled[y * w + x], expect, tol) << x << "," << y;
+        }
+    EXPECT_EQ(from_image, sampled);  // the storage image holds what the buffer got
 }
 
 // The zero-error checks of every GPU test are only meaningful if errors are really counted.
