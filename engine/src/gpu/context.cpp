@@ -165,18 +165,14 @@ Context::Context(const ContextOptions& options) : validation_(options.validation
         create_device();
         allocator_ = std::make_unique<Allocator>(*this);
     } catch (...) {
-        if (device_) vkDestroyDevice(device_, nullptr);
-        if (messenger_) {
-            auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-                vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
-            if (destroy) destroy(instance_, messenger_, nullptr);
-        }
-        if (instance_) vkDestroyInstance(instance_, nullptr);
+        destroy();
         throw;
     }
 }
 
-Context::~Context()
+Context::~Context() { destroy(); }
+
+void Context::destroy()
 {
     if (device_) vkDeviceWaitIdle(device_);
     kernels_.clear();

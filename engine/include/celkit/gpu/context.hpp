@@ -92,6 +92,7 @@ private:
                                                          VkDebugUtilsMessageTypeFlagsEXT types,
                                                          const VkDebugUtilsMessengerCallbackDataEXT* data,
                                                          void* user);
+    void destroy();
     void create_instance();
     void choose_device(const std::string& override_spec);
     void read_caps();
