@@ -21,15 +21,14 @@ struct Size {
     int w, h;
 };
 
-class Conformance : public GpuTest, public ::testing::WithParamInterface<Size> {
-protected:
-    static ::testing::AssertionResult conforms(const ImageF& gpu, const ImageF& cpu)
-    {
-        float scale = 1.0f;
-        for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
-        return images_near(gpu, cpu, 1e-5f * scale, 1e-4f);
-    }
-};
+::testing::AssertionResult conforms(const ImageF& gpu, const ImageF& cpu)
+{
+    float scale = 1.0f;
+    for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
+    return images_near(gpu, cpu, 1e-5f * scale, 1e-4f);
+}
+
+class Conformance : public GpuTest, public ::testing::WithParamInterface<Size> {};
 
 TEST_P(Conformance, GaussianBlur)
 {
@@ -73,14 +72,11 @@ TEST_F(GpuTest, LargeRadiiUseTheWeightsBuffer)
     const ImageF img = test_image(333, 257, 2, 16);
     for (float sigma : {9.0f, 9.4f, 30.0f}) {  // gaussian radius 27 (inline), 29, 90
         const ImageF cpu = ops::gaussian_blur(img, {sigma}, Exec::cpu());
-        EXPECT_TRUE(images_near(ops::gaussian_blur(img, {sigma}, Exec::gpu(context())), cpu, 1e-5f, 1e-4f)) << sigma;
+        EXPECT_TRUE(conforms(ops::gaussian_blur(img, {sigma}, Exec::gpu(context())), cpu)) << sigma;
     }
     for (float sigma : {6.25f, 6.3f, 20.0f}) {  // LoG radius 25 (inline), 26, 80
         const ImageF cpu = ops::log_filter(img, {sigma, 1}, Exec::cpu());
-        float scale = 1.0f;
-        for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
-        EXPECT_TRUE(images_near(ops::log_filter(img, {sigma, 1}, Exec::gpu(context())), cpu, 1e-5f * scale, 1e-4f))
-            << sigma;
+        EXPECT_TRUE(conforms(ops::log_filter(img, {sigma, 1}, Exec::gpu(context())), cpu)) << sigma;
     }
 }
 
@@ -92,9 +88,7 @@ TEST_F(GpuTest, Log4xBandedEqualsCpu)
         const ImageF cpu = ops::log_filter(img, params, Exec::cpu());
         params.gpu_band_rows = band;
         const ImageF gpu = ops::log_filter(img, params, Exec::gpu(context()));
-        float scale = 1.0f;
-        for (float v : cpu.data()) scale = std::max(scale, std::abs(v));
-        EXPECT_TRUE(images_near(gpu, cpu, 1e-5f * scale, 1e-4f)) << w << "x" << h << " band " << band;
+        EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h << " band " << band;
     }
 }
 
