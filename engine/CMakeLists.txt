@@ -25,6 +25,9 @@ set(CELKIT_OPS_SOURCES
   src/ops/gaussian_blur_gpu.cpp
   src/ops/log_filter_cpu.cpp
   src/ops/log_filter_gpu.cpp
+  src/ops/laplace_problem.cpp
+  src/ops/laplace_cpu.cpp
+  src/ops/laplace_gpu.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES})

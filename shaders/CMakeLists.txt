@@ -6,4 +6,19 @@ celkit_add_shaders(celkit_shaders
   log_cols.comp
   upsample4x.comp
   log_negative_mask.comp
+  laplace_setup.comp
+  laplace_coarsen.comp
+  laplace_rbgs.comp
+  laplace_jacobi.comp
+  laplace_restrict.comp
+  laplace_coarse_solve.comp
+  laplace_residual.comp
+  laplace_residual_f64.comp
+  laplace_residual_x64.comp
+  laplace_apply.comp
+  laplace_dot.comp
+  laplace_update.comp
+  laplace_add.comp
+  laplace_refine.comp
+  laplace_scalars.comp
 )

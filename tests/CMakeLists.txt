@@ -8,10 +8,13 @@ add_executable(celkit_tests
   test_filter_kernels.cpp
   test_filters_cpu.cpp
   test_filters_conformance.cpp
+  test_laplace_cpu.cpp
+  test_laplace_conformance.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
-target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest)
+# Eigen: dense reference solves in the Laplace tests.
+target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen)
 # Test code mixes integer pixel coordinates into float formulas on purpose.
 target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
 gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")

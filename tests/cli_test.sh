@@ -62,6 +62,36 @@ expect_fail "truncated input" "$work/o10.exr" "corrupt|truncated|not a" filter l
 expect_fail "output directory missing" "" "" filter log --sigma 1 "$sample" "$work/missing/dir/out.exr"
 check "nothing created in a missing directory" test ! -e "$work/missing"
 
+# diffuse: harmonic fill of the transparent pixels (synthetic inputs from tools/make_diffuse_samples.py).
+holes="$assets/samples/diffuse_holes.png"
+"$celkit" diffuse --help >"$work/help" 2>&1
+check "diffuse help lists --tolerance" grep -q -- "--tolerance" "$work/help"
+"$celkit" diffuse --backend cpu "$holes" "$work/fill-cpu.png" >"$work/stdout" 2>"$work/stderr"
+check "diffuse cpu writes a PNG" test -s "$work/fill-cpu.png"
+check "diffuse cpu: summary names the method" grep -q "direct on cpu" "$work/stdout"
+check "diffuse cpu: nothing on stderr" test ! -s "$work/stderr"
+"$celkit" diffuse --backend cpu --method cg --tolerance 1e-6 "$holes" "$work/fill-cg.exr" >"$work/stdout"
+check "diffuse cg writes an EXR" test -s "$work/fill-cg.exr"
+check "diffuse cg: summary names the method" grep -q "cg on cpu" "$work/stdout"
+"$celkit" diffuse --backend cpu "$assets/samples/diffuse_grey_alpha.png" "$work/fill-grey.pfm" >/dev/null
+check "diffuse grey+alpha 16-bit writes a PFM" test -s "$work/fill-grey.pfm"
+"$celkit" diffuse --backend cpu "$work/fill-cpu.png" "$work/refill.png" >"$work/stdout"
+check "diffuse of an opaque image solves nothing" grep -q " 0 iterations" "$work/stdout"
+"$celkit" diffuse --backend gpu "$holes" "$work/fill-gpu.png" >/dev/null 2>"$work/stderr"
+check "diffuse gpu writes a PNG" test -s "$work/fill-gpu.png"
+check "diffuse gpu: no validation errors" test ! -s "$work/stderr"
+
+expect_fail "diffuse without alpha" "$work/d1.png" "no alpha channel" diffuse --backend cpu "$sample" "$work/d1.png"
+expect_fail "diffuse all transparent" "$work/d2.png" "no known pixel" diffuse --backend cpu "$assets/samples/diffuse_transparent.png" "$work/d2.png"
+expect_fail "diffuse jpeg output" "$work/d3.jpg" "jpeg" diffuse "$holes" "$work/d3.jpg"
+expect_fail "diffuse unknown output extension" "$work/d4.tga" "extension" diffuse "$holes" "$work/d4.tga"
+expect_fail "diffuse missing input" "$work/d5.png" "no such file" diffuse "$work/nope.png" "$work/d5.png"
+expect_fail "diffuse unknown method" "$work/d6.png" "method" diffuse --method sor "$holes" "$work/d6.png"
+expect_fail "diffuse bad tolerance" "$work/d7.png" "tolerance" diffuse --tolerance -1 "$holes" "$work/d7.png"
+echo "keep me" >"$work/existing.png"
+expect_fail "diffuse failure keeps existing output" "" "no known pixel" diffuse --backend cpu "$assets/samples/diffuse_transparent.png" "$work/existing.png"
+check "diffuse: existing output untouched" grep -q "keep me" "$work/existing.png"
+
 echo "keep me" >"$work/existing.exr"
 expect_fail "failure keeps existing output" "" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/existing.exr"
 check "existing output untouched" grep -q "keep me" "$work/existing.exr"

@@ -19,7 +19,7 @@ int main(int argc, char** argv)
         return std::string("celkit: error: ") + e.what() + " (see --help)\n";
     });
     const std::vector<celkit::cli::Command> commands{celkit::cli::add_devices_command(app), celkit::cli::add_filter_command(app),
-                                       celkit::cli::add_bench_command(app)};
+                                       celkit::cli::add_diffuse_command(app), celkit::cli::add_bench_command(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

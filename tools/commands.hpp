@@ -20,6 +20,7 @@ struct Command {
 Command add_devices_command(CLI::App& app);
 Command add_filter_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_diffuse_command(CLI::App& app);
 
 // Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a
 // note on stderr), "cpu" or "gpu". CELKIT_VALIDATION=1 turns the validation layer on.

@@ -250,6 +250,11 @@ void Context::read_caps()
     caps_.api_version = p.apiVersion;
     caps_.vendor_id = p.vendorID;
     caps_.subgroup_size = subgroup.subgroupSize;
+    caps_.subgroup_arithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+                                (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+    VkPhysicalDeviceFeatures features{};
+    vkGetPhysicalDeviceFeatures(physical_device_, &features);
+    caps_.shader_float64 = features.shaderFloat64 == VK_TRUE;
     caps_.max_shared_memory = l.maxComputeSharedMemorySize;
     caps_.max_workgroup_invocations = l.maxComputeWorkGroupInvocations;
     for (int i = 0; i < 3; ++i) {
@@ -307,6 +312,7 @@ void Context::create_device()
     VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &features12;
+    features.features.shaderFloat64 = caps_.shader_float64 ? VK_TRUE : VK_FALSE;
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.pNext = &features;
     info.queueCreateInfoCount = 1;

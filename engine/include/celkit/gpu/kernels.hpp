@@ -44,11 +44,57 @@ struct MaskPush {
 };
 static_assert(sizeof(MaskPush) == 16);
 
+// Laplace solver (ops/laplace.hpp, shaders/laplace_*.comp). Grid kernels share one push block;
+// `mode` selects a variant per kernel (see each shader's header comment).
+struct LaplacePush {
+    std::int32_t width, height, channels, mode;
+    std::int32_t coarse_width, coarse_height;
+    float omega;
+    std::int32_t parity;
+};
+static_assert(sizeof(LaplacePush) == 32);
+
+struct LaplaceScalarsPush {
+    std::int32_t mode, groups, channels, max_iterations;
+    float tol2, floor2;
+    std::int32_t pad0, pad1;
+};
+static_assert(sizeof(LaplaceScalarsPush) == 32);
+
+// Mirrors shaders/laplace_state.glsl (std430).
+struct LaplaceState {
+    float rz[4], alpha[4], beta[4], rr[4], rr0[4], cnorm[4], threshold[4];
+    std::uint32_t running[4], counters[4];
+};
+static_assert(sizeof(LaplaceState) == 144);
+
+// Cells per invocation along x of the level kernels (BLOCK in laplace_common.glsl); red-black sweeps
+// take BLOCK pairs. Setup, coarsening and restriction take one (coarse) cell per invocation.
+inline constexpr std::uint32_t kLaplaceBlock = 8;
+
+// Largest coarsest level the one-workgroup dense solve takes (MAX_CELLS in laplace_coarse_solve.comp).
+inline constexpr int kLaplaceCoarseCells = 64;
+
 extern const KernelDecl conv_rows;          // src, dst, weights[2r+1]
 extern const KernelDecl conv_cols;          // src, dst, weights[2r+1]
 extern const KernelDecl log_rows;           // src, smooth, second, weights[2(2r+1)]
 extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r+1)]
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
 extern const KernelDecl log_negative_mask;  // response, packed bytes
+extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> w4, sink, c, x
+extern const KernelDecl laplace_coarsen;        // fine w4, sink -> coarse w4, sink
+extern const KernelDecl laplace_rbgs;           // w4, sink, b, x (in place), coarse x
+extern const KernelDecl laplace_jacobi;         // w4, sink, b, x in, x out, coarse x
+extern const KernelDecl laplace_restrict;       // w4, sink, b, x -> coarse b
+extern const KernelDecl laplace_coarse_solve;   // w4, sink, b -> x (one workgroup)
+extern const KernelDecl laplace_residual;       // w4, sink, c, x -> r, partials (fp32)
+extern const KernelDecl laplace_residual_f64;   // same, fp64 arithmetic
+extern const KernelDecl laplace_residual_x64;   // same, fp64 x
+extern const KernelDecl laplace_apply;          // w4, sink, p -> q, partials
+extern const KernelDecl laplace_dot;            // sink, r, z -> partials
+extern const KernelDecl laplace_update;         // state, a, b, e, r
+extern const KernelDecl laplace_add;            // sink, e, x
+extern const KernelDecl laplace_refine;         // sink, e, x, x64
+extern const KernelDecl laplace_scalars;        // partials, state
 
 }  // namespace celkit::gpu::kernels

@@ -1,0 +1,115 @@
+// Laplace/Poisson solves on masked 2D grids with per-edge weights and mixed boundary conditions: the
+// membrane fills behind Lumo normals, texture rounding and texture-coordinate extrapolation.
+//
+// Each pixel is free, Dirichlet (value given) or outside (ignored). The edge between pixel i and its
+// right / lower neighbour j has weight w_ij >= 0 (weights channel 0 / 1 at i); edges touching an
+// outside pixel or leaving the grid do not exist, and w = 0 cuts the domain (zero flux: Neumann).
+// Free pixels satisfy  sum_j w_ij (f_j - f_i) = b_i  for every channel (1-4, solved together).
+//
+// Gauge: a connected component of non-outside pixels (joined by edges with w > 0) that has no Dirichlet
+// pixel determines f only up to a constant. Its first pixel in scan order (the "anchor") is held at its
+// initial value (params.initial, else 0) and b is made consistent by subtracting its mean over the
+// component's free pixels (the least-squares solution), so every equation holds and a Laplace component
+// without Dirichlet data is constant at the anchor's initial value. Both backends use this gauge.
+//
+// Residual: with Dirichlet values and anchors moved to the right-hand side the free pixels solve
+// A f = c (A symmetric positive definite). The relative residual of a channel is ||c - A f||_2 / ||c||_2
+// over free pixels (the absolute ||c - A f||_2 when c = 0), reported as the maximum over channels.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "celkit/core/image.hpp"
+#include "celkit/ops/backend.hpp"
+
+namespace celkit::ops {
+
+enum class PixelKind : std::uint8_t { outside = 0, free = 1, dirichlet = 2 };
+
+struct LaplaceProblem {
+    ImageU8 kind;     // 1 channel of PixelKind values; defines the grid size
+    ImageF weights;   // 2 channels: right and down edge weights; empty = all 1
+    ImageF values;    // 1-4 channels: Dirichlet values (read at Dirichlet pixels only)
+    ImageF rhs;       // b, same channels as values (read at free pixels only); empty = 0 (Laplace)
+
+    int width() const { return kind.width(); }
+    int height() const { return kind.height(); }
+    int channels() const { return values.channels(); }
+};
+
+// All pixels free, unit weights, zero values and no right-hand side.
+LaplaceProblem make_laplace_problem(int width, int height, int channels);
+
+// InvalidArgument naming the field when shapes disagree, a kind is unknown, or a weight is negative
+// or not finite (values and rhs must be finite too).
+void validate(const LaplaceProblem& problem);
+
+enum class LaplaceMethod {
+    direct,     // CPU: Eigen SimplicialLDLT on the assembled system (the reference)
+    cg,         // CPU: Eigen ConjugateGradient (diagonal preconditioner)
+    multigrid,  // GPU: conjugate gradients preconditioned by a geometric multigrid V-cycle
+    jacobi,     // GPU: damped Jacobi iteration (baseline; slow, capped by max_iterations)
+};
+LaplaceMethod parse_laplace_method(const std::string& name);
+const char* laplace_method_name(LaplaceMethod method);
+
+enum class Smoother { red_black_gauss_seidel, jacobi };
+
+struct LaplaceParams {
+    LaplaceMethod method = LaplaceMethod::multigrid;  // the CPU backend maps multigrid -> direct
+    double tolerance = 1e-5;   // relative residual target (see above); ignored by `direct`
+    int max_iterations = 0;    // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
+    Smoother smoother = Smoother::red_black_gauss_seidel;
+    int pre_smooth = 1, post_smooth = 1;  // sweeps per level (red-black: one sweep = red + black)
+    float jacobi_omega = 0.8f;            // damping of Jacobi (as smoother and as baseline)
+    // Multigrid: tolerances below this use mixed precision (iterative refinement with the residual and
+    // the solution in fp64); at or above it everything is fp32, whose residual floors near 1e-6..1e-5.
+    double fp32_floor = 1e-5;
+    // Warm start: the previous solution (same size and channels), e.g. the last frame's while
+    // scrubbing. Free pixels start from it; anchors of Dirichlet-free components keep its value.
+    const ImageF* initial = nullptr;
+    int check_every = 0;  // GPU: iterations per submit between residual checks (0 = method default)
+};
+
+struct LaplaceReport {
+    LaplaceMethod method = LaplaceMethod::direct;
+    int iterations = 0;              // cycles / CG or Jacobi iterations (0 for direct)
+    // True residual (recomputed, not the iteration's estimate), max over channels, of the solution in the
+    // solver's working precision: fp64 for direct, cg and mixed-precision multigrid, fp32 otherwise
+    // (computed in fp64 arithmetic where the device has it). The returned fp32 image adds its rounding
+    // (half an ulp per pixel): relative_residuals() of it floors near 1e-7..1e-6.
+    double relative_residual = 0.0;
+    bool converged = false;          // relative_residual <= tolerance (always true for direct)
+    bool mixed_precision = false;
+    int levels = 0;                  // multigrid levels
+    int free_pixels = 0;
+    int gauge_components = 0;        // components that got an anchor
+};
+
+struct LaplaceResult {
+    ImageF solution;  // free pixels solved, Dirichlet pixels = values, outside pixels = 0
+    LaplaceReport report;
+};
+
+LaplaceResult solve_laplace(const LaplaceProblem& problem, const LaplaceParams& params, const Exec& exec);
+LaplaceResult solve_laplace_cpu(const LaplaceProblem& problem, const LaplaceParams& params);
+LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Context& context,
+                                std::vector<gpu::PassTime>* pass_times = nullptr);
+
+// ---- shared by both backends and the tests ----
+
+// The problem with the gauge applied: anchors turned Dirichlet (value = initial or 0), rhs projected,
+// isolated free pixels (no edges) become anchors of their own.
+struct GaugedProblem {
+    LaplaceProblem problem;
+    int gauge_components = 0;
+    int free_pixels = 0;
+};
+GaugedProblem apply_gauge(const LaplaceProblem& problem, const ImageF* initial);
+
+// Per-channel ||c - A f||_2 / ||c||_2 in fp64 for a gauged problem (see above); f holds every pixel.
+std::vector<double> relative_residuals(const LaplaceProblem& gauged, const ImageF& solution);
+
+}  // namespace celkit::ops

@@ -1,0 +1,235 @@
+// Laplace/Poisson problems shared by both backends: construction, validation, method names, the gauge
+// (anchors for components without Dirichlet data, right-hand side projected onto the range of A) and the
+// fp64 residual of a solution. The equations and the residual are defined in ops/laplace.hpp.
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "celkit/ops/laplace.hpp"
+#include "laplace_grid.hpp"
+
+namespace celkit::ops {
+
+namespace {
+
+std::string shape_text(const ImageF& image)
+{
+    if (image.empty()) return "empty";
+    return std::to_string(image.channels()) + " channels of " + std::to_string(image.width()) + "x" +
+           std::to_string(image.height());
+}
+
+std::string at_text(int x, int y)
+{
+    return "(" + std::to_string(x) + ", " + std::to_string(y) + ")";
+}
+
+std::string number_text(float v)
+{
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    std::string s = std::to_string(v);  // "%f": trim the trailing zeros
+    while (s.size() > 1 && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+}
+
+// Every sample finite (and >= 0 for weights); the message names the field, channel and pixel.
+void check_samples(const ImageF& image, const char* field, bool non_negative)
+{
+    for (int c = 0; c < image.channels(); ++c)
+        for (int y = 0; y < image.height(); ++y)
+            for (int x = 0; x < image.width(); ++x) {
+                const float v = image.at(x, y, c);
+                const char* what =
+                    !std::isfinite(v) ? "is not finite" : (non_negative && v < 0.0f ? "is negative" : nullptr);
+                if (what)
+                    throw InvalidArgument(std::string("laplace problem: ") + field + " channel " + std::to_string(c) +
+                                          " at " + at_text(x, y) + " " + what + " (" + number_text(v) + ")");
+            }
+}
+
+void check_initial(const LaplaceProblem& problem, const ImageF& initial)
+{
+    if (initial.width() != problem.width() || initial.height() != problem.height() ||
+        initial.channels() != problem.channels())
+        throw InvalidArgument("laplace params: initial must be " + shape_text(problem.values) + " like values (got " +
+                              shape_text(initial) + ")");
+    for (int c = 0; c < initial.channels(); ++c)
+        for (int y = 0; y < initial.height(); ++y)
+            for (int x = 0; x < initial.width(); ++x)
+                if (!std::isfinite(initial.at(x, y, c)))
+                    throw InvalidArgument("laplace params: initial channel " + std::to_string(c) + " at " +
+                                          at_text(x, y) + " is not finite (" + number_text(initial.at(x, y, c)) + ")");
+}
+
+}  // namespace
+
+LaplaceProblem make_laplace_problem(int width, int height, int channels)
+{
+    LaplaceProblem p;
+    p.kind = ImageU8(width, height, 1, static_cast<std::uint8_t>(PixelKind::free));
+    p.weights = ImageF(width, height, 2, 1.0f);
+    p.values = ImageF(width, height, channels, 0.0f);
+    return p;
+}
+
+void validate(const LaplaceProblem& problem)
+{
+    const ImageU8& kind = problem.kind;
+    if (kind.empty()) throw InvalidArgument("laplace problem: kind is empty (it defines the grid size)");
+    const int w = kind.width(), h = kind.height();
+    const std::string grid = std::to_string(w) + "x" + std::to_string(h);
+    if (kind.channels() != 1)
+        throw InvalidArgument("laplace problem: kind must have 1 channel (got " + std::to_string(kind.channels()) +
+                              ")");
+    if (problem.values.empty() || problem.values.width() != w || problem.values.height() != h)
+        throw InvalidArgument("laplace problem: values must be 1-4 channels of " + grid + " (got " +
+                              shape_text(problem.values) + ")");
+    if (!problem.weights.empty() &&
+        (problem.weights.channels() != 2 || problem.weights.width() != w || problem.weights.height() != h))
+        throw InvalidArgument("laplace problem: weights must be 2 channels of " + grid + " (got " +
+                              shape_text(problem.weights) + ")");
+    if (!problem.rhs.empty() &&
+        (problem.rhs.channels() != problem.values.channels() || problem.rhs.width() != w || problem.rhs.height() != h))
+        throw InvalidArgument("laplace problem: rhs must be empty or " + shape_text(problem.values) +
+                              " like values (got " + shape_text(problem.rhs) + ")");
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (kind.at(x, y) > static_cast<std::uint8_t>(PixelKind::dirichlet))
+                throw InvalidArgument("laplace problem: kind at " + at_text(x, y) + " is " +
+                                      std::to_string(kind.at(x, y)) + " (valid: 0 outside, 1 free, 2 dirichlet)");
+    check_samples(problem.weights, "weights", true);
+    check_samples(problem.values, "values", false);
+    check_samples(problem.rhs, "rhs", false);
+}
+
+LaplaceMethod parse_laplace_method(const std::string& name)
+{
+    for (LaplaceMethod m : {LaplaceMethod::direct, LaplaceMethod::cg, LaplaceMethod::multigrid, LaplaceMethod::jacobi})
+        if (name == laplace_method_name(m)) return m;
+    throw InvalidArgument("laplace method '" + name + "' is unknown (valid: direct, cg, multigrid, jacobi)");
+}
+
+const char* laplace_method_name(LaplaceMethod method)
+{
+    switch (method) {
+        case LaplaceMethod::direct:
+            return "direct";
+        case LaplaceMethod::cg:
+            return "cg";
+        case LaplaceMethod::multigrid:
+            return "multigrid";
+        case LaplaceMethod::jacobi:
+            return "jacobi";
+    }
+    return "unknown";
+}
+
+GaugedProblem apply_gauge(const LaplaceProblem& problem, const ImageF* initial)
+{
+    validate(problem);
+    if (initial) check_initial(problem, *initial);
+
+    GaugedProblem out{problem, 0, 0};
+    LaplaceProblem& g = out.problem;
+    const detail::LaplaceGrid grid(g);
+    const std::size_t n = grid.size();
+    const int channels = g.channels();
+
+    // Components by breadth-first search in scan order: the pixel that starts a search is the first of
+    // its component in scan order (all earlier pixels are labelled), i.e. its anchor.
+    std::vector<bool> seen(n, false);
+    std::vector<std::size_t> members;  // the search queue; afterwards the component
+    std::vector<double> mean(static_cast<std::size_t>(channels));
+    for (std::size_t start = 0; start < n; ++start) {
+        if (seen[start] || grid.kind(start) == PixelKind::outside) continue;
+        members.clear();
+        members.push_back(start);
+        seen[start] = true;
+        bool has_dirichlet = false;
+        for (std::size_t head = 0; head < members.size(); ++head) {
+            const std::size_t i = members[head];
+            has_dirichlet = has_dirichlet || grid.kind(i) == PixelKind::dirichlet;
+            grid.for_each_edge(i, [&](std::size_t j, double w) {
+                if (w > 0.0 && !seen[j]) {
+                    seen[j] = true;
+                    members.push_back(j);
+                }
+            });
+        }
+        if (has_dirichlet) continue;
+
+        // Every member is free. Project b onto sum(b) = 0 over the component (mean taken before the anchor
+        // turns Dirichlet, so it includes the anchor), then anchor.
+        if (!g.rhs.empty()) {
+            for (int c = 0; c < channels; ++c) {
+                const std::span<float> b = g.rhs.plane(c);
+                double sum = 0.0;
+                for (std::size_t i : members) sum += b[i];
+                mean[static_cast<std::size_t>(c)] = sum / static_cast<double>(members.size());
+            }
+            for (int c = 0; c < channels; ++c) {
+                const std::span<float> b = g.rhs.plane(c);
+                const double m = mean[static_cast<std::size_t>(c)];
+                if (m != 0.0)
+                    for (std::size_t i : members) b[i] = static_cast<float>(static_cast<double>(b[i]) - m);
+            }
+        }
+        g.kind.data()[start] = static_cast<std::uint8_t>(PixelKind::dirichlet);
+        for (int c = 0; c < channels; ++c) g.values.plane(c)[start] = initial ? initial->plane(c)[start] : 0.0f;
+        ++out.gauge_components;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (grid.kind(i) == PixelKind::free) ++out.free_pixels;
+    return out;
+}
+
+std::vector<double> relative_residuals(const LaplaceProblem& gauged, const ImageF& solution)
+{
+    validate(gauged);
+    if (solution.width() != gauged.width() || solution.height() != gauged.height() ||
+        solution.channels() != gauged.channels())
+        throw InvalidArgument("relative_residuals: solution must be " + shape_text(gauged.values) +
+                              " like values (got " + shape_text(solution) + ")");
+    const detail::LaplaceGrid grid(gauged);
+    const int channels = gauged.channels();
+    std::vector<double> result(static_cast<std::size_t>(channels), 0.0);
+    for (int c = 0; c < channels; ++c) {
+        const std::span<const float> f = solution.plane(c);
+        const std::span<const float> g = gauged.values.plane(c);
+        const std::span<const float> b = gauged.rhs.empty() ? std::span<const float>{} : gauged.rhs.plane(c);
+        double r2 = 0.0, c2 = 0.0;
+        for (std::size_t i = 0; i < grid.size(); ++i) {
+            if (grid.kind(i) != PixelKind::free) continue;
+            const double bi = b.empty() ? 0.0 : static_cast<double>(b[i]);
+            const double fi = f[i];
+            // r_i = b_i - sum_j w_ij (f_j - f_i) (= -(c - A f)_i), c_i = -b_i + sum_{j Dirichlet} w_ij g_j
+            double flux = 0.0, ci = -bi;
+            grid.for_each_edge(i, [&](std::size_t j, double w) {
+                const bool dirichlet = grid.kind(j) == PixelKind::dirichlet;
+                const double fj = dirichlet ? static_cast<double>(g[j]) : static_cast<double>(f[j]);
+                flux += w * (fj - fi);
+                if (dirichlet) ci += w * fj;
+            });
+            const double ri = bi - flux;
+            r2 += ri * ri;
+            c2 += ci * ci;
+        }
+        result[static_cast<std::size_t>(c)] = c2 > 0.0 ? std::sqrt(r2) / std::sqrt(c2) : std::sqrt(r2);
+    }
+    return result;
+}
+
+LaplaceResult solve_laplace(const LaplaceProblem& problem, const LaplaceParams& params, const Exec& exec)
+{
+    validate(problem);
+    if (exec.backend == Backend::gpu) {
+        if (!exec.context) throw InvalidArgument("solve_laplace: the gpu backend needs a context (Exec::gpu)");
+        return solve_laplace_gpu(problem, params, *exec.context, exec.pass_times);
+    }
+    return solve_laplace_cpu(problem, params);
+}
+
+}  // namespace celkit::ops

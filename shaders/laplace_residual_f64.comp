@@ -1,0 +1,6 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Residual of an fp32 solution computed in fp64: the true residual, free of fp32 cancellation.
+#define X_TYPE float
+#define ACC double
+#include "laplace_residual.glsl"

@@ -1,0 +1,66 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Level 0 of the Laplace solver from the problem (ops/laplace.hpp): per free pixel the weights of its
+// edges to free neighbours (w4), the weight to Dirichlet neighbours (sink), the right-hand side
+// c = -b + sum over Dirichlet neighbours of w * value, and the initial guess. Non-free pixels get
+// sink = -1, c = 0 and x = their Dirichlet value (0 outside), so x is the full solution image.
+#include "laplace_common.glsl"
+
+layout(std430, set = 0, binding = 0) readonly buffer Kind { uint kind_words[]; };  // 4 kinds per word
+layout(std430, set = 0, binding = 1) readonly buffer Weights { float weights[]; };  // right, down planes
+layout(std430, set = 0, binding = 2) readonly buffer Values { float values[]; };
+layout(std430, set = 0, binding = 3) readonly buffer Rhs { float rhs[]; };
+layout(std430, set = 0, binding = 4) readonly buffer Initial { float initial[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer W4 { vec4 w4[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer Sink { float sink[]; };
+layout(std430, set = 0, binding = 7) writeonly buffer C { float cvec[]; };
+layout(std430, set = 0, binding = 8) writeonly buffer X { float xvec[]; };
+
+// pc.mode bit 0: rhs given, bit 1: initial guess given.
+uint kind_at(int i) { return (kind_words[i >> 2] >> (8 * (i & 3))) & 0xffu; }
+
+void main()
+{
+    const int x = int(gl_GlobalInvocationID.x), y = int(gl_GlobalInvocationID.y);
+    if (x >= pc.width || y >= pc.height) return;
+    const int n = pc.width * pc.height;
+    const int i = y * pc.width + x;
+    const uint kind = kind_at(i);
+    if (kind != KIND_FREE) {
+        w4[i] = vec4(0.0);
+        sink[i] = -1.0;
+        [[unroll]] for (int c = 0; c < 4; ++c) {
+            if (c >= pc.channels) break;
+            cvec[c * n + i] = 0.0;
+            xvec[c * n + i] = kind == KIND_DIRICHLET ? values[c * n + i] : 0.0;
+        }
+        return;
+    }
+    // Left, right, up, down: neighbour index, whether it exists, and the weight of the edge.
+    const int nb[4] = int[4](i - 1, i + 1, i - pc.width, i + pc.width);
+    const bool exists[4] = bool[4](x > 0, x + 1 < pc.width, y > 0, y + 1 < pc.height);
+    vec4 w = vec4(0.0);
+    float s = 0.0;
+    float acc[4] = float[4](0.0, 0.0, 0.0, 0.0);
+    [[unroll]] for (int d = 0; d < 4; ++d) {
+        if (!exists[d]) continue;
+        const int j = nb[d];
+        const uint kj = kind_at(j);
+        if (kj == KIND_OUTSIDE) continue;
+        const float weight = d == 0 ? weights[j] : d == 1 ? weights[i] : d == 2 ? weights[n + j] : weights[n + i];
+        if (kj == KIND_FREE) {
+            w[d] = weight;
+        } else {
+            s += weight;
+            [[unroll]] for (int c = 0; c < 4; ++c)
+                if (c < pc.channels) acc[c] += weight * values[c * n + j];
+        }
+    }
+    w4[i] = w;
+    sink[i] = s;
+    [[unroll]] for (int c = 0; c < 4; ++c) {
+        if (c >= pc.channels) break;
+        cvec[c * n + i] = acc[c] - ((pc.mode & 1) != 0 ? rhs[c * n + i] : 0.0);
+        xvec[c * n + i] = (pc.mode & 2) != 0 ? initial[c * n + i] : 0.0;
+    }
+}

@@ -1,0 +1,265 @@
+// GPU Laplace solvers (multigrid-preconditioned CG, plain Jacobi) and CPU CG against the CPU direct
+// solve (Eigen SimplicialLDLT, fp64) and analytic solutions, with the validation layer on. Agreement:
+// |gpu - direct| <= 1e-4 * (data range) at every pixel; residuals are the fp64 ones of the returned
+// fp32 solution (ops::relative_residuals), not the solver's own estimate.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "celkit/gpu/context.hpp"
+#include "celkit/ops/laplace.hpp"
+#include "gpu_test.hpp"
+
+namespace celkit::test {
+namespace {
+
+using ops::LaplaceMethod;
+using ops::LaplaceParams;
+using ops::LaplaceProblem;
+using ops::PixelKind;
+
+constexpr auto kFree = static_cast<std::uint8_t>(PixelKind::free);
+constexpr auto kDirichlet = static_cast<std::uint8_t>(PixelKind::dirichlet);
+constexpr auto kOutside = static_cast<std::uint8_t>(PixelKind::outside);
+
+// max |a - b| / (range of b), over pixels that are not outside.
+double range_error(const LaplaceProblem& p, const ImageF& a, const ImageF& b)
+{
+    double lo = INFINITY, hi = -INFINITY, worst = 0.0;
+    for (int c = 0; c < p.channels(); ++c)
+        for (std::size_t i = 0; i < p.kind.plane_size(); ++i) {
+            if (p.kind.data()[i] == kOutside) continue;
+            lo = std::min(lo, double(b.plane(c)[i]));
+            hi = std::max(hi, double(b.plane(c)[i]));
+        }
+    const double range = std::max(hi - lo, 1e-30);
+    for (int c = 0; c < p.channels(); ++c)
+        for (std::size_t i = 0; i < p.kind.plane_size(); ++i)
+            if (p.kind.data()[i] != kOutside) {
+                const double d = std::abs(double(a.plane(c)[i]) - double(b.plane(c)[i]));
+                worst = std::isnan(d) ? INFINITY : std::max(worst, d / range);
+            }
+    return worst;
+}
+
+double max_residual(const LaplaceProblem& p, const ImageF& solution, const ImageF* initial = nullptr)
+{
+    const auto gauged = ops::apply_gauge(p, initial);
+    const auto r = ops::relative_residuals(gauged.problem, solution);
+    return *std::max_element(r.begin(), r.end());
+}
+
+// A cartoon-like domain: regions cut apart by zero-weight edges, holes of outside pixels, Dirichlet
+// "silhouette" pixels on some region borders, random positive weights, a Poisson term in one region
+// and a component with no Dirichlet pixel at all.
+LaplaceProblem cartoon_problem(int w, int h, int channels, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> weight(0.2f, 5.0f), value(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    LaplaceProblem p = ops::make_laplace_problem(w, h, channels);
+    p.weights = ImageF(w, h, 2);
+    p.rhs = ImageF(w, h, channels);
+    for (float& v : p.weights.data()) v = weight(rng);
+    auto region = [&](int x, int y) { return (x * 3 < w ? 0 : x * 3 < 2 * w ? 1 : 2) + (y * 2 < h ? 0 : 3); };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int r = region(x, y);
+            // Cut edges between regions (Neumann), except a small opening from region 4 to 1.
+            if (x + 1 < w && region(x + 1, y) != r) p.weights.at(x, y, 0) = 0.0f;
+            if (y + 1 < h && region(x, y + 1) != r && !(r == 1 && x == w / 2)) p.weights.at(x, y, 1) = 0.0f;
+            const float dx = x - 0.5f * w, dy = y - 0.3f * h;
+            if (dx * dx + dy * dy < 0.01f * w * h) p.kind.at(x, y) = kOutside;  // a hole
+            const bool border = x == 0 || y == 0 || x + 1 == w || y + 1 == h;
+            if (r != 5 && ((border && r != 2) || unit(rng) < 0.003f)) {
+                p.kind.at(x, y) = kDirichlet;
+                for (int c = 0; c < channels; ++c) p.values.at(x, y, c) = value(rng) + c;
+            }
+            if (r == 3)
+                for (int c = 0; c < channels; ++c) p.rhs.at(x, y, c) = 0.01f * std::sin(0.1f * x + c);
+            if (r == 5)  // no Dirichlet pixel: gauge, with a Poisson term of non-zero mean (projected)
+                for (int c = 0; c < channels; ++c) p.rhs.at(x, y, c) = 0.002f;
+        }
+    return p;
+}
+
+struct Case {
+    int w, h, channels;
+};
+
+class LaplaceGpu : public GpuTest {};
+
+TEST_F(LaplaceGpu, MultigridMatchesDirectOnCartoonDomains)
+{
+    for (const Case& k : {Case{17, 5, 1}, Case{64, 48, 2}, Case{333, 257, 3}, Case{1, 77, 1}, Case{91, 1, 4}}) {
+        SCOPED_TRACE(std::to_string(k.w) + "x" + std::to_string(k.h) + "x" + std::to_string(k.channels));
+        const LaplaceProblem p = cartoon_problem(k.w, k.h, k.channels, 7u + k.w);
+        const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
+        std::vector<gpu::PassTime> times;
+        const auto mg = ops::solve_laplace_gpu(p, {.method = LaplaceMethod::multigrid, .tolerance = 1e-5}, context(), &times);
+        EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual;
+        EXPECT_LE(mg.report.relative_residual, 1e-5);
+        EXPECT_LE(max_residual(p, mg.solution), 1e-5);
+        EXPECT_NEAR(max_residual(p, mg.solution), mg.report.relative_residual, 1e-7);
+        EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-4);
+        EXPECT_GT(mg.report.iterations, 0);
+        EXPECT_LE(mg.report.iterations, 40);
+        EXPECT_FALSE(times.empty());
+    }
+}
+
+TEST_F(LaplaceGpu, AnalyticHarmonicSquare)
+{
+    // f = x^2 - y^2 is harmonic for the 5-point stencil as well: Dirichlet border, unit weights.
+    const int w = 129, h = 100;
+    LaplaceProblem p = ops::make_laplace_problem(w, h, 1);
+    ImageF exact(w, h, 1);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float u = (x - 60.0f) / 64.0f, v = (y - 40.0f) / 64.0f;
+            exact.at(x, y) = u * u - v * v;
+            if (x == 0 || y == 0 || x + 1 == w || y + 1 == h) {
+                p.kind.at(x, y) = kDirichlet;
+                p.values.at(x, y) = exact.at(x, y);
+            }
+        }
+    const auto mg = ops::solve_laplace_gpu(p, {.tolerance = 1e-5}, context());
+    EXPECT_TRUE(mg.report.converged);
+    EXPECT_LE(range_error(p, mg.solution, exact), 1e-4);
+}
+
+TEST_F(LaplaceGpu, MixedPrecisionReachesTighterTolerance)
+{
+    const LaplaceProblem p = cartoon_problem(150, 97, 2, 3);
+    const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
+    const auto mg = ops::solve_laplace_gpu(p, {.tolerance = 1e-6}, context());
+    EXPECT_TRUE(mg.report.mixed_precision);
+    EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual;
+    EXPECT_LE(max_residual(p, mg.solution), 1e-6);
+    EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-5);
+}
+
+TEST_F(LaplaceGpu, JacobiSmootherAndSweepCounts)
+{
+    const LaplaceProblem p = cartoon_problem(120, 81, 1, 11);
+    const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
+    for (auto [smoother, pre, post] : {std::tuple{ops::Smoother::jacobi, 2, 2}, std::tuple{ops::Smoother::red_black_gauss_seidel, 2, 1}}) {
+        LaplaceParams params;
+        params.smoother = smoother;
+        params.pre_smooth = pre;
+        params.post_smooth = post;
+        const auto mg = ops::solve_laplace_gpu(p, params, context());
+        EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual;
+        EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-4);
+    }
+}
+
+TEST_F(LaplaceGpu, PlainJacobiOnSmallGrid)
+{
+    const LaplaceProblem p = cartoon_problem(23, 19, 2, 5);
+    const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
+    const auto jac = ops::solve_laplace_gpu(p, {.method = LaplaceMethod::jacobi, .tolerance = 1e-5, .max_iterations = 50000},
+                                            context());
+    EXPECT_TRUE(jac.report.converged) << jac.report.relative_residual;
+    EXPECT_GT(jac.report.iterations, 100);
+    EXPECT_LE(max_residual(p, jac.solution), 1e-5);
+    EXPECT_LE(range_error(p, jac.solution, direct.solution), 1e-4);
+}
+
+TEST_F(LaplaceGpu, CappedJacobiReportsItsResidual)
+{
+    const LaplaceProblem p = cartoon_problem(200, 150, 1, 5);
+    const auto jac = ops::solve_laplace_gpu(p, {.method = LaplaceMethod::jacobi, .max_iterations = 200}, context());
+    EXPECT_FALSE(jac.report.converged);
+    EXPECT_EQ(jac.report.iterations, 200);
+    EXPECT_NEAR(jac.report.relative_residual, max_residual(p, jac.solution), 1e-6);
+}
+
+TEST_F(LaplaceGpu, WarmStartConvergesFaster)
+{
+    const LaplaceProblem p = cartoon_problem(160, 120, 2, 9);
+    const auto cold = ops::solve_laplace_gpu(p, {}, context());
+    // A nearby problem (the next frame): values shifted slightly.
+    LaplaceProblem next = p;
+    for (float& v : next.values.data()) v += 1e-3f;
+    const auto warm = ops::solve_laplace_gpu(next, {.initial = &cold.solution}, context());
+    const auto cold_next = ops::solve_laplace_gpu(next, {}, context());
+    EXPECT_TRUE(warm.report.converged);
+    EXPECT_LT(warm.report.iterations, cold_next.report.iterations);
+    EXPECT_LE(range_error(next, warm.solution, cold_next.solution), 1e-4);
+    // Exact warm start: nothing to do.
+    const auto again = ops::solve_laplace_gpu(p, {.initial = &cold.solution}, context());
+    EXPECT_LE(again.report.iterations, 1);
+}
+
+TEST_F(LaplaceGpu, TwoRegionsAndGaugeComponent)
+{
+    // Left half Dirichlet 1 on its left column, right half Dirichlet 3 on its right column, cut between
+    // them; a middle strip of outside pixels isolates a third component with no Dirichlet data.
+    const int w = 40, h = 30;
+    LaplaceProblem p = ops::make_laplace_problem(w, h, 1);
+    p.weights = ImageF(w, h, 2, 1.0f);
+    ImageF initial(w, h, 1, 0.25f);
+    for (int y = 0; y < h; ++y) {
+        p.weights.at(19, y, 0) = 0.0f;
+        p.kind.at(0, y) = kDirichlet;
+        p.values.at(0, y) = 1.0f;
+        p.kind.at(w - 1, y) = kDirichlet;
+        p.values.at(w - 1, y) = 3.0f;
+    }
+    for (int x = 0; x < w; ++x) p.kind.at(x, 20) = kOutside;  // rows 21.. : own component (with cuts)
+    for (int y = 21; y < h; ++y) {
+        p.kind.at(0, y) = kFree;
+        p.kind.at(w - 1, y) = kFree;
+    }
+    const auto mg = ops::solve_laplace_gpu(p, {.initial = &initial}, context());
+    EXPECT_TRUE(mg.report.converged);
+    EXPECT_EQ(mg.report.gauge_components, 2);  // rows 21.. split by the cut at x = 19
+    for (int y = 0; y < 20; ++y) {
+        EXPECT_NEAR(mg.solution.at(5, y), 1.0f, 1e-4f);
+        EXPECT_NEAR(mg.solution.at(30, y), 3.0f, 1e-4f);
+    }
+    for (int y = 21; y < h; ++y) EXPECT_NEAR(mg.solution.at(7, y), 0.25f, 1e-5f);
+    for (int x = 0; x < w; ++x) EXPECT_EQ(mg.solution.at(x, 20), 0.0f);
+}
+
+TEST_F(LaplaceGpu, DegenerateGrids)
+{
+    for (const Case& k : {Case{1, 1, 1}, Case{2, 1, 2}, Case{1, 300, 1}, Case{257, 2, 1}, Case{8, 8, 4}}) {
+        SCOPED_TRACE(std::to_string(k.w) + "x" + std::to_string(k.h));
+        LaplaceProblem p = ops::make_laplace_problem(k.w, k.h, k.channels);
+        p.kind.data()[0] = kDirichlet;
+        for (int c = 0; c < k.channels; ++c) p.values.plane(c)[0] = 2.0f + c;
+        const auto mg = ops::solve_laplace_gpu(p, {}, context());
+        EXPECT_TRUE(mg.report.converged);
+        for (int c = 0; c < k.channels; ++c)
+            for (float v : mg.solution.plane(c)) EXPECT_NEAR(v, 2.0f + c, 1e-4f);
+    }
+    // Everything outside, everything Dirichlet: nothing to solve.
+    LaplaceProblem p = ops::make_laplace_problem(5, 3, 1);
+    std::fill(p.kind.data().begin(), p.kind.data().end(), kOutside);
+    EXPECT_TRUE(ops::solve_laplace_gpu(p, {}, context()).report.converged);
+}
+
+TEST_F(LaplaceGpu, TightToleranceWithoutFloat64IsRefusedOrMet)
+{
+    const LaplaceProblem p = cartoon_problem(40, 30, 1, 2);
+    if (context().caps().shader_float64) {
+        EXPECT_TRUE(ops::solve_laplace_gpu(p, {.tolerance = 1e-7}, context()).report.converged);
+    } else {
+        EXPECT_THROW(ops::solve_laplace_gpu(p, {.tolerance = 1e-7}, context()), InvalidArgument);
+    }
+}
+
+TEST(LaplaceCg, MatchesDirectOnCartoonDomain)
+{
+    const LaplaceProblem p = cartoon_problem(333, 257, 2, 4);
+    const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
+    const auto cg = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::cg, .tolerance = 1e-8});
+    EXPECT_TRUE(cg.report.converged);
+    EXPECT_LE(range_error(p, cg.solution, direct.solution), 1e-4);
+}
+
+}  // namespace
+}  // namespace celkit::test
