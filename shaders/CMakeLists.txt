@@ -7,6 +7,8 @@ celkit_add_shaders(celkit_shaders
   upsample4x.comp
   log_negative_mask.comp
   laplace_setup.comp
+  laplace_aggregate.comp
+  laplace_attach.comp
   laplace_coarsen.comp
   laplace_rbgs.comp
   laplace_jacobi.comp

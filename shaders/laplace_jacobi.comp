@@ -14,8 +14,9 @@ layout(std430, set = 0, binding = 2) readonly buffer B { float b[]; };
 layout(std430, set = 0, binding = 3) readonly buffer XIn { float xin[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer XOut { float xout[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Coarse { float xc[]; };
+layout(std430, set = 0, binding = 6) readonly buffer Parent { int parent[]; };  // mode 2
 
-int parent(int x, int y) { return (y >> 1) * pc.coarse_width + (x >> 1); }
+float correction(int j, int oc) { const int p = parent[j]; return p >= 0 ? xc[oc + p] : 0.0; }
 
 void cell(int x, int y)
 {
@@ -37,13 +38,7 @@ void cell(int x, int y)
     }
     const ivec4 nb = neighbours(x, y, pc.width, pc.height);
     const int nc = pc.coarse_width * pc.coarse_height;
-    ivec4 pa = ivec4(0);
-    int pself = 0;
-    if (pc.mode == 2) {
-        pa = ivec4(parent(max(x - 1, 0), y), parent(min(x + 1, pc.width - 1), y), parent(x, max(y - 1, 0)),
-                   parent(x, min(y + 1, pc.height - 1)));
-        pself = parent(x, y);
-    }
+
     [[unroll]] for (int c = 0; c < 4; ++c) {
         if (c >= pc.channels) break;
         const int o = c * n;
@@ -51,8 +46,8 @@ void cell(int x, int y)
         float self = xin[o + i];
         if (pc.mode == 2) {
             const int oc = c * nc;
-            v += vec4(xc[oc + pa.x], xc[oc + pa.y], xc[oc + pa.z], xc[oc + pa.w]);
-            self += xc[oc + pself];
+            v += vec4(correction(nb.x, oc), correction(nb.y, oc), correction(nb.z, oc), correction(nb.w, oc));
+            self += correction(i, oc);
         }
         xout[o + i] = self + scale * (b[o + i] - (d * self - dot(w, v)));
     }

@@ -4,7 +4,8 @@
 // BLOCK horizontal pairs of cells, so every lane has work in a half sweep.
 //   mode 0: first red sweep from x = 0 (red = b / d, black = 0, not free = 0): writes every cell.
 //   mode 1: sweep of colour `parity`.
-//   mode 2: sweep of colour `parity` reading neighbours as x + (coarse correction of their block): the
+//   mode 2: sweep of colour `parity` reading neighbours as x + (coarse correction of their parent,
+//           laplace_attach.comp): the
 //           prolongation fused into the first post-smoothing sweep. The cells of the other colour are
 //           recomputed by the next sweep, which only reads this colour, so they never need it stored.
 #include "laplace_common.glsl"
@@ -14,8 +15,9 @@ layout(std430, set = 0, binding = 1) readonly buffer Sink { float sink[]; };
 layout(std430, set = 0, binding = 2) readonly buffer B { float b[]; };
 layout(std430, set = 0, binding = 3) buffer X { float xv[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Coarse { float xc[]; };
+layout(std430, set = 0, binding = 5) readonly buffer Parent { int parent[]; };  // mode 2
 
-int parent(int x, int y) { return (y >> 1) * pc.coarse_width + (x >> 1); }
+float correction(int j, int oc) { const int p = parent[j]; return p >= 0 ? xc[oc + p] : 0.0; }
 
 void pair_cells(int pair, int y)
 {
@@ -41,18 +43,14 @@ void pair_cells(int pair, int y)
     const vec4 w = w4[i];
     const float d = diagonal(w, s);
     const ivec4 nb = neighbours(x, y, pc.width, pc.height);
-    ivec4 pa = ivec4(0);
     const int nc = pc.coarse_width * pc.coarse_height;
-    if (pc.mode == 2)
-        pa = ivec4(parent(max(x - 1, 0), y), parent(min(x + 1, pc.width - 1), y), parent(x, max(y - 1, 0)),
-                   parent(x, min(y + 1, pc.height - 1)));
     [[unroll]] for (int c = 0; c < 4; ++c) {
         if (c >= pc.channels) break;
         const int o = c * n;
         vec4 v = vec4(xv[o + nb.x], xv[o + nb.y], xv[o + nb.z], xv[o + nb.w]);
         if (pc.mode == 2) {
             const int oc = c * nc;
-            v += vec4(xc[oc + pa.x], xc[oc + pa.y], xc[oc + pa.z], xc[oc + pa.w]);
+            v += vec4(correction(nb.x, oc), correction(nb.y, oc), correction(nb.z, oc), correction(nb.w, oc));
         }
         xv[o + i] = d > 0.0 ? (b[o + i] + dot(w, v)) / d : 0.0;
     }

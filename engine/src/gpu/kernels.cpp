@@ -4,6 +4,8 @@
 #include "celkit/shaders/conv_cols.spv.h"
 #include "celkit/shaders/conv_rows.spv.h"
 #include "celkit/shaders/laplace_add.spv.h"
+#include "celkit/shaders/laplace_aggregate.spv.h"
+#include "celkit/shaders/laplace_attach.spv.h"
 #include "celkit/shaders/laplace_apply.spv.h"
 #include "celkit/shaders/laplace_coarse_solve.spv.h"
 #include "celkit/shaders/laplace_coarsen.spv.h"
@@ -49,10 +51,12 @@ constexpr std::array<std::uint32_t, 3> kRow{64, 1, 1};
 constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
 }  // namespace
 const KernelDecl laplace_setup{"laplace_setup", celkit_spirv_laplace_setup, {B, B, B, B, B, B, B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_coarsen{"laplace_coarsen", celkit_spirv_laplace_coarsen, {B, B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_rbgs{"laplace_rbgs", celkit_spirv_laplace_rbgs, {B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_jacobi{"laplace_jacobi", celkit_spirv_laplace_jacobi, {B, B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_restrict{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_aggregate{"laplace_aggregate", celkit_spirv_laplace_aggregate, {B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_attach{"laplace_attach", celkit_spirv_laplace_attach, {B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_coarsen{"laplace_coarsen", celkit_spirv_laplace_coarsen, {B, B, B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_rbgs{"laplace_rbgs", celkit_spirv_laplace_rbgs, {B, B, B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_jacobi{"laplace_jacobi", celkit_spirv_laplace_jacobi, {B, B, B, B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_restrict{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B, B, B, B}, kLaplacePush, kRow};
 const KernelDecl laplace_coarse_solve{"laplace_coarse_solve", celkit_spirv_laplace_coarse_solve, {B, B, B, B}, kLaplacePush,
                                       {static_cast<std::uint32_t>(kLaplaceCoarseCells), 1, 1}};
 const KernelDecl laplace_residual{"laplace_residual", celkit_spirv_laplace_residual, {B, B, B, B, B, B}, kLaplacePush, kTile};

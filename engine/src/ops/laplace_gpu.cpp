@@ -51,7 +51,7 @@ Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
 
 struct Level {
     int width = 0, height = 0;
-    Buffer w4, sink;
+    Buffer w4, sink, member, parent;  // member, parent: see laplace_aggregate.comp, laplace_attach.comp
     Buffer own_b, own_x, own_x_alt;  // coarse levels; level 0 uses the solver's r, z, z_alt
     const Buffer* b = nullptr;
     const Buffer* x = nullptr;
@@ -136,6 +136,8 @@ private:
             const VkDeviceSize cells = level.cells();
             level.w4 = make_buffer(context_, cells * 16);
             level.sink = make_buffer(context_, cells * 4);
+            level.member = make_buffer(context_, cells * 4);
+            level.parent = make_buffer(context_, cells * 4);
             if (levels_.size() == 1) {
                 level.b = &r_;
                 level.x = &z_;
@@ -229,9 +231,18 @@ private:
             p.coarse_width = coarse.width;
             p.coarse_height = coarse.height;
             p.omega = kCoarseScale;
-            rec.dispatch(k::laplace_coarsen,
+            rec.dispatch(k::laplace_aggregate,
                          {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.sink, Access::read),
-                          Binding::buffer(coarse.w4, Access::write), Binding::buffer(coarse.sink, Access::write)},
+                          Binding::buffer(fine.member, Access::write)},
+                         p, cell_groups(coarse.width, coarse.height), "laplace_aggregate");
+            rec.dispatch(k::laplace_attach,
+                         {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.member, Access::read),
+                          Binding::buffer(fine.parent, Access::write)},
+                         p, cell_groups(fine.width, fine.height), "laplace_attach");
+            rec.dispatch(k::laplace_coarsen,
+                         {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.member, Access::read),
+                          Binding::buffer(fine.sink, Access::read), Binding::buffer(coarse.w4, Access::write),
+                          Binding::buffer(coarse.sink, Access::write)},
                          p, cell_groups(coarse.width, coarse.height), "laplace_coarsen");
         }
         // ||c||^2: the denominator of the relative residual.
@@ -291,7 +302,7 @@ private:
             rec.dispatch(k::laplace_restrict,
                          {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.sink, Access::read),
                           Binding::buffer(*fine.b, Access::read), Binding::buffer(*current[l], Access::read),
-                          Binding::buffer(*coarse.b, Access::write)},
+                          Binding::buffer(fine.parent, Access::read), Binding::buffer(*coarse.b, Access::write)},
                          p, cell_groups(coarse.width, coarse.height), "mg_restrict");
         }
         const Level& coarsest = levels_[last];
@@ -322,7 +333,8 @@ private:
         rec.dispatch(k::laplace_rbgs,
                      {Binding::buffer(level.w4, Access::read), Binding::buffer(level.sink, Access::read),
                       Binding::buffer(*level.b, Access::read), Binding::buffer(*level.x, Access::read_write),
-                      Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read)},
+                      Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read),
+                      Binding::buffer(level.parent, Access::read)},
                      p, rb_groups(level), "mg_smooth");
     }
 
@@ -339,7 +351,8 @@ private:
         rec.dispatch(k::laplace_jacobi,
                      {Binding::buffer(level.w4, Access::read), Binding::buffer(level.sink, Access::read),
                       Binding::buffer(b, Access::read), Binding::buffer(in, Access::read),
-                      Binding::buffer(out, Access::write), Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read)},
+                      Binding::buffer(out, Access::write), Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read),
+                      Binding::buffer(level.parent, Access::read)},
                      p, grid_groups(level.width, level.height), name);
         return out;
     }
@@ -515,7 +528,8 @@ private:
                 rec->dispatch(k::laplace_jacobi,
                               {Binding::buffer(l0.w4, Access::read), Binding::buffer(l0.sink, Access::read),
                                Binding::buffer(c_, Access::read), Binding::buffer(*cur, Access::read),
-                               Binding::buffer(other, Access::write), Binding::buffer(dummy_, Access::read)},
+                               Binding::buffer(other, Access::write), Binding::buffer(dummy_, Access::read),
+                               Binding::buffer(dummy_, Access::read)},
                               p, grid_groups(width_, height_), "jacobi");
                 cur = &other;
             }

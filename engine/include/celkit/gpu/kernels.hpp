@@ -82,10 +82,12 @@ extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
 extern const KernelDecl log_negative_mask;  // response, packed bytes
 extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> w4, sink, c, x
-extern const KernelDecl laplace_coarsen;        // fine w4, sink -> coarse w4, sink
-extern const KernelDecl laplace_rbgs;           // w4, sink, b, x (in place), coarse x
-extern const KernelDecl laplace_jacobi;         // w4, sink, b, x in, x out, coarse x
-extern const KernelDecl laplace_restrict;       // w4, sink, b, x -> coarse b
+extern const KernelDecl laplace_aggregate;      // fine w4, sink -> member
+extern const KernelDecl laplace_attach;         // fine w4, member -> parent
+extern const KernelDecl laplace_coarsen;        // fine w4, member, sink -> coarse w4, sink
+extern const KernelDecl laplace_rbgs;           // w4, sink, b, x (in place), coarse x, parent
+extern const KernelDecl laplace_jacobi;         // w4, sink, b, x in, x out, coarse x, parent
+extern const KernelDecl laplace_restrict;       // w4, sink, b, x, parent -> coarse b
 extern const KernelDecl laplace_coarse_solve;   // w4, sink, b -> x (one workgroup)
 extern const KernelDecl laplace_residual;       // w4, sink, c, x -> r, partials (fp32)
 extern const KernelDecl laplace_residual_f64;   // same, fp64 arithmetic
