@@ -1,4 +1,4 @@
-// `celkit bench filters`: CPU reference vs GPU per operator and size, medians side by side. GPU time is
+// `celkit bench filters` (and the entry of `bench laplace`, bench_laplace.cpp): CPU reference vs GPU per operator and size, medians side by side. GPU time is
 // given twice: kernels only (timestamps, the cost inside a frame that keeps data on the GPU) and wall
 // clock of the whole call (upload, kernels, readback, submit and wait).
 #include <algorithm>
@@ -21,6 +21,7 @@ struct BenchOptions {
     std::vector<std::string> sizes{"720x576", "2048x2048"};
     int repeat = 5;
     float sigma = 2.0f;
+    std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
     BackendChoice backend;
 };
 
@@ -67,6 +68,11 @@ std::pair<int, int> parse_size(const std::string& s)
 
 int run_bench(const BenchOptions& o)
 {
+    if (o.what == "laplace") {
+        std::vector<std::pair<int, int>> sizes;
+        for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
+        return run_bench_laplace(sizes, o.repeat, o.methods);
+    }
     std::unique_ptr<gpu::Context> context;
     const ops::Exec gpu_exec = o.backend.resolve(context);
     if (gpu_exec.backend != ops::Backend::gpu) throw Error("bench needs a Vulkan device (none found)");
@@ -123,12 +129,16 @@ Command add_bench_command(CLI::App& app)
 {
     auto o = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
-    cmd->add_option("what", o->what, "filters")->required()->check(CLI::IsMember({"filters"}));
+    cmd->add_option("what", o->what, "filters | laplace")->required()->check(CLI::IsMember({"filters", "laplace"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();
     cmd->add_option("--sigma", o->sigma, "sigma of gaussian and log; log4x uses sigma/2")->capture_default_str();
+    cmd->add_option("--methods", o->methods, "laplace: direct, cg, jacobi, multigrid")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"direct", "cg", "jacobi", "multigrid"}))
+        ->capture_default_str();
     o->backend.name = "gpu";
     return {cmd, [o] { return run_bench(*o); }};
 }

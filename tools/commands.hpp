@@ -20,6 +20,9 @@ struct Command {
 Command add_devices_command(CLI::App& app);
 Command add_filter_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+
+// `celkit bench laplace` (bench_laplace.cpp).
+int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat, const std::vector<std::string>& methods);
 Command add_diffuse_command(CLI::App& app);
 
 // Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a

@@ -303,7 +303,7 @@ private:
                          {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.sink, Access::read),
                           Binding::buffer(*fine.b, Access::read), Binding::buffer(*current[l], Access::read),
                           Binding::buffer(fine.parent, Access::read), Binding::buffer(*coarse.b, Access::write)},
-                         p, cell_groups(coarse.width, coarse.height), "mg_restrict");
+                         p, cell_groups(coarse.width, coarse.height), l == 0 ? "mg_restrict_l0" : "mg_restrict");
         }
         const Level& coarsest = levels_[last];
         rec.dispatch(k::laplace_coarse_solve,
@@ -314,6 +314,9 @@ private:
         for (std::size_t l = last; l-- > 0;) current[l] = post_smooth(rec, levels_[l], levels_[l + 1], *current[l], *current[l + 1]);
         return *current[0];
     }
+
+    // Level 0 separately: its passes are the ones to compare with the device's bandwidth.
+    const char* smooth_name(const Level& level) const { return &level == &levels_[0] ? "mg_smooth_l0" : "mg_smooth"; }
 
     std::array<std::uint32_t, 3> rb_groups(const Level& level) const
     {
@@ -335,7 +338,7 @@ private:
                       Binding::buffer(*level.b, Access::read), Binding::buffer(*level.x, Access::read_write),
                       Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read),
                       Binding::buffer(level.parent, Access::read)},
-                     p, rb_groups(level), "mg_smooth");
+                     p, rb_groups(level), smooth_name(level));
     }
 
     // Jacobi sweep from `in` to the other buffer of the level; returns the buffer written.
@@ -370,8 +373,8 @@ private:
             return level.x;
         }
         // Jacobi from zero writes level.x_alt's partner: start as if x_alt held the zero guess.
-        const Buffer* cur = &jacobi_sweep(rec, level, 0, *level.x_alt, nullptr, nullptr, *level.b, "mg_smooth");
-        for (int s = 1; s < sweeps; ++s) cur = &jacobi_sweep(rec, level, 1, *cur, nullptr, nullptr, *level.b, "mg_smooth");
+        const Buffer* cur = &jacobi_sweep(rec, level, 0, *level.x_alt, nullptr, nullptr, *level.b, smooth_name(level));
+        for (int s = 1; s < sweeps; ++s) cur = &jacobi_sweep(rec, level, 1, *cur, nullptr, nullptr, *level.b, smooth_name(level));
         return cur;
     }
 
@@ -388,8 +391,8 @@ private:
             }
             return level.x;
         }
-        const Buffer* out = &jacobi_sweep(rec, level, 2, cur, &coarse_x, &coarse, *level.b, "mg_smooth");
-        for (int s = 1; s < sweeps; ++s) out = &jacobi_sweep(rec, level, 1, *out, nullptr, nullptr, *level.b, "mg_smooth");
+        const Buffer* out = &jacobi_sweep(rec, level, 2, cur, &coarse_x, &coarse, *level.b, smooth_name(level));
+        for (int s = 1; s < sweeps; ++s) out = &jacobi_sweep(rec, level, 1, *out, nullptr, nullptr, *level.b, smooth_name(level));
         return out;
     }
 
