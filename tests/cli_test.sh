@@ -33,6 +33,7 @@ check "help" "$celkit" --help >/dev/null
 "$celkit" filter --help >"$work/help" 2>&1
 check "filter help lists --sigma" grep -q -- "--sigma" "$work/help"
 check "bench help" "$celkit" bench --help >/dev/null
+check "bench laplace runs" "$celkit" bench laplace --sizes 33x21 --repeat 1 --methods multigrid,direct,cg >/dev/null
 check "devices" "$celkit" devices >"$work/devices"
 check "devices marks the chosen one" grep -q '^\*' "$work/devices"
 

@@ -21,13 +21,6 @@ namespace celkit::cli {
 
 namespace {
 
-double median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // Seven discs, later ones in front; `shift` moves them (the next frame).
 ops::LaplaceProblem cartoon_domain(int w, int h, int shift)
 {

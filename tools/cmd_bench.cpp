@@ -14,6 +14,13 @@
 
 namespace celkit::cli {
 
+double median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 namespace {
 
 struct BenchOptions {
@@ -24,13 +31,6 @@ struct BenchOptions {
     std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
     BackendChoice backend;
 };
-
-double median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double wall_ms(const std::function<void()>& f)
 {

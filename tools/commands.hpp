@@ -6,6 +6,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "celkit/gpu/context.hpp"
 #include "celkit/ops/backend.hpp"
@@ -20,6 +22,9 @@ struct Command {
 Command add_devices_command(CLI::App& app);
 Command add_filter_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+
+// Median of benchmark samples (cmd_bench.cpp).
+double median(std::vector<double> v);
 
 // `celkit bench laplace` (bench_laplace.cpp).
 int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat, const std::vector<std::string>& methods);
