@@ -12,6 +12,7 @@ celkit_add_shaders(celkit_shaders
   laplace_coarsen.comp
   laplace_rbgs.comp
   laplace_jacobi.comp
+  laplace_prolong.comp
   laplace_restrict.comp
   laplace_coarse_solve.comp
   laplace_residual.comp

@@ -1,21 +1,18 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// x += e at free cells of level 0 (the correction of one refinement step, fp32 solution).
+// x += e on level 0 (the correction of one refinement step, fp32 solution; e is 0 where not free).
 #include "laplace_common.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer Sink { float sink[]; };
-layout(std430, set = 0, binding = 1) readonly buffer E { float e[]; };
-layout(std430, set = 0, binding = 2) buffer X { float xv[]; };
+layout(std430, set = 0, binding = 0) readonly buffer E { vec4 e[]; };
+layout(std430, set = 0, binding = 1) buffer X { vec4 xv[]; };
 
 void main()
 {
-    const int y = int(gl_GlobalInvocationID.y), x0 = block_first(), dx = block_stride();
-    if (y >= pc.height) return;
-    const int n = pc.width * pc.height;
-    for (int x = x0; x < min(x0 + BLOCK * dx, pc.width); x += dx) {
-        const int i = y * pc.width + x;
-        if (sink[i] < 0.0) continue;
+    const int y = int(gl_GlobalInvocationID.y), q0 = first_quad();
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
+    if (y >= pc.height || q0 >= nq) return;
+    const int row = y * nq, q1 = min(q0 + BLOCK, nq);
+    for (int q = q0; q < q1; ++q)
         [[unroll]] for (int c = 0; c < 4; ++c)
-            if (c < pc.channels) xv[c * n + i] += e[c * n + i];
-    }
+            if (c < pc.channels) xv[c * plane + row + q] += e[c * plane + row + q];
 }

@@ -8,32 +8,31 @@
 // 91 instead of 24 cycles on a 333x257 domain of cut regions). member = 1 for members, else 0.
 #include "laplace_common.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer W4 { vec4 w4[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Sink { float sink[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer Member { float member[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Coef { float coef[]; };
+layout(std430, set = 0, binding = 1) writeonly buffer Member { float member[]; };
 
 void main()
 {
     const int cx = int(gl_GlobalInvocationID.x), cy = int(gl_GlobalInvocationID.y);
     if (cx >= pc.coarse_width || cy >= pc.coarse_height) return;
+    const int s = plane_cells(pc.width, pc.height);
     const int x0 = 2 * cx, y0 = 2 * cy;
     const bool two_x = x0 + 1 < pc.width, two_y = y0 + 1 < pc.height;
     // Children 0..3: (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1).
     int idx[4];
     bool present[4], is_free[4];
     for (int k = 0; k < 4; ++k) {
-        const int x = x0 + (k & 1), y = y0 + (k >> 1);
         present[k] = ((k & 1) == 0 || two_x) && ((k >> 1) == 0 || two_y);
-        idx[k] = present[k] ? y * pc.width + x : 0;
-        is_free[k] = present[k] && sink[idx[k]] >= 0.0;
+        idx[k] = cell_index(x0 + (k & 1), y0 + (k >> 1), pc.width);
+        is_free[k] = present[k] && coef[SINK * s + idx[k]] >= 0.0;
     }
-    // Union-find on four nodes: edges 0-1, 2-3 (horizontal), 0-2, 1-3 (vertical).
+    // Edges 0-1, 2-3 (horizontal), 0-2, 1-3 (vertical); weights are 0 unless both ends are free.
+    const bool e01 = is_free[0] && is_free[1] && coef[RIGHT * s + idx[0]] > 0.0;
+    const bool e23 = is_free[2] && is_free[3] && coef[RIGHT * s + idx[2]] > 0.0;
+    const bool e02 = is_free[0] && is_free[2] && coef[DOWN * s + idx[0]] > 0.0;
+    const bool e13 = is_free[1] && is_free[3] && coef[DOWN * s + idx[1]] > 0.0;
+    // Four nodes: three relabelling passes (each edge maps the larger label onto the smaller) suffice.
     int root[4] = int[4](0, 1, 2, 3);
-    const bool e01 = is_free[0] && is_free[1] && w4[idx[0]].y > 0.0;
-    const bool e23 = is_free[2] && is_free[3] && w4[idx[2]].y > 0.0;
-    const bool e02 = is_free[0] && is_free[2] && w4[idx[0]].w > 0.0;
-    const bool e13 = is_free[1] && is_free[3] && w4[idx[1]].w > 0.0;
-    // Few enough nodes to merge by relabelling: every edge maps the larger label onto the smaller.
     for (int pass = 0; pass < 3; ++pass) {
         if (e01) { const int m = min(root[0], root[1]); root[0] = m; root[1] = m; }
         if (e23) { const int m = min(root[2], root[3]); root[2] = m; root[3] = m; }

@@ -4,31 +4,43 @@
 #include "laplace_common.glsl"
 #include "laplace_reduce.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer W4 { vec4 w4[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Sink { float sink[]; };
-layout(std430, set = 0, binding = 2) readonly buffer P { float p[]; };
-layout(std430, set = 0, binding = 3) writeonly buffer Q { float q[]; };
-layout(std430, set = 0, binding = 4) writeonly buffer Partials { vec4 partials[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Coef { vec4 coef[]; };
+layout(std430, set = 0, binding = 1) readonly buffer P { vec4 p[]; };
+layout(std430, set = 0, binding = 2) writeonly buffer Q { vec4 qv[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer Partials { vec4 partials[]; };
+
+#include "laplace_stencil.glsl"
 
 void main()
 {
-    const int y = int(gl_GlobalInvocationID.y), x0 = block_first(), dx = block_stride();
-    const int n = pc.width * pc.height;
+    const int y = int(gl_GlobalInvocationID.y), q0 = first_quad();
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
     vec4 pq = vec4(0.0);
-    const int x1 = y < pc.height ? min(x0 + BLOCK * dx, pc.width) : 0;
-    for (int x = x0; x < x1; x += dx) {
-        const int i = y * pc.width + x;
-        const float s = sink[i];
-        const vec4 w = w4[i];
-        const float d = diagonal(w, max(s, 0.0));
-        const ivec4 nb = neighbours(x, y, pc.width, pc.height);
+    if (y < pc.height && q0 < nq) {
+        const int row = y * nq, q1 = min(q0 + BLOCK, nq);
+        vec4 prev[4], cur[4];
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
-            const int o = c * n;
-            const float pi = p[o + i];
-            const float qi = s >= 0.0 ? d * pi - dot(w, vec4(p[o + nb.x], p[o + nb.y], p[o + nb.z], p[o + nb.w])) : 0.0;
-            q[o + i] = qi;
-            pq[c] += pi * qi;
+            const int o = c * plane + row;
+            cur[c] = p[o + q0];
+            prev[c] = q0 > 0 ? p[o + q0 - 1] : cur[c];
+        }
+        for (int q = q0; q < q1; ++q) {
+            const QuadCoef k = load_coef(row + q, plane);
+            const vec4 d = quad_diagonal(k);
+            const vec4 on = vec4(greaterThanEqual(k.sink, vec4(0.0)));
+            [[unroll]] for (int c = 0; c < 4; ++c) {
+                if (c >= pc.channels) break;
+                const int o = c * plane + row;
+                const vec4 next = q + 1 < nq ? p[o + q + 1] : cur[c];
+                const vec4 up = y > 0 ? p[o - nq + q] : cur[c];
+                const vec4 down = y + 1 < pc.height ? p[o + nq + q] : cur[c];
+                const vec4 qi = on * (d * cur[c] - neighbour_sum(k, prev[c], cur[c], next, up, down));
+                qv[o + q] = qi;
+                pq[c] += dot(cur[c], qi);
+                prev[c] = cur[c];
+                cur[c] = next;
+            }
         }
     }
     WRITE_GROUP_SUMS(partials, pq, vec4(0.0))

@@ -1,12 +1,20 @@
-// Shared by the Laplace solver kernels (engine/src/ops/laplace_gpu.cpp, kernels.hpp: LaplacePush,
-// LaplaceState). A level of the multigrid hierarchy stores, per cell, vec4 w4 = the weights of the
-// edges to its left, right, up and down neighbours that are free cells of the same level (0 otherwise)
-// and float sink = the weight of its edges to Dirichlet pixels (>= 0; -1 marks a cell that is not
-// free). The operator is (A x)_i = (sum(w4) + sink) x_i - sum_k w4_k x_k: the Galerkin form that
-// aggregation coarsening preserves exactly.
+// Shared by the Laplace solver kernels (engine/src/ops/laplace_gpu.cpp; kernels.hpp: LaplacePush,
+// LaplaceState). Layout of a level of W x H cells: rows padded to a multiple of 4 cells (Q = ceil(W/4)
+// "quads" per row), planes of Q*H quads, so the level kernels move 4 cells per vec4 load: llvmpipe runs
+// every storage-buffer access with a per-lane address as a loop over the SIMD lanes, so the number of
+// accesses, not bytes, sets the cost there (measured: a vec4 axpy 3x faster than the scalar one); on
+// GPUs the 16-byte loads coalesce as well. Setup-time kernels use scalar views of the same buffers
+// (cell (x, y) at y * 4Q + x).
+//
+// Per cell the coefficient buffer holds five planes: the weights of the edges to the left, right, up
+// and down neighbours that are free cells of the same level (0 otherwise) and sink = the weight of its
+// edges to Dirichlet pixels (>= 0; -1 marks a cell that is not free, padding included). The operator is
+// (A x)_i = (wl + wr + wu + wd + sink) x_i - sum_k w_k x_k: the Galerkin form that aggregation
+// coarsening preserves.
 #extension GL_EXT_control_flow_attributes : require
 
 #include "common.glsl"
+#include "laplace_state.glsl"
 
 layout(push_constant) uniform Push {
     int width, height, channels, mode;
@@ -15,24 +23,19 @@ layout(push_constant) uniform Push {
     int parity;
 } pc;
 
-// Cells per invocation along x in the level kernels (kLaplaceBlock in kernels.hpp).
-const int BLOCK = 8;
-
-// The cells of an invocation: x = block_first() + k * block_stride(), k < BLOCK. At each step the
-// workgroup's lanes along x take consecutive cells, so a SIMD row of lanes loads contiguous memory.
-int block_first() { return int(gl_WorkGroupID.x * gl_WorkGroupSize.x) * BLOCK + int(gl_LocalInvocationID.x); }
-int block_stride() { return int(gl_WorkGroupSize.x); }
-
 const uint KIND_OUTSIDE = 0u, KIND_FREE = 1u, KIND_DIRICHLET = 2u;
+const int LEFT = 0, RIGHT = 1, UP = 2, DOWN = 3, SINK = 4;  // coefficient planes
 
-#include "laplace_state.glsl"
+// Quads per invocation along x in the quad kernels (kLaplaceBlock in kernels.hpp), walked with a
+// sliding window so each quad of x is loaded once per row.
+const int BLOCK = 4;
+
+int quads_per_row(int w) { return (w + 3) >> 2; }
+int plane_quads(int w, int h) { return quads_per_row(w) * h; }
+int plane_cells(int w, int h) { return 4 * plane_quads(w, h); }
+int cell_index(int x, int y, int w) { return y * 4 * quads_per_row(w) + x; }
 
 float diagonal(vec4 w, float sink) { return w.x + w.y + w.z + w.w + sink; }
 
-// Neighbour indices clamped into the grid: edges leaving the grid have weight 0, so the clamped read
-// only has to be in bounds.
-ivec4 neighbours(int x, int y, int w, int h)
-{
-    const int i = y * w + x;
-    return ivec4(x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - w : i, y + 1 < h ? i + w : i);
-}
+// The quads of this invocation: row y, quads q0 .. q0 + BLOCK - 1 (clipped to the row).
+int first_quad() { return int(gl_GlobalInvocationID.x) * BLOCK; }

@@ -4,25 +4,26 @@
 #include "laplace_common.glsl"
 #include "laplace_reduce.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer Sink { float sink[]; };
-layout(std430, set = 0, binding = 1) readonly buffer R { float r[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Z { float z[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Coef { vec4 coef[]; };
+layout(std430, set = 0, binding = 1) readonly buffer R { vec4 r[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Z { vec4 z[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Partials { vec4 partials[]; };
 
 void main()
 {
-    const int y = int(gl_GlobalInvocationID.y), x0 = block_first(), dx = block_stride();
-    const int n = pc.width * pc.height;
+    const int y = int(gl_GlobalInvocationID.y), q0 = first_quad();
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
     vec4 rr = vec4(0.0), rz = vec4(0.0);
-    const int x1 = y < pc.height ? min(x0 + BLOCK * dx, pc.width) : 0;
-    for (int x = x0; x < x1; x += dx) {
-        const int i = y * pc.width + x;
-        if (sink[i] < 0.0) continue;
-        [[unroll]] for (int c = 0; c < 4; ++c) {
-            if (c >= pc.channels) break;
-            const float ri = r[c * n + i];
-            rr[c] += ri * ri;
-            rz[c] += ri * z[c * n + i];
+    if (y < pc.height && q0 < nq) {
+        const int row = y * nq, q1 = min(q0 + BLOCK, nq);
+        for (int q = q0; q < q1; ++q) {
+            const vec4 on = vec4(greaterThanEqual(coef[SINK * plane + row + q], vec4(0.0)));
+            [[unroll]] for (int c = 0; c < 4; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 ri = on * r[c * plane + row + q];
+                rr[c] += dot(ri, ri);
+                rz[c] += dot(ri, z[c * plane + row + q]);
+            }
         }
     }
     WRITE_GROUP_SUMS(partials, rr, rz)

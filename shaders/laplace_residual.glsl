@@ -1,40 +1,52 @@
-// r = c - A x on level 0 with partial sums of r . r per workgroup (slot 0; slot 1 = 0), in the
-// arithmetic type ACC; X_TYPE is the storage type of x. Included by laplace_residual*.comp.
+// r = c - A x on one level, a quad at a time, in the arithmetic ACC (vec4 or dvec4); X_QUAD is the
+// storage of x (vec4 or dvec4). pc.mode 1: also partial sums of r . r per workgroup (slot 0; slot 1
+// = 0) for the conjugate-gradient state. Included by laplace_residual*.comp.
 #include "laplace_common.glsl"
 #include "laplace_reduce.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer W4 { vec4 w4[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Sink { float sink[]; };
-layout(std430, set = 0, binding = 2) readonly buffer C { float cvec[]; };
-layout(std430, set = 0, binding = 3) readonly buffer X { X_TYPE xv[]; };
-layout(std430, set = 0, binding = 4) writeonly buffer R { float r[]; };
-layout(std430, set = 0, binding = 5) writeonly buffer Partials { vec4 partials[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Coef { vec4 coef[]; };
+layout(std430, set = 0, binding = 1) readonly buffer C { vec4 cvec[]; };
+layout(std430, set = 0, binding = 2) readonly buffer X { X_QUAD xv[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer R { vec4 r[]; };
+layout(std430, set = 0, binding = 4) writeonly buffer Partials { vec4 partials[]; };
+
+#include "laplace_stencil.glsl"
 
 void main()
 {
-    const int y = int(gl_GlobalInvocationID.y), x0 = block_first(), dx = block_stride();
-    const int n = pc.width * pc.height;
+    const int y = int(gl_GlobalInvocationID.y), q0 = first_quad();
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
     vec4 rr = vec4(0.0);
-    const int x1 = y < pc.height ? min(x0 + BLOCK * dx, pc.width) : 0;
-    for (int x = x0; x < x1; x += dx) {
-        const int i = y * pc.width + x;
-        const float s = sink[i];
-        const vec4 wf = w4[i];
-        const ACC w0 = ACC(wf.x), w1 = ACC(wf.y), w2 = ACC(wf.z), w3 = ACC(wf.w);
-        const ACC d = w0 + w1 + w2 + w3 + ACC(max(s, 0.0));
-        const ivec4 nb = neighbours(x, y, pc.width, pc.height);
+    if (y < pc.height && q0 < nq) {
+        const int row = y * nq, q1 = min(q0 + BLOCK, nq);
+        X_QUAD prev[4], cur[4];
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
-            const int o = c * n;
-            float ri = 0.0;
-            if (s >= 0.0) {
-                const ACC ax = d * ACC(xv[o + i]) - w0 * ACC(xv[o + nb.x]) - w1 * ACC(xv[o + nb.y]) -
-                               w2 * ACC(xv[o + nb.z]) - w3 * ACC(xv[o + nb.w]);
-                ri = float(ACC(cvec[o + i]) - ax);
+            const int o = c * plane + row;
+            cur[c] = xv[o + q0];
+            prev[c] = q0 > 0 ? xv[o + q0 - 1] : cur[c];
+        }
+        for (int q = q0; q < q1; ++q) {
+            const QuadCoef k = load_coef(row + q, plane);
+            const ACC wl = ACC(k.wl), wr = ACC(k.wr), wu = ACC(k.wu), wd = ACC(k.wd);
+            const ACC d = wl + wr + wu + wd + ACC(max(k.sink, vec4(0.0)));
+            const vec4 on = vec4(greaterThanEqual(k.sink, vec4(0.0)));
+            [[unroll]] for (int c = 0; c < 4; ++c) {
+                if (c >= pc.channels) break;
+                const int o = c * plane + row;
+                const X_QUAD next = q + 1 < nq ? xv[o + q + 1] : cur[c];
+                const X_QUAD up = y > 0 ? xv[o - nq + q] : cur[c];
+                const X_QUAD down = y + 1 < pc.height ? xv[o + nq + q] : cur[c];
+                const ACC xc = ACC(cur[c]);
+                const ACC ax = d * xc - wl * ACC(prev[c].w, xc.xyz) - wr * ACC(xc.yzw, ACC(next).x) -
+                               wu * ACC(up) - wd * ACC(down);
+                const vec4 ri = on * vec4(ACC(cvec[o + q]) - ax);
+                r[o + q] = ri;
+                rr[c] += dot(ri, ri);
+                prev[c] = cur[c];
+                cur[c] = next;
             }
-            r[o + i] = ri;
-            rr[c] += ri * ri;
         }
     }
-    WRITE_GROUP_SUMS(partials, rr, vec4(0.0))
+    if (pc.mode == 1) WRITE_GROUP_SUMS(partials, rr, vec4(0.0))
 }

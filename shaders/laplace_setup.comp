@@ -1,9 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Level 0 of the Laplace solver from the problem (ops/laplace.hpp): per free pixel the weights of its
-// edges to free neighbours (w4), the weight to Dirichlet neighbours (sink), the right-hand side
-// c = -b + sum over Dirichlet neighbours of w * value, and the initial guess. Non-free pixels get
-// sink = -1, c = 0 and x = their Dirichlet value (0 outside), so x is the full solution image.
+// Level 0 of the Laplace solver from the problem (ops/laplace.hpp, unpadded inputs) into the padded
+// level layout: per free pixel the weights of its edges to free neighbours, the weight to Dirichlet
+// neighbours (sink), the right-hand side c = -b + sum over Dirichlet neighbours of w * value, and the
+// initial guess. Non-free pixels and padding get sink = -1, c = 0 and x = their Dirichlet value (0
+// elsewhere), so x is the full solution image. One invocation per padded cell.
 #include "laplace_common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Kind { uint kind_words[]; };  // 4 kinds per word
@@ -11,10 +12,9 @@ layout(std430, set = 0, binding = 1) readonly buffer Weights { float weights[]; 
 layout(std430, set = 0, binding = 2) readonly buffer Values { float values[]; };
 layout(std430, set = 0, binding = 3) readonly buffer Rhs { float rhs[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Initial { float initial[]; };
-layout(std430, set = 0, binding = 5) writeonly buffer W4 { vec4 w4[]; };
-layout(std430, set = 0, binding = 6) writeonly buffer Sink { float sink[]; };
-layout(std430, set = 0, binding = 7) writeonly buffer C { float cvec[]; };
-layout(std430, set = 0, binding = 8) writeonly buffer X { float xvec[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer Coef { float coef[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer C { float cvec[]; };
+layout(std430, set = 0, binding = 7) writeonly buffer X { float xvec[]; };
 
 // pc.mode bit 0: rhs given, bit 1: initial guess given.
 uint kind_at(int i) { return (kind_words[i >> 2] >> (8 * (i & 3))) & 0xffu; }
@@ -22,25 +22,27 @@ uint kind_at(int i) { return (kind_words[i >> 2] >> (8 * (i & 3))) & 0xffu; }
 void main()
 {
     const int x = int(gl_GlobalInvocationID.x), y = int(gl_GlobalInvocationID.y);
-    if (x >= pc.width || y >= pc.height) return;
-    const int n = pc.width * pc.height;
+    if (x >= 4 * quads_per_row(pc.width) || y >= pc.height) return;
+    const int n = pc.width * pc.height;            // unpadded input planes
+    const int s = plane_cells(pc.width, pc.height);  // padded level planes
+    const int pi = cell_index(x, y, pc.width);
     const int i = y * pc.width + x;
-    const uint kind = kind_at(i);
+    const uint kind = x < pc.width ? kind_at(i) : KIND_OUTSIDE;
     if (kind != KIND_FREE) {
-        w4[i] = vec4(0.0);
-        sink[i] = -1.0;
+        for (int k = 0; k < 4; ++k) coef[k * s + pi] = 0.0;
+        coef[SINK * s + pi] = -1.0;
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
-            cvec[c * n + i] = 0.0;
-            xvec[c * n + i] = kind == KIND_DIRICHLET ? values[c * n + i] : 0.0;
+            cvec[c * s + pi] = 0.0;
+            xvec[c * s + pi] = kind == KIND_DIRICHLET ? values[c * n + i] : 0.0;
         }
         return;
     }
     // Left, right, up, down: neighbour index, whether it exists, and the weight of the edge.
     const int nb[4] = int[4](i - 1, i + 1, i - pc.width, i + pc.width);
     const bool exists[4] = bool[4](x > 0, x + 1 < pc.width, y > 0, y + 1 < pc.height);
-    vec4 w = vec4(0.0);
-    float s = 0.0;
+    float w[4] = float[4](0.0, 0.0, 0.0, 0.0);
+    float sink = 0.0;
     float acc[4] = float[4](0.0, 0.0, 0.0, 0.0);
     [[unroll]] for (int d = 0; d < 4; ++d) {
         if (!exists[d]) continue;
@@ -51,16 +53,16 @@ void main()
         if (kj == KIND_FREE) {
             w[d] = weight;
         } else {
-            s += weight;
+            sink += weight;
             [[unroll]] for (int c = 0; c < 4; ++c)
                 if (c < pc.channels) acc[c] += weight * values[c * n + j];
         }
     }
-    w4[i] = w;
-    sink[i] = s;
+    for (int k = 0; k < 4; ++k) coef[k * s + pi] = w[k];
+    coef[SINK * s + pi] = sink;
     [[unroll]] for (int c = 0; c < 4; ++c) {
         if (c >= pc.channels) break;
-        cvec[c * n + i] = acc[c] - ((pc.mode & 1) != 0 ? rhs[c * n + i] : 0.0);
-        xvec[c * n + i] = (pc.mode & 2) != 0 ? initial[c * n + i] : 0.0;
+        cvec[c * s + pi] = acc[c] - ((pc.mode & 1) != 0 ? rhs[c * n + i] : 0.0);
+        xvec[c * s + pi] = (pc.mode & 2) != 0 ? initial[c * n + i] : 0.0;
     }
 }

@@ -11,6 +11,7 @@
 #include "celkit/shaders/laplace_coarsen.spv.h"
 #include "celkit/shaders/laplace_dot.spv.h"
 #include "celkit/shaders/laplace_jacobi.spv.h"
+#include "celkit/shaders/laplace_prolong.spv.h"
 #include "celkit/shaders/laplace_rbgs.spv.h"
 #include "celkit/shaders/laplace_refine.spv.h"
 #include "celkit/shaders/laplace_residual.spv.h"
@@ -42,31 +43,32 @@ const KernelDecl upsample4x{"upsample4x", celkit_spirv_upsample4x, {B, B}, sizeo
 const KernelDecl log_negative_mask{"log_negative_mask", celkit_spirv_log_negative_mask, {B, B}, sizeof(MaskPush), {64, 1, 1}};
 
 
-// Laplace level kernels: 8 x 8 lanes, each over kLaplaceBlock cells of a row (a workgroup covers 64 x 8
-// cells); the per-cell kernels 64 lanes along x. The dot-product kernels' workgroup sums assume at most
-// 64 lanes (laplace_reduce.glsl).
+// Laplace quad kernels: 8 x 8 lanes, each over kLaplaceBlock quads (4 cells) of a row, so a workgroup
+// covers 128 x 8 cells; the setup-time kernels one (padded) cell per lane, 64 along x. The dot-product
+// kernels' workgroup sums assume at most 64 lanes (laplace_reduce.glsl).
 namespace {
 constexpr std::uint32_t kLaplacePush = sizeof(LaplacePush);
 constexpr std::array<std::uint32_t, 3> kRow{64, 1, 1};
 constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
 }  // namespace
-const KernelDecl laplace_setup{"laplace_setup", celkit_spirv_laplace_setup, {B, B, B, B, B, B, B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_aggregate{"laplace_aggregate", celkit_spirv_laplace_aggregate, {B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_setup{"laplace_setup", celkit_spirv_laplace_setup, {B, B, B, B, B, B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_aggregate{"laplace_aggregate", celkit_spirv_laplace_aggregate, {B, B}, kLaplacePush, kRow};
 const KernelDecl laplace_attach{"laplace_attach", celkit_spirv_laplace_attach, {B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_coarsen{"laplace_coarsen", celkit_spirv_laplace_coarsen, {B, B, B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_rbgs{"laplace_rbgs", celkit_spirv_laplace_rbgs, {B, B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_jacobi{"laplace_jacobi", celkit_spirv_laplace_jacobi, {B, B, B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_restrict{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B, B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_coarse_solve{"laplace_coarse_solve", celkit_spirv_laplace_coarse_solve, {B, B, B, B}, kLaplacePush,
+const KernelDecl laplace_coarsen{"laplace_coarsen", celkit_spirv_laplace_coarsen, {B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_restrict{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_coarse_solve{"laplace_coarse_solve", celkit_spirv_laplace_coarse_solve, {B, B, B}, kLaplacePush,
                                       {static_cast<std::uint32_t>(kLaplaceCoarseCells), 1, 1}};
-const KernelDecl laplace_residual{"laplace_residual", celkit_spirv_laplace_residual, {B, B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_residual_f64{"laplace_residual_f64", celkit_spirv_laplace_residual_f64, {B, B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_residual_x64{"laplace_residual_x64", celkit_spirv_laplace_residual_x64, {B, B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_apply{"laplace_apply", celkit_spirv_laplace_apply, {B, B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_rbgs{"laplace_rbgs", celkit_spirv_laplace_rbgs, {B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_jacobi{"laplace_jacobi", celkit_spirv_laplace_jacobi, {B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_prolong{"laplace_prolong", celkit_spirv_laplace_prolong, {B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_residual{"laplace_residual", celkit_spirv_laplace_residual, {B, B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_residual_f64{"laplace_residual_f64", celkit_spirv_laplace_residual_f64, {B, B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_residual_x64{"laplace_residual_x64", celkit_spirv_laplace_residual_x64, {B, B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_apply{"laplace_apply", celkit_spirv_laplace_apply, {B, B, B, B}, kLaplacePush, kTile};
 const KernelDecl laplace_dot{"laplace_dot", celkit_spirv_laplace_dot, {B, B, B, B}, kLaplacePush, kTile};
 const KernelDecl laplace_update{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_add{"laplace_add", celkit_spirv_laplace_add, {B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_refine{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_add{"laplace_add", celkit_spirv_laplace_add, {B, B}, kLaplacePush, kTile};
+const KernelDecl laplace_refine{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kLaplacePush, kTile};
 const KernelDecl laplace_scalars{"laplace_scalars", celkit_spirv_laplace_scalars, {B, B}, sizeof(LaplaceScalarsPush), {256, 1, 1}};
 
 }  // namespace celkit::gpu::kernels

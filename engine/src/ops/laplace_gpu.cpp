@@ -51,12 +51,14 @@ Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
 
 struct Level {
     int width = 0, height = 0;
-    Buffer w4, sink, member, parent;  // member, parent: see laplace_aggregate.comp, laplace_attach.comp
-    Buffer own_b, own_x, own_x_alt;  // coarse levels; level 0 uses the solver's r, z, z_alt
+    Buffer coef, member, parent;  // coefficient planes; member, parent: laplace_aggregate/attach.comp
+    Buffer own_b, own_x, own_x_alt, own_res;  // coarse levels; level 0 uses the solver's r, z, z_alt, q
     const Buffer* b = nullptr;
     const Buffer* x = nullptr;
     const Buffer* x_alt = nullptr;
-    std::uint32_t cells() const { return static_cast<std::uint32_t>(width) * static_cast<std::uint32_t>(height); }
+    const Buffer* res = nullptr;  // the residual restricted to the next level
+    int quads_per_row() const { return (width + 3) / 4; }
+    VkDeviceSize plane_quads() const { return VkDeviceSize{static_cast<std::uint32_t>(quads_per_row() * height)}; }
 };
 
 class GpuSolver {
@@ -85,22 +87,27 @@ public:
         result.report.method = params_.method;
         result.report.mixed_precision = mixed_;
         result.report.levels = static_cast<int>(levels_.size());
-        result.solution = ImageF(width_, height_, channels_);
         if (params_.method == LaplaceMethod::jacobi)
             run_jacobi(result);
         else
             run_multigrid(result);
+        result.solution = unpad();
         return result;
     }
 
 private:
-    std::uint32_t n() const { return static_cast<std::uint32_t>(width_) * static_cast<std::uint32_t>(height_); }
-    VkDeviceSize plane_bytes() const { return VkDeviceSize{n()} * static_cast<VkDeviceSize>(channels_) * sizeof(float); }
+    // Bytes of one channel-set of level-0 vectors (padded rows, 16 bytes per quad).
+    VkDeviceSize plane_bytes() const
+    {
+        return VkDeviceSize{static_cast<std::uint32_t>(((width_ + 3) / 4) * height_)} * 16 *
+               static_cast<VkDeviceSize>(channels_);
+    }
 
     void check_fits() const
     {
         const VkDeviceSize range = context_.caps().max_storage_buffer_range;
-        const VkDeviceSize largest = std::max<VkDeviceSize>(VkDeviceSize{n()} * 16, mixed_ ? plane_bytes() * 2 : plane_bytes());
+        const VkDeviceSize coef = plane_bytes() / static_cast<VkDeviceSize>(channels_) * 5;
+        const VkDeviceSize largest = std::max(coef, mixed_ ? plane_bytes() * 2 : plane_bytes());
         if (largest > range)
             throw InvalidArgument("laplace: a " + std::to_string(width_) + "x" + std::to_string(height_) + "x" +
                                   std::to_string(channels_) + " solve needs " + std::to_string(largest >> 20) +
@@ -123,9 +130,6 @@ private:
         if (mixed_) x64_ = make_buffer(context_, plane * 2);
         state_ = make_buffer(context_, sizeof(k::LaplaceState));
         dummy_ = make_buffer(context_, 16);
-        const std::array<std::uint32_t, 3> g = grid_groups(width_, height_);
-        groups0_ = g[0] * g[1];
-        partials_ = make_buffer(context_, VkDeviceSize{groups0_} * 2 * 4 * sizeof(float));
 
         int w = width_, h = height_;
         const bool multigrid = params_.method == LaplaceMethod::multigrid;
@@ -133,47 +137,53 @@ private:
             Level& level = levels_.emplace_back();
             level.width = w;
             level.height = h;
-            const VkDeviceSize cells = level.cells();
-            level.w4 = make_buffer(context_, cells * 16);
-            level.sink = make_buffer(context_, cells * 4);
-            level.member = make_buffer(context_, cells * 4);
-            level.parent = make_buffer(context_, cells * 4);
-            if (levels_.size() == 1) {
-                level.b = &r_;
-                level.x = &z_;
-                level.x_alt = &z_alt_;
-            } else {
-                const VkDeviceSize planes = cells * static_cast<VkDeviceSize>(channels_) * sizeof(float);
+            const VkDeviceSize quads = level.plane_quads();
+            level.coef = make_buffer(context_, quads * 16 * 5);
+            level.member = make_buffer(context_, quads * 16);
+            level.parent = make_buffer(context_, quads * 16);
+            if (levels_.size() > 1) {
+                const VkDeviceSize planes = quads * 16 * static_cast<VkDeviceSize>(channels_);
                 level.own_b = make_buffer(context_, planes);
                 level.own_x = make_buffer(context_, planes);
+                level.own_res = make_buffer(context_, planes);
                 if (params_.smoother == Smoother::jacobi) level.own_x_alt = make_buffer(context_, planes);
             }
             if (!multigrid || w * h <= k::kLaplaceCoarseCells) break;
             w = (w + 1) / 2;
             h = (h + 1) / 2;
         }
+        levels_[0].b = &r_;
+        levels_[0].x = &z_;
+        levels_[0].x_alt = &z_alt_;
+        levels_[0].res = &q_;  // q is free during the V-cycle
         for (std::size_t l = 1; l < levels_.size(); ++l) {  // the vector no longer moves
             levels_[l].b = &levels_[l].own_b;
             levels_[l].x = &levels_[l].own_x;
             levels_[l].x_alt = &levels_[l].own_x_alt;
+            levels_[l].res = &levels_[l].own_res;
         }
+        const std::array<std::uint32_t, 3> g = quad_groups(levels_[0]);
+        groups0_ = g[0] * g[1];
+        partials_ = make_buffer(context_, VkDeviceSize{groups0_} * 2 * 4 * sizeof(float));
     }
 
-    // Level kernels: kLaplaceBlock cells of a row per invocation.
-    static std::array<std::uint32_t, 3> grid_groups(int w, int h)
+    // Quad kernels: kLaplaceBlock quads of a row per invocation.
+    static std::array<std::uint32_t, 3> quad_groups(const Level& level)
     {
-        return gpu::groups_for(k::laplace_apply, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h), 1,
-                               {k::kLaplaceBlock, 1, 1});
+        return gpu::groups_for(k::laplace_apply, static_cast<std::uint32_t>(level.quads_per_row()),
+                               static_cast<std::uint32_t>(level.height), 1, {k::kLaplaceBlock, 1, 1});
     }
-    // Setup, coarsening, restriction: one (coarse) cell per invocation.
-    static std::array<std::uint32_t, 3> cell_groups(int w, int h)
+    // Setup-time kernels: one cell per invocation (padded rows when `padded`).
+    static std::array<std::uint32_t, 3> cell_groups(const Level& level, bool padded)
     {
-        return gpu::groups_for(k::laplace_setup, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h));
+        const int w = padded ? 4 * level.quads_per_row() : level.width;
+        return gpu::groups_for(k::laplace_setup, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(level.height));
     }
 
-    k::LaplacePush push(const Level& level, int mode = 0) const
+    k::LaplacePush push(const Level& level, int mode = 0, const Level* coarse = nullptr) const
     {
-        return {level.width, level.height, channels_, mode, 0, 0, params_.jacobi_omega, 0};
+        return {level.width, level.height, channels_, mode, coarse ? coarse->width : 0, coarse ? coarse->height : 0,
+                params_.jacobi_omega, 0};
     }
 
     std::unique_ptr<gpu::Recorder> recorder() const
@@ -187,11 +197,30 @@ private:
         if (times_) times_->insert(times_->end(), t.begin(), t.end());
     }
 
+    // The level-0 solution without the row padding.
+    ImageF unpad() const
+    {
+        ImageF out(width_, height_, channels_);
+        const std::size_t pitch = 4 * static_cast<std::size_t>((width_ + 3) / 4);
+        const std::size_t w = static_cast<std::size_t>(width_), h = static_cast<std::size_t>(height_);
+        for (int c = 0; c < channels_; ++c)
+            for (std::size_t y = 0; y < h; ++y)
+                std::copy_n(padded_.data() + (static_cast<std::size_t>(c) * h + y) * pitch, w,
+                            out.plane(c).data() + y * w);
+        return out;
+    }
+
+    void download_solution(gpu::Recorder& rec)
+    {
+        padded_.resize(plane_bytes() / sizeof(float));
+        rec.download(x_, std::as_writable_bytes(std::span<float>(padded_)));
+    }
+
     // ---- recording ----
 
     void record_setup(gpu::Recorder& rec)
     {
-        const std::size_t count = n();
+        const std::size_t count = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
         const Buffer& kind = rec.transient<Buffer>(make_buffer(context_, (count + 3) / 4 * 4));
         rec.upload(kind, std::as_bytes(problem_.kind.data()));
         const Buffer& weights = rec.transient<Buffer>(make_buffer(context_, count * 2 * sizeof(float)));
@@ -201,18 +230,19 @@ private:
         } else {
             rec.upload(weights, std::as_bytes(problem_.weights.data()));
         }
-        const Buffer& values = rec.transient<Buffer>(make_buffer(context_, plane_bytes()));
+        const VkDeviceSize input_bytes = count * static_cast<std::size_t>(channels_) * sizeof(float);
+        const Buffer& values = rec.transient<Buffer>(make_buffer(context_, input_bytes));
         rec.upload(values, std::as_bytes(problem_.values.data()));
         int flags = 0;
         const Buffer* rhs = &dummy_;
         if (!problem_.rhs.empty()) {
-            rhs = &rec.transient<Buffer>(make_buffer(context_, plane_bytes()));
+            rhs = &rec.transient<Buffer>(make_buffer(context_, input_bytes));
             rec.upload(*rhs, std::as_bytes(problem_.rhs.data()));
             flags |= 1;
         }
         const Buffer* initial = &dummy_;
         if (params_.initial) {
-            initial = &rec.transient<Buffer>(make_buffer(context_, plane_bytes()));
+            initial = &rec.transient<Buffer>(make_buffer(context_, input_bytes));
             rec.upload(*initial, std::as_bytes(params_.initial->data()));
             flags |= 2;
         }
@@ -220,71 +250,67 @@ private:
         rec.dispatch(k::laplace_setup,
                      {Binding::buffer(kind, Access::read), Binding::buffer(weights, Access::read),
                       Binding::buffer(values, Access::read), Binding::buffer(*rhs, Access::read),
-                      Binding::buffer(*initial, Access::read), Binding::buffer(l0.w4, Access::write),
-                      Binding::buffer(l0.sink, Access::write), Binding::buffer(c_, Access::write),
-                      Binding::buffer(x_, Access::write)},
-                     push(l0, flags), cell_groups(width_, height_), "laplace_setup");
+                      Binding::buffer(*initial, Access::read), Binding::buffer(l0.coef, Access::write),
+                      Binding::buffer(c_, Access::write), Binding::buffer(x_, Access::write)},
+                     push(l0, flags), cell_groups(l0, true), "laplace_setup");
         for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
             const Level& fine = levels_[l];
             const Level& coarse = levels_[l + 1];
-            k::LaplacePush p = push(fine);
-            p.coarse_width = coarse.width;
-            p.coarse_height = coarse.height;
-            p.omega = kCoarseScale;
+            k::LaplacePush p = push(fine, 0, &coarse);
             rec.dispatch(k::laplace_aggregate,
-                         {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.sink, Access::read),
-                          Binding::buffer(fine.member, Access::write)},
-                         p, cell_groups(coarse.width, coarse.height), "laplace_aggregate");
+                         {Binding::buffer(fine.coef, Access::read), Binding::buffer(fine.member, Access::write)}, p,
+                         cell_groups(coarse, false), "laplace_aggregate");
             rec.dispatch(k::laplace_attach,
-                         {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.member, Access::read),
+                         {Binding::buffer(fine.coef, Access::read), Binding::buffer(fine.member, Access::read),
                           Binding::buffer(fine.parent, Access::write)},
-                         p, cell_groups(fine.width, fine.height), "laplace_attach");
+                         p, cell_groups(fine, true), "laplace_attach");
+            p.omega = kCoarseScale;
             rec.dispatch(k::laplace_coarsen,
-                         {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.member, Access::read),
-                          Binding::buffer(fine.sink, Access::read), Binding::buffer(coarse.w4, Access::write),
-                          Binding::buffer(coarse.sink, Access::write)},
-                         p, cell_groups(coarse.width, coarse.height), "laplace_coarsen");
+                         {Binding::buffer(fine.coef, Access::read), Binding::buffer(fine.member, Access::read),
+                          Binding::buffer(coarse.coef, Access::write)},
+                         p, cell_groups(coarse, true), "laplace_coarsen");
         }
         // ||c||^2: the denominator of the relative residual.
-        rec.dispatch(k::laplace_dot,
-                     {Binding::buffer(l0.sink, Access::read), Binding::buffer(c_, Access::read),
-                      Binding::buffer(c_, Access::read), Binding::buffer(partials_, Access::write)},
-                     push(l0), grid_groups(width_, height_), "laplace_dot");
-        scalars(rec, state_, 0);
+        dot(rec, c_, c_);
+        scalars(rec, 0);
         if (mixed_) refine(rec, 0);
     }
 
-    void scalars(gpu::Recorder& rec, const Buffer& state, int mode, double tol = 0.0, double floor = 0.0,
-                 int max_iterations = 0)
+    void scalars(gpu::Recorder& rec, int mode, double tol = 0.0, double floor = 0.0, int max_iterations = 0)
     {
         const k::LaplaceScalarsPush p{mode, static_cast<std::int32_t>(groups0_), channels_, max_iterations,
                                       static_cast<float>(tol * tol), static_cast<float>(floor * floor), 0, 0};
-        rec.dispatch(k::laplace_scalars, {Binding::buffer(partials_, Access::read), Binding::buffer(state, Access::read_write)},
+        rec.dispatch(k::laplace_scalars, {Binding::buffer(partials_, Access::read), Binding::buffer(state_, Access::read_write)},
                      p, {1, 1, 1}, "laplace_scalars");
     }
 
     void refine(gpu::Recorder& rec, int mode)
     {
-        const Level& l0 = levels_[0];
         rec.dispatch(k::laplace_refine,
-                     {Binding::buffer(l0.sink, Access::read), Binding::buffer(e_, Access::read),
-                      Binding::buffer(x_, Access::read_write), Binding::buffer(x64_, Access::read_write)},
-                     push(l0, mode), grid_groups(width_, height_), "laplace_refine");
+                     {Binding::buffer(e_, Access::read), Binding::buffer(x_, Access::read_write),
+                      Binding::buffer(x64_, Access::read_write)},
+                     push(levels_[0], mode), quad_groups(levels_[0]), "laplace_refine");
+    }
+
+    // res = b - A x on a level (mode 0), or on level 0 with ||r||^2 into the state (mode 1).
+    void residual(gpu::Recorder& rec, const gpu::KernelDecl& decl, const Level& level, const Buffer& b, const Buffer& x,
+                  const Buffer& res, int mode, const char* name)
+    {
+        rec.dispatch(decl,
+                     {Binding::buffer(level.coef, Access::read), Binding::buffer(b, Access::read),
+                      Binding::buffer(x, Access::read), Binding::buffer(res, Access::write),
+                      Binding::buffer(mode == 1 ? partials_ : dummy_, Access::write)},
+                     push(level, mode), quad_groups(level), name);
     }
 
     // r = c - A x with ||r||^2 into state.rr0: the true residual of the current solution (fp64 arithmetic
-    // where available; fp64 x in mixed precision), written to `r` (the solver's r, or scratch).
-    void record_residual(gpu::Recorder& rec, const Buffer& r, const Buffer& state, bool of_x64)
+    // where available; fp64 x in mixed precision).
+    void record_residual(gpu::Recorder& rec, bool of_x64)
     {
-        const Level& l0 = levels_[0];
         const bool f64 = context_.caps().shader_float64;
         const gpu::KernelDecl& decl = of_x64 ? k::laplace_residual_x64 : f64 ? k::laplace_residual_f64 : k::laplace_residual;
-        rec.dispatch(decl,
-                     {Binding::buffer(l0.w4, Access::read), Binding::buffer(l0.sink, Access::read),
-                      Binding::buffer(c_, Access::read), Binding::buffer(of_x64 ? x64_ : x_, Access::read),
-                      Binding::buffer(r, Access::write), Binding::buffer(partials_, Access::write)},
-                     push(l0), grid_groups(width_, height_), "laplace_residual");
-        scalars(rec, state, 1);
+        residual(rec, decl, levels_[0], c_, of_x64 ? x64_ : x_, r_, 1, "laplace_residual");
+        scalars(rec, 1);
     }
 
     // z = M r: one V-cycle from z = 0. Returns the level-0 buffer holding z.
@@ -293,70 +319,53 @@ private:
         const std::size_t last = levels_.size() - 1;
         std::vector<const Buffer*> current(levels_.size());
         for (std::size_t l = 0; l < last; ++l) {
-            current[l] = pre_smooth(rec, levels_[l]);
             const Level& fine = levels_[l];
             const Level& coarse = levels_[l + 1];
-            k::LaplacePush p = push(fine);
-            p.coarse_width = coarse.width;
-            p.coarse_height = coarse.height;
+            current[l] = pre_smooth(rec, fine);
+            residual(rec, k::laplace_residual, fine, *fine.b, *current[l], *fine.res, 0, l == 0 ? "mg_residual_l0" : "mg_residual");
             rec.dispatch(k::laplace_restrict,
-                         {Binding::buffer(fine.w4, Access::read), Binding::buffer(fine.sink, Access::read),
-                          Binding::buffer(*fine.b, Access::read), Binding::buffer(*current[l], Access::read),
-                          Binding::buffer(fine.parent, Access::read), Binding::buffer(*coarse.b, Access::write)},
-                         p, cell_groups(coarse.width, coarse.height), l == 0 ? "mg_restrict_l0" : "mg_restrict");
+                         {Binding::buffer(*fine.res, Access::read), Binding::buffer(fine.parent, Access::read),
+                          Binding::buffer(*coarse.b, Access::write)},
+                         push(fine, 0, &coarse), cell_groups(coarse, true), "mg_restrict");
         }
         const Level& coarsest = levels_[last];
         rec.dispatch(k::laplace_coarse_solve,
-                     {Binding::buffer(coarsest.w4, Access::read), Binding::buffer(coarsest.sink, Access::read),
-                      Binding::buffer(*coarsest.b, Access::read), Binding::buffer(*coarsest.x, Access::write)},
+                     {Binding::buffer(coarsest.coef, Access::read), Binding::buffer(*coarsest.b, Access::read),
+                      Binding::buffer(*coarsest.x, Access::write)},
                      push(coarsest), {1, 1, 1}, "mg_coarse_solve");
         current[last] = coarsest.x;
-        for (std::size_t l = last; l-- > 0;) current[l] = post_smooth(rec, levels_[l], levels_[l + 1], *current[l], *current[l + 1]);
+        for (std::size_t l = last; l-- > 0;) {
+            rec.dispatch(k::laplace_prolong,
+                         {Binding::buffer(levels_[l].parent, Access::read), Binding::buffer(*current[l + 1], Access::read),
+                          Binding::buffer(*current[l], Access::read_write)},
+                         push(levels_[l], 0, &levels_[l + 1]), quad_groups(levels_[l]), "mg_prolong");
+            current[l] = post_smooth(rec, levels_[l], *current[l]);
+        }
         return *current[0];
     }
 
     // Level 0 separately: its passes are the ones to compare with the device's bandwidth.
     const char* smooth_name(const Level& level) const { return &level == &levels_[0] ? "mg_smooth_l0" : "mg_smooth"; }
 
-    std::array<std::uint32_t, 3> rb_groups(const Level& level) const
-    {
-        return gpu::groups_for(k::laplace_rbgs, static_cast<std::uint32_t>((level.width + 1) / 2),
-                               static_cast<std::uint32_t>(level.height), 1, {k::kLaplaceBlock, 1, 1});
-    }
-
-    void rb_sweep(gpu::Recorder& rec, const Level& level, int mode, int parity, const Buffer* coarse_x,
-                  const Level* coarse)
+    void rb_sweep(gpu::Recorder& rec, const Level& level, int mode, int parity)
     {
         k::LaplacePush p = push(level, mode);
         p.parity = parity;
-        if (coarse) {
-            p.coarse_width = coarse->width;
-            p.coarse_height = coarse->height;
-        }
         rec.dispatch(k::laplace_rbgs,
-                     {Binding::buffer(level.w4, Access::read), Binding::buffer(level.sink, Access::read),
-                      Binding::buffer(*level.b, Access::read), Binding::buffer(*level.x, Access::read_write),
-                      Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read),
-                      Binding::buffer(level.parent, Access::read)},
-                     p, rb_groups(level), smooth_name(level));
+                     {Binding::buffer(level.coef, Access::read), Binding::buffer(*level.b, Access::read),
+                      Binding::buffer(*level.x, Access::read_write)},
+                     p, quad_groups(level), smooth_name(level));
     }
 
     // Jacobi sweep from `in` to the other buffer of the level; returns the buffer written.
-    const Buffer& jacobi_sweep(gpu::Recorder& rec, const Level& level, int mode, const Buffer& in, const Buffer* coarse_x,
-                               const Level* coarse, const Buffer& b, const char* name)
+    const Buffer& jacobi_sweep(gpu::Recorder& rec, const Level& level, int mode, const Buffer& in, const Buffer& b,
+                               const char* name)
     {
         const Buffer& out = &in == level.x ? *level.x_alt : *level.x;
-        k::LaplacePush p = push(level, mode);
-        if (coarse) {
-            p.coarse_width = coarse->width;
-            p.coarse_height = coarse->height;
-        }
         rec.dispatch(k::laplace_jacobi,
-                     {Binding::buffer(level.w4, Access::read), Binding::buffer(level.sink, Access::read),
-                      Binding::buffer(b, Access::read), Binding::buffer(in, Access::read),
-                      Binding::buffer(out, Access::write), Binding::buffer(coarse_x ? *coarse_x : dummy_, Access::read),
-                      Binding::buffer(level.parent, Access::read)},
-                     p, grid_groups(level.width, level.height), name);
+                     {Binding::buffer(level.coef, Access::read), Binding::buffer(b, Access::read),
+                      Binding::buffer(in, Access::read), Binding::buffer(out, Access::write)},
+                     push(level, mode), quad_groups(level), name);
         return out;
     }
 
@@ -364,45 +373,43 @@ private:
     {
         const int sweeps = std::max(1, params_.pre_smooth);
         if (params_.smoother == Smoother::red_black_gauss_seidel) {
-            rb_sweep(rec, level, 0, 0, nullptr, nullptr);  // red from x = 0
-            rb_sweep(rec, level, 1, 1, nullptr, nullptr);
+            rb_sweep(rec, level, 0, 0);  // red from x = 0
+            rb_sweep(rec, level, 1, 1);
             for (int s = 1; s < sweeps; ++s) {
-                rb_sweep(rec, level, 1, 0, nullptr, nullptr);
-                rb_sweep(rec, level, 1, 1, nullptr, nullptr);
+                rb_sweep(rec, level, 1, 0);
+                rb_sweep(rec, level, 1, 1);
             }
             return level.x;
         }
-        // Jacobi from zero writes level.x_alt's partner: start as if x_alt held the zero guess.
-        const Buffer* cur = &jacobi_sweep(rec, level, 0, *level.x_alt, nullptr, nullptr, *level.b, smooth_name(level));
-        for (int s = 1; s < sweeps; ++s) cur = &jacobi_sweep(rec, level, 1, *cur, nullptr, nullptr, *level.b, smooth_name(level));
+        // Jacobi from zero writes level.x (as if x_alt held the zero guess).
+        const Buffer* cur = &jacobi_sweep(rec, level, 0, *level.x_alt, *level.b, smooth_name(level));
+        for (int s = 1; s < sweeps; ++s) cur = &jacobi_sweep(rec, level, 1, *cur, *level.b, smooth_name(level));
         return cur;
     }
 
-    const Buffer* post_smooth(gpu::Recorder& rec, const Level& level, const Level& coarse, const Buffer& cur,
-                              const Buffer& coarse_x)
+    // After the prolongation into `cur`: black then red (the adjoint of the pre-smoother), or Jacobi.
+    const Buffer* post_smooth(gpu::Recorder& rec, const Level& level, const Buffer& cur)
     {
         const int sweeps = std::max(1, params_.post_smooth);
         if (params_.smoother == Smoother::red_black_gauss_seidel) {
-            rb_sweep(rec, level, 2, 1, &coarse_x, &coarse);  // black, reading red + correction
-            rb_sweep(rec, level, 1, 0, nullptr, nullptr);
-            for (int s = 1; s < sweeps; ++s) {
-                rb_sweep(rec, level, 1, 1, nullptr, nullptr);
-                rb_sweep(rec, level, 1, 0, nullptr, nullptr);
+            for (int s = 0; s < sweeps; ++s) {
+                rb_sweep(rec, level, 1, 1);
+                rb_sweep(rec, level, 1, 0);
             }
             return level.x;
         }
-        const Buffer* out = &jacobi_sweep(rec, level, 2, cur, &coarse_x, &coarse, *level.b, smooth_name(level));
-        for (int s = 1; s < sweeps; ++s) out = &jacobi_sweep(rec, level, 1, *out, nullptr, nullptr, *level.b, smooth_name(level));
+        const Buffer* out = &cur;
+        for (int s = 0; s < sweeps; ++s) out = &jacobi_sweep(rec, level, 1, *out, *level.b, smooth_name(level));
         return out;
     }
 
-    void dot_rz(gpu::Recorder& rec, const Buffer& z)
+    void dot(gpu::Recorder& rec, const Buffer& a, const Buffer& b)
     {
         const Level& l0 = levels_[0];
         rec.dispatch(k::laplace_dot,
-                     {Binding::buffer(l0.sink, Access::read), Binding::buffer(r_, Access::read),
-                      Binding::buffer(z, Access::read), Binding::buffer(partials_, Access::write)},
-                     push(l0), grid_groups(width_, height_), "laplace_dot");
+                     {Binding::buffer(l0.coef, Access::read), Binding::buffer(a, Access::read),
+                      Binding::buffer(b, Access::read), Binding::buffer(partials_, Access::write)},
+                     push(l0), quad_groups(l0), "laplace_dot");
     }
 
     void update(gpu::Recorder& rec, int mode, const Buffer& a, const Buffer& b, const Buffer& e, const Buffer& r)
@@ -410,7 +417,7 @@ private:
         rec.dispatch(k::laplace_update,
                      {Binding::buffer(state_, Access::read), Binding::buffer(a, Access::read), Binding::buffer(b, Access::read),
                       Binding::buffer(e, Access::read_write), Binding::buffer(r, Access::read_write)},
-                     push(levels_[0], mode), grid_groups(width_, height_), "pcg_update");
+                     push(levels_[0], mode), quad_groups(levels_[0]), "pcg_update");
     }
 
     // Starts an inner solve A e = r (r holds the true residual) from e = 0.
@@ -418,8 +425,8 @@ private:
     {
         rec.fill(e_, 0);
         const Buffer& z = vcycle(rec);
-        dot_rz(rec, z);
-        scalars(rec, state_, 2, tolerance, floor, max_iterations);
+        dot(rec, r_, z);
+        scalars(rec, 2, tolerance, floor, max_iterations);
         update(rec, 2, z, dummy_, p_, dummy_);
     }
 
@@ -428,15 +435,14 @@ private:
         const Level& l0 = levels_[0];
         for (int i = 0; i < count; ++i) {
             rec.dispatch(k::laplace_apply,
-                         {Binding::buffer(l0.w4, Access::read), Binding::buffer(l0.sink, Access::read),
-                          Binding::buffer(p_, Access::read), Binding::buffer(q_, Access::write),
-                          Binding::buffer(partials_, Access::write)},
-                         push(l0), grid_groups(width_, height_), "pcg_apply");
-            scalars(rec, state_, 3);
+                         {Binding::buffer(l0.coef, Access::read), Binding::buffer(p_, Access::read),
+                          Binding::buffer(q_, Access::write), Binding::buffer(partials_, Access::write)},
+                         push(l0), quad_groups(l0), "pcg_apply");
+            scalars(rec, 3);
             update(rec, 0, p_, q_, e_, r_);
             const Buffer& z = vcycle(rec);
-            dot_rz(rec, z);
-            scalars(rec, state_, 4, 0.0, 0.0, max_iterations);
+            dot(rec, r_, z);
+            scalars(rec, 4, 0.0, 0.0, max_iterations);
             update(rec, 1, z, dummy_, p_, dummy_);
         }
     }
@@ -467,7 +473,7 @@ private:
         double previous = INFINITY;
         auto rec = recorder();
         record_setup(*rec);
-        record_residual(*rec, r_, state_, mixed_);
+        record_residual(*rec, mixed_);
         for (int outer = 0;; ++outer) {
             const int budget = max_total - total;
             record_pcg_start(*rec, inner_tol, floor, budget);
@@ -490,17 +496,15 @@ private:
             rec = recorder();
             if (mixed_) {
                 refine(*rec, 1);
-                record_residual(*rec, r_, state_, true);
+                record_residual(*rec, true);
                 refine(*rec, 2);
             } else {
-                rec->dispatch(k::laplace_add,
-                              {Binding::buffer(levels_[0].sink, Access::read), Binding::buffer(e_, Access::read),
-                               Binding::buffer(x_, Access::read_write)},
-                              push(levels_[0]), grid_groups(width_, height_), "laplace_add");
-                record_residual(*rec, r_, state_, false);
+                rec->dispatch(k::laplace_add, {Binding::buffer(e_, Access::read), Binding::buffer(x_, Access::read_write)},
+                              push(levels_[0]), quad_groups(levels_[0]), "laplace_add");
+                record_residual(*rec, false);
             }
             download_state(*rec, state_, state_host_);
-            rec->download(x_, std::as_writable_bytes(result.solution.data()));
+            download_solution(*rec);
             submit(*rec);
             const double rel = relative(state_host_);
             result.report.relative_residual = rel;
@@ -527,13 +531,10 @@ private:
             const int count = std::min(chunk, max_total - total);
             for (int i = 0; i < count; ++i) {
                 const Buffer& other = cur == &x_ ? z_alt_ : x_;
-                k::LaplacePush p = push(l0, 1);
                 rec->dispatch(k::laplace_jacobi,
-                              {Binding::buffer(l0.w4, Access::read), Binding::buffer(l0.sink, Access::read),
-                               Binding::buffer(c_, Access::read), Binding::buffer(*cur, Access::read),
-                               Binding::buffer(other, Access::write), Binding::buffer(dummy_, Access::read),
-                               Binding::buffer(dummy_, Access::read)},
-                              p, grid_groups(width_, height_), "jacobi");
+                              {Binding::buffer(l0.coef, Access::read), Binding::buffer(c_, Access::read),
+                               Binding::buffer(*cur, Access::read), Binding::buffer(other, Access::write)},
+                              push(l0, 1), quad_groups(l0), "jacobi");
                 cur = &other;
             }
             total += count;
@@ -541,7 +542,7 @@ private:
                 rec->copy(*cur, 0, x_, 0, plane_bytes());
                 cur = &x_;
             }
-            record_residual(*rec, r_, state_, false);
+            record_residual(*rec, false);
             download_state(*rec, state_, state_host_);
             submit(*rec);
             const double rel = relative(state_host_);
@@ -551,7 +552,7 @@ private:
             rec = recorder();
         }
         rec = recorder();
-        rec->download(x_, std::as_writable_bytes(result.solution.data()));
+        download_solution(*rec);
         submit(*rec);
         result.report.converged = result.report.relative_residual <= params_.tolerance;
     }
@@ -564,6 +565,7 @@ private:
     bool mixed_ = false;
     std::vector<Level> levels_;
     Buffer c_, x_, e_, r_, z_, z_alt_, p_, q_, x64_, state_, dummy_, partials_;
+    std::vector<float> padded_;  // the level-0 solution as read back
     std::uint32_t groups0_ = 0;
     k::LaplaceState state_host_{};
 };

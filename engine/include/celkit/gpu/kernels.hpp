@@ -68,9 +68,9 @@ struct LaplaceState {
 };
 static_assert(sizeof(LaplaceState) == 144);
 
-// Cells per invocation along x of the level kernels (BLOCK in laplace_common.glsl); red-black sweeps
-// take BLOCK pairs. Setup, coarsening and restriction take one (coarse) cell per invocation.
-inline constexpr std::uint32_t kLaplaceBlock = 8;
+// Quads (4 cells of a row) per invocation of the quad kernels (BLOCK in laplace_common.glsl). Levels
+// are stored with rows padded to whole quads (see laplace_common.glsl).
+inline constexpr std::uint32_t kLaplaceBlock = 4;
 
 // Largest coarsest level the one-workgroup dense solve takes (MAX_CELLS in laplace_coarse_solve.comp).
 inline constexpr int kLaplaceCoarseCells = 64;
@@ -81,22 +81,23 @@ extern const KernelDecl log_rows;           // src, smooth, second, weights[2(2r
 extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r+1)]
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
 extern const KernelDecl log_negative_mask;  // response, packed bytes
-extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> w4, sink, c, x
-extern const KernelDecl laplace_aggregate;      // fine w4, sink -> member
-extern const KernelDecl laplace_attach;         // fine w4, member -> parent
-extern const KernelDecl laplace_coarsen;        // fine w4, member, sink -> coarse w4, sink
-extern const KernelDecl laplace_rbgs;           // w4, sink, b, x (in place), coarse x, parent
-extern const KernelDecl laplace_jacobi;         // w4, sink, b, x in, x out, coarse x, parent
-extern const KernelDecl laplace_restrict;       // w4, sink, b, x, parent -> coarse b
-extern const KernelDecl laplace_coarse_solve;   // w4, sink, b -> x (one workgroup)
-extern const KernelDecl laplace_residual;       // w4, sink, c, x -> r, partials (fp32)
+extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> coef, c, x
+extern const KernelDecl laplace_aggregate;      // coef -> member
+extern const KernelDecl laplace_attach;         // coef, member -> parent
+extern const KernelDecl laplace_coarsen;        // fine coef, member -> coarse coef
+extern const KernelDecl laplace_restrict;       // fine r, parent -> coarse b
+extern const KernelDecl laplace_coarse_solve;   // coef, b -> x (one workgroup)
+extern const KernelDecl laplace_rbgs;           // coef, b, x (in place)
+extern const KernelDecl laplace_jacobi;         // coef, b, x in, x out
+extern const KernelDecl laplace_prolong;        // parent, coarse x, x
+extern const KernelDecl laplace_residual;       // coef, c, x -> r, partials (fp32)
 extern const KernelDecl laplace_residual_f64;   // same, fp64 arithmetic
 extern const KernelDecl laplace_residual_x64;   // same, fp64 x
-extern const KernelDecl laplace_apply;          // w4, sink, p -> q, partials
-extern const KernelDecl laplace_dot;            // sink, r, z -> partials
+extern const KernelDecl laplace_apply;          // coef, p -> q, partials
+extern const KernelDecl laplace_dot;            // coef, r, z -> partials
 extern const KernelDecl laplace_update;         // state, a, b, e, r
-extern const KernelDecl laplace_add;            // sink, e, x
-extern const KernelDecl laplace_refine;         // sink, e, x, x64
+extern const KernelDecl laplace_add;            // e, x
+extern const KernelDecl laplace_refine;         // e, x, x64
 extern const KernelDecl laplace_scalars;        // partials, state
 
 }  // namespace celkit::gpu::kernels

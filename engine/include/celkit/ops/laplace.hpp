@@ -62,7 +62,9 @@ struct LaplaceParams {
     double tolerance = 1e-5;   // relative residual target (see above); ignored by `direct`
     int max_iterations = 0;    // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
     Smoother smoother = Smoother::red_black_gauss_seidel;
-    int pre_smooth = 1, post_smooth = 1;  // sweeps per level (red-black: one sweep = red + black)
+    // Sweeps per level (red-black: one sweep = red + black). 2 + 2: 20 cycles and 22% less time than
+    // 1 + 1 (31 cycles) on the 720x576 cartoon domain of `celkit bench laplace`.
+    int pre_smooth = 2, post_smooth = 2;
     float jacobi_omega = 0.8f;            // damping of Jacobi (as smoother and as baseline)
     // Multigrid: tolerances below this use mixed precision (iterative refinement with the residual and
     // the solution in fp64); at or above it everything is fp32, whose residual floors near 1e-6..1e-5.
