@@ -102,10 +102,16 @@ TEST_F(LaplaceGpu, MultigridMatchesDirectOnCartoonDomains)
                                          << " cycles, " << mg.report.levels << " levels";
         EXPECT_LE(max_residual(p, mg.solution), 1e-5);
         EXPECT_NEAR(max_residual(p, mg.solution), mg.report.relative_residual, 1e-7);
-        EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-4);
+        // The error is bounded by the condition number times the residual: on these domains (weights
+        // varying 25x, regions held by a few Dirichlet pixels) 1e-5 gives ~1.5e-4 of the range, so the
+        // 1e-4 agreement is checked at 1e-6 (mixed precision) and the 1e-5 solve against 1e-3.
+        EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-3);
         EXPECT_GT(mg.report.iterations, 0);
-        EXPECT_LE(mg.report.iterations, 40);  // measured: at most 29 (333x257)
+        EXPECT_LE(mg.report.iterations, 30);  // measured: at most 14 (333x257)
         EXPECT_FALSE(times.empty());
+        const auto tight = ops::solve_laplace_gpu(p, {.tolerance = 1e-6}, context());
+        EXPECT_TRUE(tight.report.converged) << tight.report.relative_residual;
+        EXPECT_LE(range_error(p, tight.solution, direct.solution), 1e-4);
     }
 }
 

@@ -155,19 +155,22 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
             const double cycles = std::max(1.0, median(pass_ms["#cycles"]));
             std::printf("multigrid GPU time by pass (cold, median, per solve): copy bandwidth %.1f GB/s\n", copy_gbs);
             const double n = static_cast<double>(w) * h;
-            // Bytes a pass must move at least (2 channels): read coefficients (w4 16 B, sink 4 B) and
-            // the vectors it reads, write the ones it writes, each once.
-            const std::map<std::string, double> pass_bytes{{"mg_smooth_l0", n / 2 * (20 + 8 * 4)},
+            // Bytes a pass must move at least (2 channels, 4 B per value): the five coefficient
+            // planes (20 B per cell) and each vector it reads or writes once; a red-black half sweep
+            // stores half of x.
+            const std::map<std::string, double> pass_bytes{{"mg_smooth_l0", n * (20 + 2 * (4 + 4 + 2))},
                                                            {"pcg_apply", n * (20 + 2 * 8)},
-                                                           {"mg_restrict_l0", n * (20 + 2 * 8) + n / 4 * 8}};
+                                                           {"mg_residual_l0", n * (20 + 2 * 12)}};
             for (const auto& [name, v] : pass_ms) {
                 if (name[0] == '#') continue;
                 const double ms = median(v);
                 std::printf("  %-18s %10.2f ms", name.c_str(), ms);
                 const auto it = pass_bytes.find(name);
                 if (it != pass_bytes.end() && ms > 0.0) {
-                    // mg_smooth_l0 runs 4 half sweeps per cycle, the others once per cycle.
-                    const double per_pass = ms / (cycles * (name == "mg_smooth_l0" ? 4.0 : 1.0));
+                    // mg_smooth_l0 runs 2 (pre + post) x sweeps x 2 half sweeps per cycle, the others once.
+                    const ops::LaplaceParams defaults;
+                    const double per_cycle = name == "mg_smooth_l0" ? 2.0 * (defaults.pre_smooth + defaults.post_smooth) : 1.0;
+                    const double per_pass = ms / (cycles * per_cycle);
                     const double gbs = it->second / (per_pass * 1e6);
                     std::printf("  %.2f ms/pass, %.1f GB/s = %.0f%% of copy", per_pass, gbs, 100.0 * gbs / copy_gbs);
                 }

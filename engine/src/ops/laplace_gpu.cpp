@@ -5,12 +5,15 @@
 // shaderFloat64) and solves for a correction in fp32; below params.fp32_floor the solution itself is
 // accumulated in fp64 (mixed precision). Damped Jacobi is the baseline method.
 //
-// Piecewise-constant prolongation makes the Galerkin operator P^T A P twice as stiff as the coarse
-// discretisation of the same problem (in 2D a coarse edge sums two fine edges of the same weight, in
-// 1D the edge count halves while the spacing doubles), so the plain V-cycle under-corrects and its
-// cycle count grows with the grid. Halving each coarse operator (a coarse-correction factor of 2,
-// Braess 1995) restores near size-independent convergence: measured on lavapipe, 7 / 11 / 14 cycles
-// at 64x48 / 256x256 / 720x576 against 15 / 29 / 50 with the plain Galerkin operator.
+// Piecewise-constant prolongation makes the Galerkin operator P^T A P about twice as stiff as the
+// coarse discretisation of the same problem (in 2D a coarse edge sums two fine edges of the same
+// weight, in 1D the edge count halves while the spacing doubles), so the plain V-cycle under-corrects
+// and its cycle count grows with the grid. Scaling each coarse operator down (a coarse-correction
+// factor, Braess 1995) restores most of it. Measured on lavapipe with 2 + 2 sweeps (cycles at 0.5 /
+// 0.6 / 0.7): cartoon domain of `bench laplace` 720x576 20 / 16 / 17; Dirichlet-bordered square
+// 10 / 9 / 13; the conformance tests' 333x257 cut domain 17 / 14 / 12. Without scaling (1.0) the
+// V-cycle needs 50 cycles on the square at 1 + 1 sweeps; a W-cycle with the plain Galerkin operator
+// reaches 13 but costs 2.5x the time (2^levels coarse visits).
 //
 // The conjugate-gradient scalars live in a GPU state buffer (laplace_scalars.comp) so iterations never
 // wait on the host; the host reads that buffer (144 bytes) after each chunk of iterations to decide
@@ -40,7 +43,7 @@ constexpr VkBufferUsageFlags kUsage =
     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 constexpr int kMaxOuter = 8;            // refinement steps; each usually gains several decades
 constexpr double kInnerFloor = 1e-5;    // mixed precision: an inner fp32 solve reduces its residual by this
-constexpr float kCoarseScale = 0.5f;     // coarse operators = 0.5 P^T A P, see below
+constexpr float kCoarseScale = 0.6f;     // coarse operators = 0.6 P^T A P, see below
 constexpr double kInnerMargin = 0.9;    // inner target below the requested tolerance: the true residual
                                         // is a little above the recursively updated one
 
