@@ -9,11 +9,10 @@
 // coarse discretisation of the same problem (in 2D a coarse edge sums two fine edges of the same
 // weight, in 1D the edge count halves while the spacing doubles), so the plain V-cycle under-corrects
 // and its cycle count grows with the grid. Scaling each coarse operator down (a coarse-correction
-// factor, Braess 1995) restores most of it. Measured on lavapipe with 2 + 2 sweeps (cycles at 0.5 /
-// 0.6 / 0.7): cartoon domain of `bench laplace` 720x576 20 / 16 / 17; Dirichlet-bordered square
-// 10 / 9 / 13; the conformance tests' 333x257 cut domain 17 / 14 / 12. Without scaling (1.0) the
-// V-cycle needs 50 cycles on the square at 1 + 1 sweeps; a W-cycle with the plain Galerkin operator
-// reaches 13 but costs 2.5x the time (2^levels coarse visits).
+// factor, Braess 1995) restores it. Measured on lavapipe, 2 + 2 sweeps, cycles to 1e-5 at scale 0.5 /
+// 0.55 / 0.6: the cartoon domain of `bench laplace` at 720x576 9 / 8 / 9 and at 2048x2048 - / 12 / 13;
+// a Dirichlet-bordered square 720x576 - / 8 / 9, 2048x2048 - / 10 / 11. Unscaled, the square needs 50
+// cycles at 720x576; a W-cycle with the unscaled operator reaches 13 there at 2.5x the time.
 //
 // The conjugate-gradient scalars live in a GPU state buffer (laplace_scalars.comp) so iterations never
 // wait on the host; the host reads that buffer (144 bytes) after each chunk of iterations to decide
@@ -43,7 +42,7 @@ constexpr VkBufferUsageFlags kUsage =
     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 constexpr int kMaxOuter = 8;            // refinement steps; each usually gains several decades
 constexpr double kInnerFloor = 1e-5;    // mixed precision: an inner fp32 solve reduces its residual by this
-constexpr float kCoarseScale = 0.6f;     // coarse operators = 0.6 P^T A P, see below
+constexpr float kCoarseScale = 0.55f;    // coarse operators = 0.55 P^T A P, see below
 constexpr double kInnerMargin = 0.9;    // inner target below the requested tolerance: the true residual
                                         // is a little above the recursively updated one
 
@@ -269,7 +268,7 @@ private:
                          p, cell_groups(fine, true), "laplace_attach");
             p.omega = kCoarseScale;
             rec.dispatch(k::laplace_coarsen,
-                         {Binding::buffer(fine.coef, Access::read), Binding::buffer(fine.member, Access::read),
+                         {Binding::buffer(fine.coef, Access::read), Binding::buffer(fine.parent, Access::read),
                           Binding::buffer(coarse.coef, Access::write)},
                          p, cell_groups(coarse, true), "laplace_coarsen");
         }

@@ -84,7 +84,7 @@ extern const KernelDecl log_negative_mask;  // response, packed bytes
 extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> coef, c, x
 extern const KernelDecl laplace_aggregate;      // coef -> member
 extern const KernelDecl laplace_attach;         // coef, member -> parent
-extern const KernelDecl laplace_coarsen;        // fine coef, member -> coarse coef
+extern const KernelDecl laplace_coarsen;        // fine coef, parent -> coarse coef
 extern const KernelDecl laplace_restrict;       // fine r, parent -> coarse b
 extern const KernelDecl laplace_coarse_solve;   // coef, b -> x (one workgroup)
 extern const KernelDecl laplace_rbgs;           // coef, b, x (in place)
