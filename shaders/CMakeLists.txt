@@ -6,6 +6,7 @@ celkit_add_shaders(celkit_shaders
   log_cols.comp
   upsample4x.comp
   log_negative_mask.comp
+  copy_vec4.comp
   laplace_setup.comp
   laplace_aggregate.comp
   laplace_attach.comp

@@ -97,7 +97,8 @@ TEST_F(LaplaceGpu, MultigridMatchesDirectOnCartoonDomains)
         const LaplaceProblem p = cartoon_problem(k.w, k.h, k.channels, 7u + k.w);
         const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
         std::vector<gpu::PassTime> times;
-        const auto mg = ops::solve_laplace_gpu(p, {.method = LaplaceMethod::multigrid, .tolerance = 1e-5}, context(), &times);
+        const auto mg =
+            ops::solve_laplace_gpu(p, {.method = LaplaceMethod::multigrid, .tolerance = 1e-5}, context(), &times);
         EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual << " after " << mg.report.iterations
                                          << " cycles, " << mg.report.levels << " levels";
         EXPECT_LE(max_residual(p, mg.solution), 1e-5);
@@ -152,7 +153,8 @@ TEST_F(LaplaceGpu, JacobiSmootherAndSweepCounts)
 {
     const LaplaceProblem p = cartoon_problem(120, 81, 1, 11);
     const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
-    for (auto [smoother, pre, post] : {std::tuple{ops::Smoother::jacobi, 2, 2}, std::tuple{ops::Smoother::red_black_gauss_seidel, 2, 1}}) {
+    for (auto [smoother, pre, post] :
+         {std::tuple{ops::Smoother::jacobi, 2, 2}, std::tuple{ops::Smoother::red_black_gauss_seidel, 2, 1}}) {
         LaplaceParams params;
         params.smoother = smoother;
         params.pre_smooth = pre;
@@ -167,8 +169,8 @@ TEST_F(LaplaceGpu, PlainJacobiOnSmallGrid)
 {
     const LaplaceProblem p = cartoon_problem(23, 19, 2, 5);
     const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
-    const auto jac = ops::solve_laplace_gpu(p, {.method = LaplaceMethod::jacobi, .tolerance = 1e-5, .max_iterations = 50000},
-                                            context());
+    const auto jac = ops::solve_laplace_gpu(
+        p, {.method = LaplaceMethod::jacobi, .tolerance = 1e-5, .max_iterations = 50000}, context());
     EXPECT_TRUE(jac.report.converged) << jac.report.relative_residual;
     EXPECT_GT(jac.report.iterations, 100);
     EXPECT_LE(max_residual(p, jac.solution), 1e-5);

@@ -2,8 +2,8 @@
 // regions in depth order; silhouette pixels Dirichlet with the 2D outward normal as in Lumo, occluded
 // borders cut, background outside; 2 channels like a normal field): Eigen direct, Eigen CG, GPU
 // Jacobi (capped), GPU multigrid cold and warm (from the previous frame's solution, the regions moved
-// by one pixel). Medians of --repeat runs; the device's buffer-copy bandwidth from the same run is the
-// yardstick for the full-resolution passes.
+// by one pixel). Medians of --repeat runs; the device's copy bandwidth (a compute copy kernel) from
+// the same run is the yardstick for the full-resolution passes.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "celkit/gpu/context.hpp"
+#include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/laplace.hpp"
@@ -31,9 +32,10 @@ ops::LaplaceProblem cartoon_domain(int w, int h, int shift)
     std::vector<Disc> discs;
     for (int k = 0; k < 7; ++k) {
         const float a = 0.9f * static_cast<float>(k);
-        discs.push_back({0.5f * static_cast<float>(w) + 0.28f * s * std::cos(a) + static_cast<float>(shift * (k % 3 - 1)),
-                         0.5f * static_cast<float>(h) + 0.25f * s * std::sin(1.3f * a) + static_cast<float>(shift),
-                         s * (0.16f + 0.03f * static_cast<float>(k % 4))});
+        discs.push_back(
+            {0.5f * static_cast<float>(w) + 0.28f * s * std::cos(a) + static_cast<float>(shift * (k % 3 - 1)),
+             0.5f * static_cast<float>(h) + 0.25f * s * std::sin(1.3f * a) + static_cast<float>(shift),
+             s * (0.16f + 0.03f * static_cast<float>(k % 4))});
     }
     ImageI32 label(w, h, 1, -1);
     for (int y = 0; y < h; ++y)
@@ -80,7 +82,8 @@ struct Row {
 
 }  // namespace
 
-int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat, const std::vector<std::string>& methods)
+int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
+                      const std::vector<std::string>& methods)
 {
     auto wants = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
     gpu::Context context;
@@ -90,23 +93,38 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
     for (auto [w, h] : sizes) {
         const ops::LaplaceProblem frame0 = cartoon_domain(w, h, 0), frame1 = cartoon_domain(w, h, 1);
         const auto gauged = ops::apply_gauge(frame0, nullptr);
-        std::printf("\n%dx%d: %d free pixels, %d gauge components\n", w, h, gauged.free_pixels, gauged.gauge_components);
+        std::printf("\n%dx%d: %d free pixels, %d gauge components\n", w, h, gauged.free_pixels,
+                    gauged.gauge_components);
 
-        // Copy bandwidth: one buffer-to-buffer copy of the size of the level-0 unknowns x 8.
-        const VkDeviceSize bytes = VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 2 * sizeof(float) * 8;
-        std::vector<double> copy_ms;
+        // Copy bandwidth, 16 bytes per cell: vkCmdCopyBuffer, and the compute copy kernel that is the
+        // yardstick for the solver's passes (same access pattern: one vec4 per invocation).
+        const VkDeviceSize bytes = VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 16;
+        std::vector<double> copy_ms, kernel_ms;
         {
-            const VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-            gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local), b(context, bytes, usage, gpu::MemoryUsage::device_local);
+            const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+            gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local),
+                b(context, bytes, usage, gpu::MemoryUsage::device_local);
+            const auto count = static_cast<std::uint32_t>(bytes / 16), row = 4096u;
+            const gpu::kernels::CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
             for (int r = 0; r < repeat + 1; ++r) {
                 gpu::Recorder rec(context);
                 rec.fill(a, 0);
                 rec.copy(a, 0, b, 0, bytes);
+                rec.dispatch(gpu::kernels::copy_vec4,
+                             {gpu::Binding::buffer(a, gpu::Access::read), gpu::Binding::buffer(b, gpu::Access::write)},
+                             push, gpu::groups_for(gpu::kernels::copy_vec4, row, (count + row - 1) / row), "copy_vec4");
                 const auto t = rec.submit();
-                if (r > 0 && t.size() == 2) copy_ms.push_back(t[1].gpu_ms);
+                if (r > 0 && t.size() == 3) {
+                    copy_ms.push_back(t[1].gpu_ms);
+                    kernel_ms.push_back(t[2].gpu_ms);
+                }
             }
         }
-        const double copy_gbs = copy_ms.empty() ? 0.0 : 2.0 * static_cast<double>(bytes) / (median(copy_ms) * 1e6);
+        auto gbs_of = [&](const std::vector<double>& ms) {
+            return ms.empty() ? 0.0 : 2.0 * static_cast<double>(bytes) / (median(ms) * 1e6);
+        };
+        const double copy_gbs = gbs_of(kernel_ms), transfer_gbs = gbs_of(copy_ms);
 
         std::vector<Row> rows;
         auto measure = [&](const std::string& name, const std::function<ops::LaplaceResult()>& solve) {
@@ -117,7 +135,8 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
                 last = solve();
                 ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
             }
-            rows.push_back({name, median(ms), last.report.iterations, last.report.relative_residual, last.report.converged});
+            rows.push_back(
+                {name, median(ms), last.report.iterations, last.report.relative_residual, last.report.converged});
             std::fflush(stdout);
         };
         std::map<std::string, std::vector<double>> pass_ms;
@@ -132,14 +151,17 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
                 pass_ms["#cycles"].push_back(cold.report.iterations);
                 return cold;
             });
-            measure("gpu multigrid (warm)", [&] { return ops::solve_laplace_gpu(frame1, {.initial = &cold.solution}, context); });
+            measure("gpu multigrid (warm)",
+                    [&] { return ops::solve_laplace_gpu(frame1, {.initial = &cold.solution}, context); });
         }
         if (wants("jacobi"))
             measure("gpu jacobi (capped 2000)", [&] {
-                return ops::solve_laplace_gpu(frame0, {.method = ops::LaplaceMethod::jacobi, .max_iterations = 2000}, context);
+                return ops::solve_laplace_gpu(frame0, {.method = ops::LaplaceMethod::jacobi, .max_iterations = 2000},
+                                              context);
             });
         if (wants("direct"))
-            measure("eigen direct (LDLT)", [&] { return ops::solve_laplace_cpu(frame0, {.method = ops::LaplaceMethod::direct}); });
+            measure("eigen direct (LDLT)",
+                    [&] { return ops::solve_laplace_cpu(frame0, {.method = ops::LaplaceMethod::direct}); });
         if (wants("cg"))
             measure("eigen cg (capped 2000)", [&] {
                 return ops::solve_laplace_cpu(frame0, {.method = ops::LaplaceMethod::cg, .max_iterations = 2000});
@@ -153,7 +175,10 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
                         r.converged ? "yes" : "no", r.ms / ref);
         if (!pass_ms.empty() && caps.timestamps) {
             const double cycles = std::max(1.0, median(pass_ms["#cycles"]));
-            std::printf("multigrid GPU time by pass (cold, median, per solve): copy bandwidth %.1f GB/s\n", copy_gbs);
+            std::printf(
+                "multigrid GPU time by pass (cold, median, per solve); copy bandwidth: %.1f GB/s by the copy "
+                "kernel (the yardstick below), %.1f GB/s by vkCmdCopyBuffer\n",
+                copy_gbs, transfer_gbs);
             const double n = static_cast<double>(w) * h;
             // Bytes a pass must move at least (2 channels, 4 B per value): the five coefficient
             // planes (20 B per cell) and each vector it reads or writes once; a red-black half sweep
@@ -169,7 +194,8 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
                 if (it != pass_bytes.end() && ms > 0.0) {
                     // mg_smooth_l0 runs 2 (pre + post) x sweeps x 2 half sweeps per cycle, the others once.
                     const ops::LaplaceParams defaults;
-                    const double per_cycle = name == "mg_smooth_l0" ? 2.0 * (defaults.pre_smooth + defaults.post_smooth) : 1.0;
+                    const double per_cycle =
+                        name == "mg_smooth_l0" ? 2.0 * (defaults.pre_smooth + defaults.post_smooth) : 1.0;
                     const double per_pass = ms / (cycles * per_cycle);
                     const double gbs = it->second / (per_pass * 1e6);
                     std::printf("  %.2f ms/pass, %.1f GB/s = %.0f%% of copy", per_pass, gbs, 100.0 * gbs / copy_gbs);

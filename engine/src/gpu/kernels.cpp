@@ -2,6 +2,7 @@
 #include "celkit/gpu/kernels.hpp"
 
 #include "celkit/shaders/conv_cols.spv.h"
+#include "celkit/shaders/copy_vec4.spv.h"
 #include "celkit/shaders/conv_rows.spv.h"
 #include "celkit/shaders/laplace_add.spv.h"
 #include "celkit/shaders/laplace_aggregate.spv.h"
@@ -42,6 +43,8 @@ const KernelDecl log_cols{"log_cols", celkit_spirv_log_cols, {B, B, B, B}, sizeo
 const KernelDecl upsample4x{"upsample4x", celkit_spirv_upsample4x, {B, B}, sizeof(UpsamplePush), {16, 4, 1}};
 const KernelDecl log_negative_mask{"log_negative_mask", celkit_spirv_log_negative_mask, {B, B}, sizeof(MaskPush), {64, 1, 1}};
 
+
+const KernelDecl copy_vec4{"copy_vec4", celkit_spirv_copy_vec4, {B, B}, sizeof(CopyPush), {64, 1, 1}};
 
 // Laplace quad kernels: 8 x 8 lanes, each over kLaplaceBlock quads (4 cells) of a row, so a workgroup
 // covers 128 x 8 cells; the setup-time kernels one (padded) cell per lane, 64 along x. The dot-product

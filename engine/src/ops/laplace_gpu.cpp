@@ -40,11 +40,11 @@ using gpu::Buffer;
 
 constexpr VkBufferUsageFlags kUsage =
     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-constexpr int kMaxOuter = 8;            // refinement steps; each usually gains several decades
-constexpr double kInnerFloor = 1e-5;    // mixed precision: an inner fp32 solve reduces its residual by this
-constexpr float kCoarseScale = 0.55f;    // coarse operators = 0.55 P^T A P, see below
-constexpr double kInnerMargin = 0.9;    // inner target below the requested tolerance: the true residual
-                                        // is a little above the recursively updated one
+constexpr int kMaxOuter = 8;           // refinement steps; each usually gains several decades
+constexpr double kInnerFloor = 1e-5;   // mixed precision: an inner fp32 solve reduces its residual by this
+constexpr float kCoarseScale = 0.55f;  // coarse operators = 0.55 P^T A P, see below
+constexpr double kInnerMargin = 0.9;   // inner target below the requested tolerance: the true residual
+                                       // is a little above the recursively updated one
 
 Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
 {
@@ -53,7 +53,7 @@ Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
 
 struct Level {
     int width = 0, height = 0;
-    Buffer coef, member, parent;  // coefficient planes; member, parent: laplace_aggregate/attach.comp
+    Buffer coef, member, parent;              // coefficient planes; member, parent: laplace_aggregate/attach.comp
     Buffer own_b, own_x, own_x_alt, own_res;  // coarse levels; level 0 uses the solver's r, z, z_alt, q
     const Buffer* b = nullptr;
     const Buffer* x = nullptr;
@@ -67,17 +67,23 @@ class GpuSolver {
 public:
     GpuSolver(gpu::Context& context, const LaplaceProblem& problem, const LaplaceParams& params,
               std::vector<gpu::PassTime>* times)
-        : context_(context), problem_(problem), params_(params), times_(times), width_(problem.width()),
-          height_(problem.height()), channels_(problem.channels())
+        : context_(context),
+          problem_(problem),
+          params_(params),
+          times_(times),
+          width_(problem.width()),
+          height_(problem.height()),
+          channels_(problem.channels())
     {
         const auto& caps = context.caps();
         if (!caps.subgroup_arithmetic)
-            throw Error("laplace: the GPU solver needs subgroup arithmetic in compute shaders (" + caps.name + " has none)");
+            throw Error("laplace: the GPU solver needs subgroup arithmetic in compute shaders (" + caps.name +
+                        " has none)");
         mixed_ = params.method == LaplaceMethod::multigrid && params.tolerance < params.fp32_floor;
         if (mixed_ && !caps.shader_float64)
-            throw InvalidArgument("laplace: tolerance " + std::to_string(params.tolerance) + " is below the fp32 floor (" +
-                                  std::to_string(params.fp32_floor) + ") and " + caps.name +
-                                  " has no shaderFloat64 for the mixed-precision path; ask for >= " +
+            throw InvalidArgument("laplace: tolerance " + std::to_string(params.tolerance) +
+                                  " is below the fp32 floor (" + std::to_string(params.fp32_floor) + ") and " +
+                                  caps.name + " has no shaderFloat64 for the mixed-precision path; ask for >= " +
                                   std::to_string(params.fp32_floor) + " or use the CPU backend");
         check_fits();
         allocate();
@@ -157,7 +163,7 @@ private:
         levels_[0].b = &r_;
         levels_[0].x = &z_;
         levels_[0].x_alt = &z_alt_;
-        levels_[0].res = &q_;  // q is free during the V-cycle
+        levels_[0].res = &q_;                               // q is free during the V-cycle
         for (std::size_t l = 1; l < levels_.size(); ++l) {  // the vector no longer moves
             levels_[l].b = &levels_[l].own_b;
             levels_[l].x = &levels_[l].own_x;
@@ -179,13 +185,20 @@ private:
     static std::array<std::uint32_t, 3> cell_groups(const Level& level, bool padded)
     {
         const int w = padded ? 4 * level.quads_per_row() : level.width;
-        return gpu::groups_for(k::laplace_setup, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(level.height));
+        return gpu::groups_for(k::laplace_setup, static_cast<std::uint32_t>(w),
+                               static_cast<std::uint32_t>(level.height));
     }
 
     k::LaplacePush push(const Level& level, int mode = 0, const Level* coarse = nullptr) const
     {
-        return {level.width, level.height, channels_, mode, coarse ? coarse->width : 0, coarse ? coarse->height : 0,
-                params_.jacobi_omega, 0};
+        return {level.width,
+                level.height,
+                channels_,
+                mode,
+                coarse ? coarse->width : 0,
+                coarse ? coarse->height : 0,
+                params_.jacobi_omega,
+                0};
     }
 
     std::unique_ptr<gpu::Recorder> recorder() const
@@ -280,10 +293,17 @@ private:
 
     void scalars(gpu::Recorder& rec, int mode, double tol = 0.0, double floor = 0.0, int max_iterations = 0)
     {
-        const k::LaplaceScalarsPush p{mode, static_cast<std::int32_t>(groups0_), channels_, max_iterations,
-                                      static_cast<float>(tol * tol), static_cast<float>(floor * floor), 0, 0};
-        rec.dispatch(k::laplace_scalars, {Binding::buffer(partials_, Access::read), Binding::buffer(state_, Access::read_write)},
-                     p, {1, 1, 1}, "laplace_scalars");
+        const k::LaplaceScalarsPush p{mode,
+                                      static_cast<std::int32_t>(groups0_),
+                                      channels_,
+                                      max_iterations,
+                                      static_cast<float>(tol * tol),
+                                      static_cast<float>(floor * floor),
+                                      0,
+                                      0};
+        rec.dispatch(k::laplace_scalars,
+                     {Binding::buffer(partials_, Access::read), Binding::buffer(state_, Access::read_write)}, p,
+                     {1, 1, 1}, "laplace_scalars");
     }
 
     void refine(gpu::Recorder& rec, int mode)
@@ -310,7 +330,9 @@ private:
     void record_residual(gpu::Recorder& rec, bool of_x64)
     {
         const bool f64 = context_.caps().shader_float64;
-        const gpu::KernelDecl& decl = of_x64 ? k::laplace_residual_x64 : f64 ? k::laplace_residual_f64 : k::laplace_residual;
+        const gpu::KernelDecl& decl = of_x64 ? k::laplace_residual_x64
+                                      : f64  ? k::laplace_residual_f64
+                                             : k::laplace_residual;
         residual(rec, decl, levels_[0], c_, of_x64 ? x64_ : x_, r_, 1, "laplace_residual");
         scalars(rec, 1);
     }
@@ -324,7 +346,8 @@ private:
             const Level& fine = levels_[l];
             const Level& coarse = levels_[l + 1];
             current[l] = pre_smooth(rec, fine);
-            residual(rec, k::laplace_residual, fine, *fine.b, *current[l], *fine.res, 0, l == 0 ? "mg_residual_l0" : "mg_residual");
+            residual(rec, k::laplace_residual, fine, *fine.b, *current[l], *fine.res, 0,
+                     l == 0 ? "mg_residual_l0" : "mg_residual");
             rec.dispatch(k::laplace_restrict,
                          {Binding::buffer(*fine.res, Access::read), Binding::buffer(fine.parent, Access::read),
                           Binding::buffer(*coarse.b, Access::write)},
@@ -337,10 +360,11 @@ private:
                      push(coarsest), {1, 1, 1}, "mg_coarse_solve");
         current[last] = coarsest.x;
         for (std::size_t l = last; l-- > 0;) {
-            rec.dispatch(k::laplace_prolong,
-                         {Binding::buffer(levels_[l].parent, Access::read), Binding::buffer(*current[l + 1], Access::read),
-                          Binding::buffer(*current[l], Access::read_write)},
-                         push(levels_[l], 0, &levels_[l + 1]), quad_groups(levels_[l]), "mg_prolong");
+            rec.dispatch(
+                k::laplace_prolong,
+                {Binding::buffer(levels_[l].parent, Access::read), Binding::buffer(*current[l + 1], Access::read),
+                 Binding::buffer(*current[l], Access::read_write)},
+                push(levels_[l], 0, &levels_[l + 1]), quad_groups(levels_[l]), "mg_prolong");
             current[l] = post_smooth(rec, levels_[l], *current[l]);
         }
         return *current[0];
@@ -416,10 +440,11 @@ private:
 
     void update(gpu::Recorder& rec, int mode, const Buffer& a, const Buffer& b, const Buffer& e, const Buffer& r)
     {
-        rec.dispatch(k::laplace_update,
-                     {Binding::buffer(state_, Access::read), Binding::buffer(a, Access::read), Binding::buffer(b, Access::read),
-                      Binding::buffer(e, Access::read_write), Binding::buffer(r, Access::read_write)},
-                     push(levels_[0], mode), quad_groups(levels_[0]), "pcg_update");
+        rec.dispatch(
+            k::laplace_update,
+            {Binding::buffer(state_, Access::read), Binding::buffer(a, Access::read), Binding::buffer(b, Access::read),
+             Binding::buffer(e, Access::read_write), Binding::buffer(r, Access::read_write)},
+            push(levels_[0], mode), quad_groups(levels_[0]), "pcg_update");
     }
 
     // Starts an inner solve A e = r (r holds the true residual) from e = 0.
@@ -501,7 +526,8 @@ private:
                 record_residual(*rec, true);
                 refine(*rec, 2);
             } else {
-                rec->dispatch(k::laplace_add, {Binding::buffer(e_, Access::read), Binding::buffer(x_, Access::read_write)},
+                rec->dispatch(k::laplace_add,
+                              {Binding::buffer(e_, Access::read), Binding::buffer(x_, Access::read_write)},
                               push(levels_[0]), quad_groups(levels_[0]), "laplace_add");
                 record_residual(*rec, false);
             }
@@ -511,8 +537,7 @@ private:
             const double rel = relative(state_host_);
             result.report.relative_residual = rel;
             result.report.iterations = total;
-            if (rel <= params_.tolerance || outer + 1 >= kMaxOuter ||
-                total >= max_total || !(rel < 0.5 * previous))
+            if (rel <= params_.tolerance || outer + 1 >= kMaxOuter || total >= max_total || !(rel < 0.5 * previous))
                 break;
             previous = rel;
             rec = recorder();  // next refinement step from the residual just computed into r

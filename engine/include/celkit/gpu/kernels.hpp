@@ -44,6 +44,11 @@ struct MaskPush {
 };
 static_assert(sizeof(MaskPush) == 16);
 
+struct CopyPush {
+    std::int32_t count, row;  // vec4s to copy; invocations per row of the dispatch grid
+};
+static_assert(sizeof(CopyPush) == 8);
+
 // Laplace solver (ops/laplace.hpp, shaders/laplace_*.comp). Grid kernels share one push block;
 // `mode` selects a variant per kernel (see each shader's header comment).
 struct LaplacePush {
@@ -81,6 +86,7 @@ extern const KernelDecl log_rows;           // src, smooth, second, weights[2(2r
 extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r+1)]
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
 extern const KernelDecl log_negative_mask;  // response, packed bytes
+extern const KernelDecl copy_vec4;              // src -> dst (bandwidth yardstick of the benches)
 extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> coef, c, x
 extern const KernelDecl laplace_aggregate;      // coef -> member
 extern const KernelDecl laplace_attach;         // coef, member -> parent

@@ -29,10 +29,10 @@ namespace celkit::ops {
 enum class PixelKind : std::uint8_t { outside = 0, free = 1, dirichlet = 2 };
 
 struct LaplaceProblem {
-    ImageU8 kind;     // 1 channel of PixelKind values; defines the grid size
-    ImageF weights;   // 2 channels: right and down edge weights; empty = all 1
-    ImageF values;    // 1-4 channels: Dirichlet values (read at Dirichlet pixels only)
-    ImageF rhs;       // b, same channels as values (read at free pixels only); empty = 0 (Laplace)
+    ImageU8 kind;    // 1 channel of PixelKind values; defines the grid size
+    ImageF weights;  // 2 channels: right and down edge weights; empty = all 1
+    ImageF values;   // 1-4 channels: Dirichlet values (read at Dirichlet pixels only)
+    ImageF rhs;      // b, same channels as values (read at free pixels only); empty = 0 (Laplace)
 
     int width() const { return kind.width(); }
     int height() const { return kind.height(); }
@@ -59,13 +59,13 @@ enum class Smoother { red_black_gauss_seidel, jacobi };
 
 struct LaplaceParams {
     LaplaceMethod method = LaplaceMethod::multigrid;  // the CPU backend maps multigrid -> direct
-    double tolerance = 1e-5;   // relative residual target (see above); ignored by `direct`
-    int max_iterations = 0;    // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
+    double tolerance = 1e-5;                          // relative residual target (see above); ignored by `direct`
+    int max_iterations = 0;                           // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
     Smoother smoother = Smoother::red_black_gauss_seidel;
     // Sweeps per level (red-black: one sweep = red + black). 2 + 2: 20 cycles and 22% less time than
     // 1 + 1 (31 cycles) on the 720x576 cartoon domain of `celkit bench laplace`.
     int pre_smooth = 2, post_smooth = 2;
-    float jacobi_omega = 0.8f;            // damping of Jacobi (as smoother and as baseline)
+    float jacobi_omega = 0.8f;  // damping of Jacobi (as smoother and as baseline)
     // Multigrid: tolerances below this use mixed precision (iterative refinement with the residual and
     // the solution in fp64); at or above it everything is fp32, whose residual floors near 1e-6..1e-5.
     double fp32_floor = 1e-5;
@@ -77,17 +77,17 @@ struct LaplaceParams {
 
 struct LaplaceReport {
     LaplaceMethod method = LaplaceMethod::direct;
-    int iterations = 0;              // cycles / CG or Jacobi iterations (0 for direct)
+    int iterations = 0;  // cycles / CG or Jacobi iterations (0 for direct)
     // True residual (recomputed, not the iteration's estimate), max over channels, of the solution in the
     // solver's working precision: fp64 for direct, cg and mixed-precision multigrid, fp32 otherwise
     // (computed in fp64 arithmetic where the device has it). The returned fp32 image adds its rounding
     // (half an ulp per pixel): relative_residuals() of it floors near 1e-7..1e-6.
     double relative_residual = 0.0;
-    bool converged = false;          // relative_residual <= tolerance (always true for direct)
+    bool converged = false;  // relative_residual <= tolerance (always true for direct)
     bool mixed_precision = false;
-    int levels = 0;                  // multigrid levels
+    int levels = 0;  // multigrid levels
     int free_pixels = 0;
-    int gauge_components = 0;        // components that got an anchor
+    int gauge_components = 0;  // components that got an anchor
 };
 
 struct LaplaceResult {
