@@ -25,7 +25,7 @@ struct DiffuseOptions {
 
 // Opaque pixels (alpha 1.0: 255 in 8-bit, 65535 in 16-bit files) are Dirichlet with their RGB (grey
 // replicated); the rest are free. Unit weights: the weights image stays empty.
-ops::LaplaceProblem membrane_problem(const ImageF& image)
+ops::LaplaceProblem membrane_problem(const ImageF& image, const std::string& path)
 {
     const int w = image.width(), h = image.height();
     const int alpha = image.channels() - 1;
@@ -40,7 +40,7 @@ ops::LaplaceProblem membrane_problem(const ImageF& image)
             p.kind.at(x, y) = static_cast<std::uint8_t>(known ? ops::PixelKind::dirichlet : ops::PixelKind::free);
             for (int c = 0; c < 3; ++c) p.values.at(x, y, c) = known ? image.at(x, y, alpha == 1 ? 0 : c) : 0.0f;
         }
-    if (!any_known) throw InvalidArgument("no known pixel (alpha 255) to fill from");
+    if (!any_known) throw InvalidArgument(path + ": no known pixel (alpha 255) to fill from");
     return p;
 }
 
@@ -51,9 +51,9 @@ int run_diffuse(const DiffuseOptions& o)
         throw IoError(o.output + ": JPEG output is not supported (use .png, .exr or .pfm)");
     const io::LoadedImage loaded = io::read_image(o.input);
     if (loaded.pixels.channels() != 2 && loaded.pixels.channels() != 4)
-        throw InvalidArgument("IN has no alpha channel: diffuse fills pixels whose alpha is below 255 (" + o.input +
-                              " has " + std::to_string(loaded.pixels.channels()) + " channels)");
-    const ops::LaplaceProblem problem = membrane_problem(loaded.pixels);
+        throw InvalidArgument(o.input + " has no alpha channel (" + std::to_string(loaded.pixels.channels()) +
+                              " channels): diffuse fills the pixels whose alpha is below 255");
+    const ops::LaplaceProblem problem = membrane_problem(loaded.pixels, o.input);
 
     std::unique_ptr<gpu::Context> context;
     std::vector<gpu::PassTime> times;
