@@ -7,6 +7,10 @@ celkit_add_shaders(celkit_shaders
   upsample4x.comp
   log_negative_mask.comp
   copy_vec4.comp
+  distance_columns.comp
+  distance_rows.comp
+  distance_jfa.comp
+  distance_signed.comp
   laplace_setup.comp
   laplace_aggregate.comp
   laplace_attach.comp

@@ -3,6 +3,10 @@
 
 #include "celkit/shaders/conv_cols.spv.h"
 #include "celkit/shaders/copy_vec4.spv.h"
+#include "celkit/shaders/distance_columns.spv.h"
+#include "celkit/shaders/distance_jfa.spv.h"
+#include "celkit/shaders/distance_rows.spv.h"
+#include "celkit/shaders/distance_signed.spv.h"
 #include "celkit/shaders/conv_rows.spv.h"
 #include "celkit/shaders/laplace_add.spv.h"
 #include "celkit/shaders/laplace_aggregate.spv.h"
@@ -45,6 +49,13 @@ const KernelDecl log_negative_mask{"log_negative_mask", celkit_spirv_log_negativ
 
 
 const KernelDecl copy_vec4{"copy_vec4", celkit_spirv_copy_vec4, {B, B}, sizeof(CopyPush), {64, 1, 1}};
+
+// Distance passes: one lane per column / row (sequential scans along it), 64 lanes per group; JFA and
+// the signed combination one lane per pixel, 8 x 8.
+const KernelDecl distance_columns{"distance_columns", celkit_spirv_distance_columns, {B, B}, sizeof(DistancePush), {64, 1, 1}};
+const KernelDecl distance_rows{"distance_rows", celkit_spirv_distance_rows, {B, B, B, B, B}, sizeof(DistancePush), {64, 1, 1}};
+const KernelDecl distance_jfa{"distance_jfa", celkit_spirv_distance_jfa, {B, B, B, B, B}, sizeof(JfaPush), {8, 8, 1}};
+const KernelDecl distance_signed{"distance_signed", celkit_spirv_distance_signed, {B, B, B, B, B}, sizeof(DistancePush), {8, 8, 1}};
 
 // Laplace quad kernels: 8 x 8 lanes, each over kLaplaceBlock quads (4 cells) of a row, so a workgroup
 // covers 128 x 8 cells; the setup-time kernels one (padded) cell per lane, 64 along x. The dot-product

@@ -49,6 +49,16 @@ struct CopyPush {
 };
 static_assert(sizeof(CopyPush) == 8);
 
+// Distance transforms (ops/distance.hpp, shaders/distance_*.comp).
+struct DistancePush {
+    std::int32_t width, height, flag, pad;  // flag: invert (columns), with_nearest (rows, signed)
+};
+static_assert(sizeof(DistancePush) == 16);
+struct JfaPush {
+    std::int32_t width, height, mode, step, invert, with_nearest, pad0, pad1;
+};
+static_assert(sizeof(JfaPush) == 32);
+
 // Laplace solver (ops/laplace.hpp, shaders/laplace_*.comp). Grid kernels share one push block;
 // `mode` selects a variant per kernel (see each shader's header comment).
 struct LaplacePush {
@@ -87,6 +97,10 @@ extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
 extern const KernelDecl log_negative_mask;  // response, packed bytes
 extern const KernelDecl copy_vec4;              // src -> dst (bandwidth yardstick of the benches)
+extern const KernelDecl distance_columns;       // features -> nearest feature row per column (1 lane/column)
+extern const KernelDecl distance_rows;          // near rows, scratch v, z -> distance, nearest (1 lane/row)
+extern const KernelDecl distance_jfa;           // features, seeds in -> seeds out | distance, nearest
+extern const KernelDecl distance_signed;        // features, inside distance/nearest -> signed (in place)
 extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> coef, c, x
 extern const KernelDecl laplace_aggregate;      // coef -> member
 extern const KernelDecl laplace_attach;         // coef, member -> parent

@@ -1,0 +1,163 @@
+// GPU distance transforms (ops/distance.hpp): the exact separable EDT as a column pass and a row pass
+// (one lane per column / row, shaders/distance_columns.comp and distance_rows.comp), and jump flooding
+// with a final step-1 pass (JFA+1, shaders/distance_jfa.comp). A signed transform runs the chosen
+// method on the features and on their complement and combines them on the GPU (distance_signed.comp).
+// One submit: upload the mask, the passes, read back distance and nearest.
+#include <algorithm>
+#include <string>
+
+#include "celkit/gpu/context.hpp"
+#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/memory.hpp"
+#include "celkit/gpu/recorder.hpp"
+#include "celkit/ops/distance.hpp"
+
+namespace celkit::ops {
+
+namespace {
+
+namespace k = gpu::kernels;
+using gpu::Access;
+using gpu::Binding;
+using gpu::Buffer;
+
+Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
+{
+    return Buffer(context, std::max<VkDeviceSize>(bytes, 16),
+                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                  gpu::MemoryUsage::device_local);
+}
+
+struct Field {  // one unsigned transform's outputs
+    Buffer dist, nearest;
+};
+
+class GpuDistance {
+public:
+    GpuDistance(gpu::Context& context, gpu::Recorder& rec, const ImageU8& features, const DistanceParams& params)
+        : context_(context), rec_(rec), params_(params), width_(features.width()), height_(features.height())
+    {
+        const VkDeviceSize n = cells();
+        features_ = make_buffer(context, (n + 3) / 4 * 4);
+        rec.upload(features_, std::as_bytes(features.data()));
+        if (params.method == DistanceMethod::exact) {
+            near_row_ = make_buffer(context, n * 4);
+            v_ = make_buffer(context, n * 4);
+            z_ = make_buffer(context, (n + static_cast<VkDeviceSize>(height_)) * 4);
+        } else {
+            seeds_[0] = make_buffer(context, n * 4);
+            seeds_[1] = make_buffer(context, n * 4);
+        }
+    }
+
+    VkDeviceSize cells() const { return VkDeviceSize{static_cast<std::uint32_t>(width_)} * static_cast<std::uint32_t>(height_); }
+
+    Field run(bool invert)
+    {
+        Field f{make_buffer(context_, cells() * 4), make_buffer(context_, params_.nearest ? cells() * 8 : 16)};
+        if (params_.method == DistanceMethod::exact)
+            exact(invert, f);
+        else
+            jfa(invert, f);
+        return f;
+    }
+
+    void combine_signed(const Field& outside, const Field& inside)
+    {
+        const k::DistancePush push{width_, height_, params_.nearest ? 1 : 0, 0};
+        rec_.dispatch(k::distance_signed,
+                      {Binding::buffer(features_, Access::read), Binding::buffer(inside.dist, Access::read),
+                       Binding::buffer(inside.nearest, Access::read), Binding::buffer(outside.dist, Access::read_write),
+                       Binding::buffer(outside.nearest, Access::read_write)},
+                      push, gpu::groups_for(k::distance_signed, static_cast<std::uint32_t>(width_), static_cast<std::uint32_t>(height_)),
+                      "distance_signed");
+    }
+
+private:
+    void exact(bool invert, const Field& f)
+    {
+        const k::DistancePush columns{width_, height_, invert ? 1 : 0, 0};
+        rec_.dispatch(k::distance_columns, {Binding::buffer(features_, Access::read), Binding::buffer(near_row_, Access::read_write)},
+                      columns, gpu::groups_for(k::distance_columns, static_cast<std::uint32_t>(width_)), "distance_columns");
+        const k::DistancePush rows{width_, height_, params_.nearest ? 1 : 0, 0};
+        rec_.dispatch(k::distance_rows,
+                      {Binding::buffer(near_row_, Access::read), Binding::buffer(v_, Access::read_write),
+                       Binding::buffer(z_, Access::read_write), Binding::buffer(f.dist, Access::write),
+                       Binding::buffer(f.nearest, Access::write)},
+                      rows, gpu::groups_for(k::distance_rows, static_cast<std::uint32_t>(height_)), "distance_rows");
+    }
+
+    void jfa(bool invert, const Field& f)
+    {
+        const auto groups = gpu::groups_for(k::distance_jfa, static_cast<std::uint32_t>(width_), static_cast<std::uint32_t>(height_));
+        k::JfaPush push{width_, height_, 0, 0, invert ? 1 : 0, params_.nearest ? 1 : 0, 0, 0};
+        auto pass = [&](int mode, int step, int from, const Field* out) {
+            push.mode = mode;
+            push.step = step;
+            const Buffer& dummy_dist = out ? out->dist : seeds_[from];
+            const Buffer& dummy_near = out ? out->nearest : seeds_[from];
+            rec_.dispatch(k::distance_jfa,
+                          {Binding::buffer(features_, Access::read), Binding::buffer(seeds_[from], Access::read),
+                           Binding::buffer(seeds_[1 - from], Access::write), Binding::buffer(dummy_dist, Access::write),
+                           Binding::buffer(dummy_near, Access::write)},
+                          push, groups, mode == 0 ? "jfa_init" : mode == 1 ? "jfa_step" : "jfa_finish");
+        };
+        // Seeds ping-pong: init writes seeds_[1]; each step reads `cur` and writes the other.
+        pass(0, 0, 0, nullptr);
+        int cur = 1;
+        int step = 1;
+        while (step * 2 < std::max(width_, height_)) step *= 2;
+        for (; step >= 1; step /= 2) {
+            pass(1, step, cur, nullptr);
+            cur = 1 - cur;
+        }
+        pass(1, 1, cur, nullptr);  // JFA+1: one more step of 1 fixes most of the remaining errors
+        cur = 1 - cur;
+        pass(2, 0, cur, &f);
+    }
+
+    gpu::Context& context_;
+    gpu::Recorder& rec_;
+    const DistanceParams& params_;
+    int width_, height_;
+    Buffer features_, near_row_, v_, z_;
+    Buffer seeds_[2];
+};
+
+}  // namespace
+
+DistanceResult distance_transform_gpu(const ImageU8& features, const DistanceParams& params, gpu::Context& context,
+                                      std::vector<gpu::PassTime>* pass_times)
+{
+    if (features.empty() || features.channels() != 1) throw InvalidArgument("distance: features must be a 1-channel mask");
+    if (params.method == DistanceMethod::chamfer) throw InvalidArgument("distance: chamfer runs on the CPU backend");
+    if (features.width() > 65535 || features.height() > 32767)
+        throw InvalidArgument("distance: the GPU transforms take images up to 65535 x 32767 pixels");
+    const auto count = static_cast<std::size_t>(std::count_if(features.data().begin(), features.data().end(),
+                                                              [](std::uint8_t v) { return v != 0; }));
+    const bool none = count == 0, all = count == features.data().size();
+    if (!params.allow_empty && (none || (params.signed_distance && all)))
+        throw InvalidArgument(none ? "distance: no feature pixel (use allow_empty for +inf distances)"
+                                   : "distance: every pixel is a feature, so the signed transform has no outside "
+                                     "(use allow_empty for -inf inside)");
+    gpu::Recorder rec(context, pass_times ? 64u : 0u);
+    GpuDistance transform(context, rec, features, params);
+    const Field outside = transform.run(false);
+    Field inside;
+    if (params.signed_distance) {
+        inside = transform.run(true);
+        transform.combine_signed(outside, inside);
+    }
+    DistanceResult result;
+    result.distance = ImageF(features.width(), features.height(), 1);
+    rec.download(outside.dist, std::as_writable_bytes(result.distance.data()));
+    if (params.nearest) {
+        result.nearest = ImageF(features.width(), features.height(), 2);
+        rec.download(outside.nearest, std::as_writable_bytes(result.nearest.data()));
+    }
+    auto times = rec.submit();
+    if (pass_times) pass_times->insert(pass_times->end(), times.begin(), times.end());
+    return result;
+}
+
+}  // namespace celkit::ops
