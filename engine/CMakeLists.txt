@@ -28,6 +28,8 @@ set(CELKIT_OPS_SOURCES
   src/ops/laplace_problem.cpp
   src/ops/laplace_cpu.cpp
   src/ops/laplace_gpu.cpp
+  src/ops/distance_cpu.cpp
+  src/ops/distance_gpu.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES})

@@ -10,6 +10,8 @@ add_executable(celkit_tests
   test_filters_conformance.cpp
   test_laplace_cpu.cpp
   test_laplace_conformance.cpp
+  test_distance_cpu.cpp
+  test_distance_conformance.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)

@@ -93,6 +93,57 @@ echo "keep me" >"$work/existing.png"
 expect_fail "diffuse failure keeps existing output" "" "no known pixel" diffuse --backend cpu "$assets/samples/diffuse_transparent.png" "$work/existing.png"
 check "diffuse: existing output untouched" grep -q "keep me" "$work/existing.png"
 
+# distance: distance transform of the line art (dark pixels), CPU and GPU, and its bad input.
+blank="$assets/samples/diffuse_transparent.png"  # all transparent: white paper, no feature pixel
+"$celkit" distance --help >"$work/help" 2>&1
+check "distance help lists --method" grep -q -- "--method" "$work/help"
+check "bench distance runs" "$celkit" bench distance --sizes 33x21 --repeat 1 >/dev/null
+"$celkit" distance --backend cpu "$sample" "$work/dist.exr" >"$work/stdout" 2>"$work/stderr"
+check "distance cpu writes an EXR" test -s "$work/dist.exr"
+check "distance cpu: summary names method and backend" grep -q "exact on cpu" "$work/stdout"
+check "distance cpu: nothing on stderr" test ! -s "$work/stderr"
+"$celkit" distance --backend cpu "$sample" "$work/dist.png" >/dev/null
+check "distance cpu writes a PNG view" test -s "$work/dist.png"
+"$celkit" distance --backend cpu --nearest "$work/near.exr" "$sample" "$work/dist2.pfm" >"$work/stdout"
+check "distance --nearest writes an EXR" test -s "$work/near.exr"
+check "distance --nearest: distances as PFM" test -s "$work/dist2.pfm"
+"$celkit" distance --backend cpu --signed "$sample" "$work/signed.exr" >"$work/stdout"
+check "distance --signed writes an EXR" test -s "$work/signed.exr"
+check "distance --signed: summary says signed" grep -q "signed distance" "$work/stdout"
+"$celkit" distance --method chamfer --nearest "$work/near-chamfer.pfm" "$sample" "$work/chamfer.png" >"$work/stdout"
+check "distance chamfer writes a PNG" test -s "$work/chamfer.png"
+check "distance chamfer: nearest as PFM" test -s "$work/near-chamfer.pfm"
+check "distance chamfer runs on the CPU" grep -q "chamfer on cpu" "$work/stdout"
+if [ -s "$work/mask.pfm" ]; then
+    "$celkit" distance --backend cpu --mask "$work/mask.pfm" "$work/from-mask.exr" >/dev/null
+    check "distance --mask writes an EXR" test -s "$work/from-mask.exr"
+fi
+"$celkit" distance --backend cpu --allow-empty "$blank" "$work/empty.exr" >/dev/null
+check "distance --allow-empty without features writes an EXR" test -s "$work/empty.exr"
+for method in exact jfa; do
+    "$celkit" distance --backend gpu --method "$method" --nearest "$work/near-$method-gpu.exr" "$sample" \
+        "$work/dist-$method-gpu.exr" >/dev/null 2>"$work/stderr"
+    check "distance gpu $method runs" test -s "$work/dist-$method-gpu.exr"
+    check "distance gpu $method: nearest written" test -s "$work/near-$method-gpu.exr"
+    check "distance gpu $method: no validation errors" test ! -s "$work/stderr"
+done
+
+expect_fail "distance missing input" "$work/x1.exr" "no such file" distance "$work/nope.png" "$work/x1.exr"
+expect_fail "distance --nearest png" "$work/x2.exr" "nearest.*exr" distance --nearest "$work/x2n.png" "$sample" "$work/x2.exr"
+check "distance --nearest png: no nearest file" test ! -e "$work/x2n.png"
+expect_fail "distance unknown method" "$work/x3.exr" "method" distance --method manhattan "$sample" "$work/x3.exr"
+expect_fail "distance threshold 2" "$work/x4.exr" "threshold" distance --threshold 2 "$sample" "$work/x4.exr"
+expect_fail "distance no feature" "$work/x5.exr" "no feature pixel" distance --backend cpu "$blank" "$work/x5.exr"
+expect_fail "distance no feature (gpu)" "$work/x5g.exr" "no feature pixel" distance --backend gpu "$blank" "$work/x5g.exr"
+expect_fail "distance jfa on cpu" "$work/x6.exr" "jfa.*gpu" distance --method jfa --backend cpu "$sample" "$work/x6.exr"
+expect_fail "distance chamfer on gpu" "$work/x7.exr" "chamfer.*cpu" distance --method chamfer --backend gpu "$sample" "$work/x7.exr"
+# empty.exr holds +inf everywhere: as a --mask every pixel is a feature.
+expect_fail "distance signed, all features" "$work/x8.exr" "every pixel is a feature" distance --backend cpu --signed --mask "$work/empty.exr" "$work/x8.exr"
+expect_fail "distance jpeg output" "$work/x9.jpg" "jpeg" distance "$sample" "$work/x9.jpg"
+echo "keep me" >"$work/existing-dist.exr"
+expect_fail "distance failure keeps existing output" "" "no feature pixel" distance --backend cpu "$blank" "$work/existing-dist.exr"
+check "distance: existing output untouched" grep -q "keep me" "$work/existing-dist.exr"
+
 echo "keep me" >"$work/existing.exr"
 expect_fail "failure keeps existing output" "" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/existing.exr"
 check "existing output untouched" grep -q "keep me" "$work/existing.exr"

@@ -18,8 +18,10 @@ int main(int argc, char** argv)
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
         return std::string("celkit: error: ") + e.what() + " (see --help)\n";
     });
-    const std::vector<celkit::cli::Command> commands{celkit::cli::add_devices_command(app), celkit::cli::add_filter_command(app),
-                                       celkit::cli::add_diffuse_command(app), celkit::cli::add_bench_command(app)};
+    const std::vector<celkit::cli::Command> commands{
+        celkit::cli::add_devices_command(app), celkit::cli::add_filter_command(app),
+        celkit::cli::add_diffuse_command(app), celkit::cli::add_distance_command(app),
+        celkit::cli::add_bench_command(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

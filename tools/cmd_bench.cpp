@@ -1,4 +1,5 @@
-// `celkit bench filters` (and the entry of `bench laplace`, bench_laplace.cpp): CPU reference vs GPU per operator and size, medians side by side. GPU time is
+// `celkit bench filters` (and the entry of `bench laplace` and `bench distance`, bench_laplace.cpp and
+// bench_distance.cpp): CPU reference vs GPU per operator and size, medians side by side. GPU time is
 // given twice: kernels only (timestamps, the cost inside a frame that keeps data on the GPU) and wall
 // clock of the whole call (upload, kernels, readback, submit and wait).
 #include <algorithm>
@@ -73,6 +74,11 @@ int run_bench(const BenchOptions& o)
         for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
         return run_bench_laplace(sizes, o.repeat, o.methods);
     }
+    if (o.what == "distance") {
+        std::vector<std::pair<int, int>> sizes;
+        for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
+        return run_bench_distance(sizes, o.repeat);
+    }
     std::unique_ptr<gpu::Context> context;
     const ops::Exec gpu_exec = o.backend.resolve(context);
     if (gpu_exec.backend != ops::Backend::gpu) throw Error("bench needs a Vulkan device (none found)");
@@ -129,7 +135,9 @@ Command add_bench_command(CLI::App& app)
 {
     auto o = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
-    cmd->add_option("what", o->what, "filters | laplace")->required()->check(CLI::IsMember({"filters", "laplace"}));
+    cmd->add_option("what", o->what, "filters | laplace | distance")
+        ->required()
+        ->check(CLI::IsMember({"filters", "laplace", "distance"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))

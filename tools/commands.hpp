@@ -29,6 +29,10 @@ double median(std::vector<double> v);
 // `celkit bench laplace` (bench_laplace.cpp).
 int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat, const std::vector<std::string>& methods);
 Command add_diffuse_command(CLI::App& app);
+Command add_distance_command(CLI::App& app);
+
+// `celkit bench distance` (bench_distance.cpp).
+int run_bench_distance(const std::vector<std::pair<int, int>>& sizes, int repeat);
 
 // Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a
 // note on stderr), "cpu" or "gpu". CELKIT_VALIDATION=1 turns the validation layer on.
