@@ -4,9 +4,22 @@ add_executable(celkit_cli celkit.cpp backend_choice.cpp cmd_devices.cpp cmd_filt
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 target_link_libraries(celkit_cli PRIVATE celkit CLI11::CLI11)
 
-# Optional: OpenCV's distance transform as a yardstick in `celkit bench distance` (not required).
+# Optional: OpenCV's distance transform as a yardstick in `celkit bench distance` (not required). The
+# CMake package comes with Debian's libopencv-dev; libopencv-imgproc-dev alone ships headers and
+# libraries only, so look for those too.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
+if(NOT OpenCV_FOUND)
+  find_path(CELKIT_OPENCV_INCLUDE opencv2/imgproc.hpp PATH_SUFFIXES opencv4)
+  find_library(CELKIT_OPENCV_CORE opencv_core)
+  find_library(CELKIT_OPENCV_IMGPROC opencv_imgproc)
+  if(CELKIT_OPENCV_INCLUDE AND CELKIT_OPENCV_CORE AND CELKIT_OPENCV_IMGPROC)
+    set(OpenCV_FOUND TRUE)
+    set(OpenCV_INCLUDE_DIRS ${CELKIT_OPENCV_INCLUDE})
+    set(OpenCV_LIBS ${CELKIT_OPENCV_IMGPROC} ${CELKIT_OPENCV_CORE})
+  endif()
+endif()
 if(OpenCV_FOUND)
+  message(STATUS "celkit: OpenCV found, `bench distance` compares with cv::distanceTransform")
   target_compile_definitions(celkit_cli PRIVATE CELKIT_HAVE_OPENCV)
   target_include_directories(celkit_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(celkit_cli PRIVATE ${OpenCV_LIBS})
