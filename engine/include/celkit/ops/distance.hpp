@@ -12,6 +12,7 @@
 // `allow_empty` distances of +inf and nearest (-1, -1); likewise for the complement when signed.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "celkit/core/image.hpp"
