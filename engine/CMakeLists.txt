@@ -5,6 +5,7 @@ set(CELKIT_CORE_SOURCES
   src/core/png_io.cpp
   src/core/exr_io.cpp
   src/core/pfm_io.cpp
+  src/core/scene.cpp
 )
 
 set(CELKIT_GPU_SOURCES
@@ -36,4 +37,4 @@ add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_
 target_include_directories(celkit PUBLIC include PRIVATE src)
 target_link_libraries(celkit
   PUBLIC Vulkan::Vulkan
-  PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen)
+  PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(celkit_tests
   test_main.cpp
   test_image_io.cpp
+  test_scene.cpp
   test_gpu_core.cpp
   test_filter_kernels.cpp
   test_filters_cpu.cpp

@@ -1,0 +1,642 @@
+// Scene files: JSON parsing (nlohmann-json) with validation that names the JSON path of every problem,
+// the canonical writer, and the frame-bounds check of the points. The format is in core/scene.hpp.
+#include "celkit/core/scene.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <span>
+#include <system_error>
+
+#include "celkit/core/error.hpp"
+#include "celkit/core/image_io.hpp"
+
+namespace celkit {
+namespace {
+
+using nlohmann::json;
+using ordered = nlohmann::ordered_json;  // the writer keeps the documented key order
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem)
+{
+    throw InvalidArgument(path + ": " + problem);
+}
+
+std::string key_path(const std::string& path, std::string_view key)
+{
+    return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string index_path(const std::string& path, std::size_t i)
+{
+    return path + "[" + std::to_string(i) + "]";
+}
+
+// Shortest text that reads back as the same float ("0.4", not "0.4000000059604645").
+std::string float_text(float v)
+{
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, result.ptr);
+}
+
+std::string number_text(double v)
+{
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, result.ptr);
+}
+
+// The value written for a float: an integer when it is one ("3", not "3.0"), else the double nearest its
+// shortest decimal text, so that the file shows "0.4".
+ordered tidy(float v)
+{
+    if (std::isfinite(v) && v == std::trunc(v) && std::fabs(v) < 1e15f) return static_cast<std::int64_t>(v);
+    return std::strtod(float_text(v).c_str(), nullptr);
+}
+
+// Pretty printing with arrays of numbers (points, vectors) on one line. Recursive over the writer's own
+// tree, which is at most five levels deep.
+void write_pretty(const ordered& j, int indent, std::string& out)
+{
+    const std::string pad(static_cast<std::size_t>(indent + 4), ' ');
+    bool flat = j.is_array();
+    for (const auto& element : j) flat = flat && element.is_primitive();
+    if (!j.is_structured() || j.empty() || flat) {
+        if (!j.is_array() || j.empty()) {
+            out += j.dump();
+            return;
+        }
+        out += "[";
+        for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + j[i].dump();
+        out += "]";
+        return;
+    }
+    out += j.is_array() ? "[\n" : "{\n";
+    bool first = true;
+    for (const auto& item : j.items()) {
+        out += first ? "" : ",\n";
+        first = false;
+        out += pad;
+        if (j.is_object()) out += ordered(item.key()).dump() + ": ";
+        write_pretty(item.value(), indent + 4, out);
+    }
+    out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + (j.is_array() ? "]" : "}");
+}
+
+std::string quote_text(std::string_view s)
+{
+    // Names in messages come from valid JSON strings; dump() escapes quotes and control characters.
+    return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+// Object with only the listed keys.
+const json& object_at(const json& j, const std::string& path, std::initializer_list<std::string_view> known)
+{
+    if (!j.is_object())
+        fail(path.empty() ? "top level" : path, std::string("expected an object, got ") + j.type_name());
+    for (const auto& item : j.items()) {
+        bool found = false;
+        for (const auto k : known) found = found || item.key() == k;
+        if (!found) {
+            std::string list;
+            for (const auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+            fail(key_path(path, item.key()), "unknown key (known: " + list + ")");
+        }
+    }
+    return j;
+}
+
+const json& array_at(const json& j, const std::string& path, bool allow_empty)
+{
+    if (!j.is_array()) fail(path, std::string("expected an array, got ") + j.type_name());
+    if (!allow_empty && j.empty()) fail(path, "must not be empty");
+    return j;
+}
+
+float number_at(const json& j, const std::string& path)
+{
+    if (!j.is_number()) fail(path, std::string("expected a number, got ") + j.type_name());
+    const double d = j.get<double>();
+    const auto f = static_cast<float>(d);
+    if (!std::isfinite(d) || !std::isfinite(f)) fail(path, "must be a finite number (got " + number_text(d) + ")");
+    return f;
+}
+
+int integer_at(const json& j, const std::string& path)
+{
+    if (!j.is_number()) fail(path, std::string("expected an integer, got ") + j.type_name());
+    const double d = j.get<double>();
+    // Integers written as 3.0 are accepted; the range keeps the conversion exact.
+    if (!(std::abs(d) < 1e9) || d != std::floor(d)) fail(path, "expected an integer, got " + number_text(d));
+    return static_cast<int>(d);
+}
+
+bool bool_at(const json& j, const std::string& path)
+{
+    if (!j.is_boolean()) fail(path, std::string("expected true or false, got ") + j.type_name());
+    return j.get<bool>();
+}
+
+const std::string& string_at(const json& j, const std::string& path)
+{
+    if (!j.is_string()) fail(path, std::string("expected a string, got ") + j.type_name());
+    return j.get_ref<const std::string&>();
+}
+
+const std::string& file_at(const json& j, const std::string& path)
+{
+    if (!j.is_string()) fail(path, std::string("expected a file path (string), got ") + j.type_name());
+    const auto& s = j.get_ref<const std::string&>();
+    if (s.empty()) fail(path, "expected a file path, got an empty string");
+    return s;
+}
+
+std::array<float, 2> pair_at(const json& j, const std::string& path)
+{
+    if (!j.is_array() || j.size() != 2)
+        fail(path, std::string("expected [x, y], got ") +
+                       (j.is_array() ? "an array of " + std::to_string(j.size()) : std::string(j.type_name())));
+    return {number_at(j[0], index_path(path, 0)), number_at(j[1], index_path(path, 1))};
+}
+
+ScenePoint point_at(const json& j, const std::string& path)
+{
+    const auto p = pair_at(j, path);
+    return {p[0], p[1]};
+}
+
+std::vector<ScenePoint> points_at(const json& j, const std::string& path, std::size_t min_count)
+{
+    array_at(j, path, true);
+    if (j.size() < min_count)
+        fail(path, "needs at least " + std::to_string(min_count) + (min_count == 1 ? " point" : " points") + ", got " +
+                       std::to_string(j.size()));
+    std::vector<ScenePoint> points;
+    for (std::size_t i = 0; i < j.size(); ++i) points.push_back(point_at(j[i], index_path(path, i)));
+    return points;
+}
+
+int hex_digit(char c)
+{
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+std::array<float, 3> color_at(const json& j, const std::string& path)
+{
+    const std::string expected = "expected a string like \"#rrggbb\", got ";
+    if (!j.is_string()) fail(path, expected + j.type_name());
+    const auto& s = j.get_ref<const std::string&>();
+    bool ok = s.size() == 7 && s[0] == '#';
+    for (std::size_t i = 1; ok && i < 7; ++i) ok = hex_digit(s[i]) >= 0;
+    if (!ok) fail(path, expected + quote_text(s));
+    std::array<float, 3> rgb{};
+    for (std::size_t c = 0; c < 3; ++c)
+        rgb[c] = static_cast<float>(hex_digit(s[1 + 2 * c]) * 16 + hex_digit(s[2 + 2 * c])) / 255.0f;
+    return rgb;
+}
+
+float range_at(const json& j, const std::string& path, float lo, float hi)
+{
+    const float v = number_at(j, path);
+    if (v < lo || v > hi)
+        fail(path, "must be in [" + float_text(lo) + ", " + float_text(hi) + "] (got " + float_text(v) + ")");
+    return v;
+}
+
+float positive_at(const json& j, const std::string& path)
+{
+    const float v = number_at(j, path);
+    if (!(v > 0.0f)) fail(path, "must be > 0 (got " + float_text(v) + ")");
+    return v;
+}
+
+Label parse_label(const json& j, const std::string& path, const std::filesystem::path& base_dir)
+{
+    object_at(j, path, {"name", "transparent", "color", "texture", "scale", "rotation", "offset"});
+    Label label;
+    if (!j.contains("name")) fail(path, "missing \"name\"");
+    label.name = string_at(j["name"], key_path(path, "name"));
+    if (label.name.empty()) fail(key_path(path, "name"), "must not be empty");
+
+    const bool transparent = j.contains("transparent") && bool_at(j["transparent"], key_path(path, "transparent"));
+    const int kinds = int(transparent) + int(j.contains("color")) + int(j.contains("texture"));
+    if (kinds != 1)
+        fail(path, std::string(kinds == 0 ? "needs" : "must have only") +
+                       " one of \"transparent\": true, \"color\" or \"texture\"");
+    for (const char* key : {"scale", "rotation", "offset"})
+        if (j.contains(key) && !j.contains("texture")) fail(key_path(path, key), "only allowed with \"texture\"");
+
+    if (transparent) {
+        label.kind = LabelKind::transparent;
+    } else if (j.contains("color")) {
+        label.kind = LabelKind::color;
+        label.color = color_at(j["color"], key_path(path, "color"));
+    } else {
+        label.kind = LabelKind::texture;
+        label.texture_name = file_at(j["texture"], key_path(path, "texture"));
+        label.texture = base_dir / label.texture_name;
+        if (j.contains("scale")) label.scale = positive_at(j["scale"], key_path(path, "scale"));
+        if (j.contains("rotation")) label.rotation = number_at(j["rotation"], key_path(path, "rotation"));
+        if (j.contains("offset")) label.offset = pair_at(j["offset"], key_path(path, "offset"));
+    }
+    return label;
+}
+
+Scribble parse_scribble(const json& j, const std::string& path, const std::vector<Label>& labels)
+{
+    object_at(j, path, {"label", "points", "width", "hard"});
+    Scribble s;
+    if (!j.contains("label")) fail(path, "missing \"label\"");
+    const std::string& name = string_at(j["label"], key_path(path, "label"));
+    s.label = -1;
+    for (std::size_t i = 0; i < labels.size() && s.label < 0; ++i)
+        if (labels[i].name == name) s.label = static_cast<int>(i);
+    if (s.label < 0) fail(key_path(path, "label"), "no label named " + quote_text(name));
+    if (!j.contains("points")) fail(path, "missing \"points\"");
+    s.points = points_at(j["points"], key_path(path, "points"), 1);
+    if (j.contains("width")) s.width = positive_at(j["width"], key_path(path, "width"));
+    if (j.contains("hard")) s.hard = bool_at(j["hard"], key_path(path, "hard"));
+    return s;
+}
+
+DepthConstraint parse_depth(const json& j, const std::string& path)
+{
+    object_at(j, path, {"front", "back", "equal"});
+    DepthConstraint d;
+    const bool pair = j.contains("front") || j.contains("back");
+    if (pair == j.contains("equal"))
+        fail(path, pair ? "has both \"front\"/\"back\" and \"equal\"; give one"
+                        : "needs \"front\" and \"back\", or \"equal\"");
+    if (pair) {
+        if (!j.contains("front")) fail(path, "has \"back\" but no \"front\"");
+        if (!j.contains("back")) fail(path, "has \"front\" but no \"back\"");
+        d.kind = DepthKind::front_back;
+        d.front = point_at(j["front"], key_path(path, "front"));
+        d.back = point_at(j["back"], key_path(path, "back"));
+    } else {
+        d.kind = DepthKind::equal;
+        d.equal = points_at(j["equal"], key_path(path, "equal"), 2);
+    }
+    return d;
+}
+
+Pin parse_pin(const json& j, const std::string& path, std::size_t frame_count)
+{
+    object_at(j, path, {"frame", "from", "to"});
+    Pin pin;
+    for (const char* key : {"frame", "from", "to"})
+        if (!j.contains(key)) fail(path, std::string("missing \"") + key + "\"");
+    pin.frame = integer_at(j["frame"], key_path(path, "frame"));
+    if (pin.frame < 2 || static_cast<std::size_t>(pin.frame) > frame_count)
+        fail(key_path(path, "frame"), "must be in 2.." + std::to_string(frame_count) +
+                                          " (frame 1 is the reference; got " + std::to_string(pin.frame) + ")");
+    pin.from = point_at(j["from"], key_path(path, "from"));
+    pin.to = point_at(j["to"], key_path(path, "to"));
+    return pin;
+}
+
+Scene parse_document(const json& root, const std::filesystem::path& base_dir)
+{
+    object_at(root, "", {"frames", "labels", "scribbles", "depth", "shading", "rounding", "occlusion", "pins", "fps"});
+    Scene scene;
+    scene.base_dir = base_dir;
+    for (const char* key : {"frames", "labels"})
+        if (!root.contains(key)) fail("top level", std::string("missing \"") + key + "\"");
+
+    const json& frames = array_at(root["frames"], "frames", false);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        scene.frame_names.push_back(file_at(frames[i], index_path("frames", i)));
+        scene.frames.push_back(base_dir / scene.frame_names.back());
+    }
+
+    const json& labels = array_at(root["labels"], "labels", true);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        const std::string path = index_path("labels", i);
+        scene.labels.push_back(parse_label(labels[i], path, base_dir));
+        for (std::size_t k = 0; k + 1 < scene.labels.size(); ++k)
+            if (scene.labels[k].name == scene.labels.back().name)
+                fail(key_path(path, "name"), "duplicate label name " + quote_text(scene.labels[k].name) +
+                                                 " (also labels[" + std::to_string(k) + "])");
+    }
+
+    if (root.contains("scribbles")) {
+        const json& scribbles = array_at(root["scribbles"], "scribbles", true);
+        for (std::size_t i = 0; i < scribbles.size(); ++i)
+            scene.scribbles.push_back(parse_scribble(scribbles[i], index_path("scribbles", i), scene.labels));
+    }
+    if (root.contains("depth")) {
+        const json& depth = array_at(root["depth"], "depth", true);
+        for (std::size_t i = 0; i < depth.size(); ++i)
+            scene.depth.push_back(parse_depth(depth[i], index_path("depth", i)));
+    }
+    if (root.contains("shading")) {
+        const json& j = object_at(root["shading"], "shading", {"light", "ambient"});
+        if (j.contains("light")) {
+            const json& light = j["light"];
+            if (!light.is_array() || light.size() != 3)
+                fail("shading.light", std::string("expected [x, y, z], got ") +
+                                          (light.is_array() ? "an array of " + std::to_string(light.size())
+                                                            : std::string(light.type_name())));
+            double length2 = 0.0;
+            for (std::size_t c = 0; c < 3; ++c) {
+                scene.shading.light[c] = number_at(light[c], index_path("shading.light", c));
+                length2 += double(scene.shading.light[c]) * double(scene.shading.light[c]);
+            }
+            if (!(length2 > 0.0)) fail("shading.light", "must not be the zero vector");
+        }
+        if (j.contains("ambient")) scene.shading.ambient = range_at(j["ambient"], "shading.ambient", 0.0f, 1.0f);
+    }
+    if (root.contains("rounding")) {
+        const json& j = object_at(root["rounding"], "rounding", {"strength"});
+        if (j.contains("strength")) {
+            scene.rounding.strength = number_at(j["strength"], "rounding.strength");
+            if (scene.rounding.strength < 0.0f)
+                fail("rounding.strength", "must be >= 0 (got " + float_text(scene.rounding.strength) + ")");
+        }
+    }
+    if (root.contains("occlusion")) {
+        const json& j = object_at(root["occlusion"], "occlusion", {"radius", "strength"});
+        if (j.contains("radius")) scene.occlusion.radius = positive_at(j["radius"], "occlusion.radius");
+        if (j.contains("strength"))
+            scene.occlusion.strength = range_at(j["strength"], "occlusion.strength", 0.0f, 1.0f);
+    }
+    if (root.contains("pins")) {
+        const json& pins = array_at(root["pins"], "pins", true);
+        for (std::size_t i = 0; i < pins.size(); ++i)
+            scene.pins.push_back(parse_pin(pins[i], index_path("pins", i), scene.frames.size()));
+    }
+    if (root.contains("fps")) scene.fps = positive_at(root["fps"], "fps");
+    return scene;
+}
+
+// Tracks the JSON path during parsing so that a duplicate key (which nlohmann would silently resolve to
+// the last value) is reported with its path. Iterative: one entry per open array/object.
+class DuplicateKeyCheck {
+public:
+    bool operator()(int /*depth*/, json::parse_event_t event, json& parsed)
+    {
+        switch (event) {
+            case json::parse_event_t::object_start:
+                open_.push_back({false, 0, {}, {}});
+                break;
+            case json::parse_event_t::array_start:
+                open_.push_back({true, 0, {}, {}});
+                break;
+            case json::parse_event_t::key: {
+                Open& o = open_.back();
+                o.key = parsed.get<std::string>();
+                if (!o.keys.insert(o.key).second) fail(path(), "duplicate key");
+                break;
+            }
+            case json::parse_event_t::object_end:
+            case json::parse_event_t::array_end:
+                open_.pop_back();
+                element_done();
+                break;
+            case json::parse_event_t::value:
+                element_done();
+                break;
+        }
+        return true;
+    }
+
+    // The path of the value being parsed.
+    std::string path() const
+    {
+        std::string p;
+        for (const Open& o : open_) p = o.array ? index_path(p, o.index) : key_path(p, o.key);
+        return p;
+    }
+
+private:
+    struct Open {
+        bool array;
+        std::size_t index;
+        std::string key;
+        std::set<std::string> keys;
+    };
+
+    void element_done()
+    {
+        if (!open_.empty() && open_.back().array) ++open_.back().index;
+    }
+
+    std::vector<Open> open_;
+};
+
+ordered point_json(const ScenePoint& p)
+{
+    return ordered::array({tidy(p.x), tidy(p.y)});
+}
+
+std::string color_text(const std::array<float, 3>& rgb)
+{
+    static constexpr char digits[] = "0123456789abcdef";
+    std::string s = "#";
+    for (const float v : rgb) {
+        const float clamped = std::isfinite(v) ? std::fmin(std::fmax(v, 0.0f), 1.0f) : 0.0f;
+        const int n = static_cast<int>(std::lround(clamped * 255.0f));
+        s += digits[n / 16];
+        s += digits[n % 16];
+    }
+    return s;
+}
+
+void check_inside(const ScenePoint& p, const std::string& path, int width, int height)
+{
+    if (!(p.x >= 0.0f && p.x < float(width) && p.y >= 0.0f && p.y < float(height)))
+        fail(path, "(" + float_text(p.x) + ", " + float_text(p.y) + ") is outside frame 1 (" + std::to_string(width) +
+                       "x" + std::to_string(height) + ")");
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view json_text, const std::filesystem::path& base_dir)
+{
+    json root;
+    DuplicateKeyCheck check;
+    try {
+        root = json::parse(
+            json_text.begin(), json_text.end(),
+            [&check](int depth, json::parse_event_t event, json& parsed) { return check(depth, event, parsed); });
+    } catch (const json::out_of_range& e) {
+        // A number beyond double range, e.g. 1e999; the checker knows where the parser stopped.
+        std::string what = e.what();
+        const auto bracket = what.find("] ");
+        if (bracket != std::string::npos) what.erase(0, bracket + 2);
+        fail(check.path().empty() ? "top level" : check.path(), "must be a finite number (" + what + ")");
+    } catch (const json::parse_error& e) {
+        // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
+        std::string what = e.what();
+        const auto bracket = what.find("] ");
+        if (bracket != std::string::npos) what.erase(0, bracket + 2);
+        throw InvalidArgument("invalid JSON (byte " + std::to_string(e.byte) + "): " + what);
+    } catch (const json::exception& e) {
+        throw InvalidArgument(std::string("invalid JSON: ") + e.what());
+    }
+    return parse_document(root, base_dir);
+}
+
+Scene load_scene(const std::filesystem::path& file)
+{
+    const std::string name = file.string();
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) throw IoError(name + ": no such file");
+    if (std::filesystem::is_directory(file, ec)) throw IoError(name + ": is a directory, not a scene file");
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw IoError(name + ": cannot open");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) throw IoError(name + ": read failed");
+
+    const std::filesystem::path base_dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    Scene scene;
+    try {
+        scene = parse_scene(text, base_dir);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(name + ": " + e.what());
+    }
+
+    const auto require = [&](const std::filesystem::path& path, const std::string& written,
+                             const std::string& json_path) {
+        std::error_code exists_ec;
+        if (!std::filesystem::is_regular_file(path, exists_ec))
+            throw IoError(name + ": " + json_path + ": file " + quote_text(written) + " not found (relative to " +
+                          base_dir.string() + ")");
+    };
+    for (std::size_t i = 0; i < scene.frames.size(); ++i)
+        require(scene.frames[i], scene.frame_names[i], index_path("frames", i));
+    for (std::size_t i = 0; i < scene.labels.size(); ++i)
+        if (scene.labels[i].kind == LabelKind::texture)
+            require(scene.labels[i].texture, scene.labels[i].texture_name,
+                    key_path(index_path("labels", i), "texture"));
+    return scene;
+}
+
+std::string scene_to_json(const Scene& scene)
+{
+    if (scene.frame_names.size() != scene.frames.size())
+        throw InvalidArgument("scene: frame_names has " + std::to_string(scene.frame_names.size()) +
+                              " entries but frames has " + std::to_string(scene.frames.size()));
+    ordered root = ordered::object();
+    root["frames"] = scene.frame_names;
+    ordered labels = ordered::array();
+    for (const Label& label : scene.labels) {
+        ordered l = ordered::object();
+        l["name"] = label.name;
+        switch (label.kind) {
+            case LabelKind::transparent:
+                l["transparent"] = true;
+                break;
+            case LabelKind::color:
+                l["color"] = color_text(label.color);
+                break;
+            case LabelKind::texture:
+                l["texture"] = label.texture_name;
+                l["scale"] = tidy(label.scale);
+                l["rotation"] = tidy(label.rotation);
+                l["offset"] = {tidy(label.offset[0]), tidy(label.offset[1])};
+                break;
+        }
+        labels.push_back(std::move(l));
+    }
+    root["labels"] = std::move(labels);
+
+    ordered scribbles = ordered::array();
+    for (std::size_t i = 0; i < scene.scribbles.size(); ++i) {
+        const Scribble& s = scene.scribbles[i];
+        if (s.label < 0 || static_cast<std::size_t>(s.label) >= scene.labels.size())
+            fail(key_path(index_path("scribbles", i), "label"), "index " + std::to_string(s.label) +
+                                                                    " is not a label (" +
+                                                                    std::to_string(scene.labels.size()) + " labels)");
+        ordered points = ordered::array();
+        for (const ScenePoint& p : s.points) points.push_back(point_json(p));
+        ordered o = ordered::object();
+        o["label"] = scene.labels[static_cast<std::size_t>(s.label)].name;
+        o["points"] = std::move(points);
+        o["width"] = tidy(s.width);
+        o["hard"] = s.hard;
+        scribbles.push_back(std::move(o));
+    }
+    root["scribbles"] = std::move(scribbles);
+
+    ordered depth = ordered::array();
+    for (const DepthConstraint& d : scene.depth) {
+        ordered o = ordered::object();
+        if (d.kind == DepthKind::front_back) {
+            o["front"] = point_json(d.front);
+            o["back"] = point_json(d.back);
+        } else {
+            ordered points = ordered::array();
+            for (const ScenePoint& p : d.equal) points.push_back(point_json(p));
+            o["equal"] = std::move(points);
+        }
+        depth.push_back(std::move(o));
+    }
+    root["depth"] = std::move(depth);
+
+    root["shading"] = {
+        {"light", {tidy(scene.shading.light[0]), tidy(scene.shading.light[1]), tidy(scene.shading.light[2])}},
+        {"ambient", tidy(scene.shading.ambient)}};
+    root["rounding"] = {{"strength", tidy(scene.rounding.strength)}};
+    root["occlusion"] = {{"radius", tidy(scene.occlusion.radius)}, {"strength", tidy(scene.occlusion.strength)}};
+
+    ordered pins = ordered::array();
+    for (const Pin& p : scene.pins)
+        pins.push_back({{"frame", p.frame}, {"from", point_json(p.from)}, {"to", point_json(p.to)}});
+    root["pins"] = std::move(pins);
+    root["fps"] = tidy(scene.fps);
+
+    try {
+        std::string out;
+        write_pretty(root, 0, out);
+        return out + "\n";
+    } catch (const ordered::exception& e) {  // a name or path that is not valid UTF-8
+        throw InvalidArgument(std::string("scene: cannot write as JSON: ") + e.what());
+    }
+}
+
+void save_scene(const Scene& scene, const std::filesystem::path& file)
+{
+    const std::string text = scene_to_json(scene);
+    io::write_file_atomic(file, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+void check_points_inside(const Scene& scene, int width, int height)
+{
+    if (width <= 0 || height <= 0)
+        throw InvalidArgument("check_points_inside: frame size must be positive (got " + std::to_string(width) + "x" +
+                              std::to_string(height) + ")");
+    for (std::size_t i = 0; i < scene.scribbles.size(); ++i)
+        for (std::size_t k = 0; k < scene.scribbles[i].points.size(); ++k)
+            check_inside(scene.scribbles[i].points[k], index_path(key_path(index_path("scribbles", i), "points"), k),
+                         width, height);
+    for (std::size_t i = 0; i < scene.depth.size(); ++i) {
+        const DepthConstraint& d = scene.depth[i];
+        const std::string path = index_path("depth", i);
+        if (d.kind == DepthKind::front_back) {
+            check_inside(d.front, key_path(path, "front"), width, height);
+            check_inside(d.back, key_path(path, "back"), width, height);
+        } else {
+            for (std::size_t k = 0; k < d.equal.size(); ++k)
+                check_inside(d.equal[k], index_path(key_path(path, "equal"), k), width, height);
+        }
+    }
+    for (std::size_t i = 0; i < scene.pins.size(); ++i) {
+        check_inside(scene.pins[i].from, key_path(index_path("pins", i), "from"), width, height);
+        check_inside(scene.pins[i].to, key_path(index_path("pins", i), "to"), width, height);
+    }
+}
+
+}  // namespace celkit
