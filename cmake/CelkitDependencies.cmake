@@ -29,6 +29,17 @@ celkit_require(CLI11_FOUND libcli11-dev)
 find_package(tinyexr QUIET)
 celkit_require(tinyexr_FOUND libtinyexr-dev)
 
+# Boost.Graph's max-flow (header-only) for LazyBrush painting.
+find_path(BOOST_GRAPH_INCLUDE_DIR boost/graph/boykov_kolmogorov_max_flow.hpp)
+if(BOOST_GRAPH_INCLUDE_DIR)
+  set(BOOST_GRAPH_FOUND TRUE)
+else()
+  set(BOOST_GRAPH_FOUND FALSE)
+endif()
+celkit_require(BOOST_GRAPH_FOUND libboost-graph-dev)
+add_library(celkit_boost_graph INTERFACE)
+target_include_directories(celkit_boost_graph SYSTEM INTERFACE ${BOOST_GRAPH_INCLUDE_DIR})
+
 find_package(PNG QUIET)
 celkit_require(PNG_FOUND libpng-dev)
 

@@ -33,8 +33,14 @@ set(CELKIT_OPS_SOURCES
   src/ops/distance_gpu.cpp
 )
 
-add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES})
+# Pipelines built from the operators (paint: LazyBrush, in progress).
+set(CELKIT_PIPELINE_SOURCES
+  src/paint/grid_cut.cpp
+)
+
+add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})
 target_include_directories(celkit PUBLIC include PRIVATE src)
 target_link_libraries(celkit
   PUBLIC Vulkan::Vulkan
-  PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json)
+  PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json
+          celkit_boost_graph)

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libglfw3-dev libeigen3-dev libstb-dev libpng-dev
-  nlohmann-json3-dev libcli11-dev libtinyexr-dev
+  nlohmann-json3-dev libcli11-dev libtinyexr-dev libboost-graph-dev
   libgtest-dev libgmock-dev
 )
 
