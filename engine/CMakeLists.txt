@@ -36,6 +36,7 @@ set(CELKIT_OPS_SOURCES
 # Pipelines built from the operators (paint: LazyBrush, in progress).
 set(CELKIT_PIPELINE_SOURCES
   src/paint/grid_cut.cpp
+  src/paint/lazybrush.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

@@ -6,6 +6,7 @@ add_executable(celkit_tests
   test_image_io.cpp
   test_scene.cpp
   test_grid_cut.cpp
+  test_lazybrush.cpp
   test_gpu_core.cpp
   test_filter_kernels.cpp
   test_filters_cpu.cpp

@@ -1,0 +1,151 @@
+// LazyBrush painting on synthetic drawings with known regions (anti-aliased strokes drawn here):
+// every scribbled region is recovered (IoU >= 0.98, stroke pixels excluded), also through 1-3 px gaps
+// when each side has a scribble; soft scribbles crossing a line are cut off there, hard ones win;
+// regions no scribble reaches get the background label.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "celkit/paint/lazybrush.hpp"
+
+namespace celkit::test {
+namespace {
+
+using paint::LazyBrushParams;
+
+struct Drawing {
+    ImageF intensity;
+    ImageU8 stroke;  // pixels where the ink covers more than 10%
+};
+
+// White paper with anti-aliased ink: `ink(x, y)` is the distance to the stroke's centre line minus
+// its half width (negative inside), coverage falls off over one pixel.
+Drawing draw(int w, int h, const std::function<float(float, float)>& ink)
+{
+    Drawing d{ImageF(w, h, 1, 1.0f), ImageU8(w, h, 1, 0)};
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float cover = std::clamp(0.5f - ink(x + 0.5f, y + 0.5f), 0.0f, 1.0f);
+            d.intensity.at(x, y) = 1.0f - 0.9f * cover;
+            d.stroke.at(x, y) = cover > 0.1f ? 1 : 0;
+        }
+    return d;
+}
+
+float ring(float x, float y, float cx, float cy, float r, float half_width)
+{
+    return std::abs(std::hypot(x - cx, y - cy) - r) - half_width;
+}
+
+Scribble scribble(int label, std::vector<ScenePoint> points, float width = 3.0f, bool hard = false)
+{
+    return {label, std::move(points), width, hard};
+}
+
+// IoU of {labels == label} and {region}, both without stroke pixels.
+double iou(const ImageI32& labels, int label, const ImageU8& stroke, const std::function<bool(int, int)>& region)
+{
+    std::size_t both = 0, either = 0;
+    for (int y = 0; y < labels.height(); ++y)
+        for (int x = 0; x < labels.width(); ++x) {
+            if (stroke.at(x, y)) continue;
+            const bool a = labels.at(x, y) == label, b = region(x, y);
+            both += a && b;
+            either += a || b;
+        }
+    return either ? double(both) / double(either) : 1.0;
+}
+
+const ops::Exec kCpu = ops::Exec::cpu();
+
+TEST(LazyBrush, RecoversRegionsOfThinAndThickStrokes)
+{
+    const int w = 160, h = 120;
+    // A thin ring (1 px) and a thick ring (5 px) side by side.
+    const Drawing d = draw(w, h, [](float x, float y) {
+        return std::min(ring(x, y, 45, 60, 30, 0.5f), ring(x, y, 115, 60, 30, 2.5f));
+    });
+    const std::vector<Scribble> s{scribble(1, {{40, 55}, {50, 65}}), scribble(2, {{110, 60}, {120, 62}}),
+                                  scribble(3, {{5, 5}, {150, 8}})};
+    const ImageI32 labels = paint::lazybrush(d.intensity, s, 4, {}, kCpu);
+    EXPECT_GE(iou(labels, 1, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 45, y + 0.5 - 60) < 30; }), 0.98);
+    EXPECT_GE(iou(labels, 2, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 115, y + 0.5 - 60) < 30; }), 0.98);
+    EXPECT_GE(iou(labels, 3, d.stroke, [](int x, int y) {
+                  return std::hypot(x + 0.5 - 45, y + 0.5 - 60) >= 30 && std::hypot(x + 0.5 - 115, y + 0.5 - 60) >= 30;
+              }),
+              0.98);
+}
+
+TEST(LazyBrush, GapsDoNotLeakWhenBothSidesHaveScribbles)
+{
+    for (int gap : {1, 2, 3}) {
+        SCOPED_TRACE("gap " + std::to_string(gap));
+        const int w = 120, h = 100;
+        // A 2-px ring with a gap of `gap` px at its right.
+        const Drawing d = draw(w, h, [gap](float x, float y) {
+            const float r = ring(x, y, 60, 50, 35, 1.0f);
+            return (x > 90 && std::abs(y - 50) < gap * 0.5f) ? 10.0f : r;
+        });
+        const std::vector<Scribble> s{scribble(1, {{50, 50}, {70, 50}}), scribble(2, {{5, 5}, {110, 5}})};
+        const ImageI32 labels = paint::lazybrush(d.intensity, s, 3, {}, kCpu);
+        EXPECT_GE(iou(labels, 1, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 60, y + 0.5 - 50) < 35; }), 0.98);
+    }
+}
+
+TEST(LazyBrush, SoftScribblesStopAtLinesAndHardOnesWin)
+{
+    const int w = 120, h = 100;
+    const Drawing d = draw(w, h, [](float x, float y) { return ring(x, y, 60, 50, 30, 1.0f); });
+    // Label 1's scribble starts inside and overshoots the ring by ~8 px.
+    const std::vector<Scribble> soft{scribble(1, {{60, 50}, {98, 50}}), scribble(2, {{5, 5}, {110, 5}})};
+    const ImageI32 a = paint::lazybrush(d.intensity, soft, 3, {}, kCpu);
+    EXPECT_EQ(a.at(96, 50), 2);  // the overshoot outside the ring is not painted 1
+    EXPECT_GE(iou(a, 1, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 60, y + 0.5 - 50) < 30; }), 0.98);
+    std::vector<Scribble> hard = soft;
+    hard[0].hard = true;
+    const ImageI32 b = paint::lazybrush(d.intensity, hard, 3, {}, kCpu);
+    EXPECT_EQ(b.at(96, 50), 1);  // hard scribble pixels keep their label
+}
+
+TEST(LazyBrush, UnreachedRegionsGetTheBackgroundLabel)
+{
+    const int w = 140, h = 80;
+    const Drawing d = draw(w, h, [](float x, float y) {
+        return std::min(ring(x, y, 35, 40, 25, 1.0f), ring(x, y, 105, 40, 25, 1.0f));
+    });
+    // Scribbles in the left ring and outside; none in the right ring.
+    const std::vector<Scribble> s{scribble(1, {{35, 40}}, 5.0f), scribble(2, {{70, 3}, {75, 3}})};
+    LazyBrushParams params;
+    params.background_label = 0;
+    const ImageI32 labels = paint::lazybrush(d.intensity, s, 3, params, kCpu);
+    EXPECT_GE(iou(labels, 0, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 105, y + 0.5 - 40) < 25; }), 0.98);
+    EXPECT_GE(iou(labels, 1, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 35, y + 0.5 - 40) < 25; }), 0.98);
+    EXPECT_EQ(labels.at(70, 70), 2);
+}
+
+TEST(LazyBrush, OneLabelFillsWhatItReaches)
+{
+    const int w = 60, h = 40;
+    const Drawing d = draw(w, h, [](float x, float y) { return ring(x, y, 30, 20, 12, 1.0f); });
+    const ImageI32 labels = paint::lazybrush(d.intensity, {scribble(1, {{2, 2}})}, 2, {}, kCpu);
+    EXPECT_EQ(labels.at(58, 38), 1);
+    EXPECT_EQ(labels.at(30, 20), 0);  // inside the ring: not reached, background
+}
+
+TEST(LazyBrush, RasterizesScribblesAndRejectsBadLabels)
+{
+    ImageU8 hard;
+    const ImageI32 r = paint::rasterize_scribbles({scribble(2, {{10.5f, 5.5f}, {20.5f, 5.5f}}, 3.0f, true)}, 30, 10, &hard);
+    EXPECT_EQ(r.at(10, 5), 2);
+    EXPECT_EQ(r.at(20, 6), 2);
+    EXPECT_EQ(r.at(25, 5), -1);
+    EXPECT_EQ(r.at(15, 8), -1);
+    EXPECT_EQ(hard.at(15, 5), 1);
+    const ImageF paper(8, 8, 1, 1.0f);
+    EXPECT_THROW(paint::lazybrush(paper, {scribble(3, {{1, 1}})}, 3, {}, kCpu), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace celkit::test
