@@ -37,6 +37,7 @@ set(CELKIT_OPS_SOURCES
 set(CELKIT_PIPELINE_SOURCES
   src/paint/grid_cut.cpp
   src/paint/lazybrush.cpp
+  src/paint/flat.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

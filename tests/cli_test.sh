@@ -34,6 +34,21 @@ check "help" "$celkit" --help >/dev/null
 check "filter help lists --sigma" grep -q -- "--sigma" "$work/help"
 check "bench help" "$celkit" bench --help >/dev/null
 check "bench laplace runs" "$celkit" bench laplace --sizes 33x21 --repeat 1 --methods multigrid,direct,cg >/dev/null
+
+# celkit paint on the bundled scene, and bad scenes.
+scene="$assets/samples/crawfish_scene.json"
+check "paint help" "$celkit" paint --help >/dev/null
+check "paint sample" "$celkit" paint "$scene" -o "$work/painted.png" --labels "$work/labels.png" --backend cpu
+check "paint wrote the frame" test -s "$work/painted.png"
+check "paint wrote the labels" test -s "$work/labels.png"
+check "paint sample on the gpu" "$celkit" paint "$scene" -o "$work/painted_gpu.exr" --backend gpu
+frame_abs="$(cd "$assets/clipart" && pwd)/crawfish1_bw_ganson.png"
+sed -e 's/"label": "tail"/"label": "tial"/' -e "s|\.\./clipart/crawfish1_bw_ganson.png|$frame_abs|" "$scene" >"$work/typo.json"
+expect_fail "paint unknown label" "$work/p1.png" 'scribbles\[[0-9]+\]\.label' paint "$work/typo.json" -o "$work/p1.png"
+sed -e 's/\[15, 15\]/[9000, 15]/' -e "s|\.\./clipart/crawfish1_bw_ganson.png|$frame_abs|" "$scene" >"$work/outside.json"
+expect_fail "paint point outside the frame" "$work/p2.png" "outside frame 1" paint "$work/outside.json" -o "$work/p2.png"
+expect_fail "paint missing scene" "$work/p3.png" "no_such.json" paint "$work/no_such.json" -o "$work/p3.png"
+expect_fail "paint labels not png" "$work/p4.png" "16-bit PNG" paint "$scene" -o "$work/p4.png" --labels "$work/l.exr"
 check "devices" "$celkit" devices >"$work/devices"
 check "devices marks the chosen one" grep -q '^\*' "$work/devices"
 

@@ -22,6 +22,7 @@ struct Command {
 Command add_devices_command(CLI::App& app);
 Command add_filter_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_paint_command(CLI::App& app);
 
 // Median of benchmark samples (cmd_bench.cpp).
 double median(std::vector<double> v);
