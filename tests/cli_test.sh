@@ -34,6 +34,7 @@ check "help" "$celkit" --help >/dev/null
 check "filter help lists --sigma" grep -q -- "--sigma" "$work/help"
 check "bench help" "$celkit" bench --help >/dev/null
 check "bench laplace runs" "$celkit" bench laplace --sizes 33x21 --repeat 1 --methods multigrid,direct,cg >/dev/null
+check "bench paint runs" "$celkit" bench paint --sizes 64x48 --repeat 1 >/dev/null
 
 # celkit paint on the bundled scene, and bad scenes.
 scene="$assets/samples/crawfish_scene.json"

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 
+#include "celkit/paint/flat.hpp"
 #include "celkit/paint/lazybrush.hpp"
 
 namespace celkit::test {
@@ -145,6 +146,43 @@ TEST(LazyBrush, RasterizesScribblesAndRejectsBadLabels)
     EXPECT_EQ(hard.at(15, 5), 1);
     const ImageF paper(8, 8, 1, 1.0f);
     EXPECT_THROW(paint::lazybrush(paper, {scribble(3, {{1, 1}})}, 3, {}, kCpu), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace celkit::test
+
+namespace celkit::test {
+namespace {
+
+TEST(FlatRender, ColoursTexturesAndTransparentPaper)
+{
+    // 4x1 line art: paper, paper, a half-dark line pixel, paper; labels 0 (transparent), 1 (colour),
+    // 1 on the line, 2 (texture).
+    ImageF lineart(4, 1, 1, 1.0f);
+    lineart.at(2, 0) = 0.5f;
+    ImageI32 labels(4, 1, 1, 0);
+    labels.at(1, 0) = 1;
+    labels.at(2, 0) = 1;
+    labels.at(3, 0) = 2;
+    std::vector<Label> scene_labels(3);
+    scene_labels[1].kind = LabelKind::color;
+    scene_labels[1].color = {1.0f, 0.5f, 0.25f};
+    scene_labels[2].kind = LabelKind::texture;
+    scene_labels[2].offset = {3.0f, 0.0f};  // texture pixel (0, 0) centred at image pixel (3, 0)
+    std::vector<ImageF> textures(3);
+    textures[2] = ImageF(2, 2, 3, 0.0f);
+    textures[2].at(0, 0, 0) = 0.8f;
+    textures[2].at(0, 0, 1) = 0.6f;
+    textures[2].at(0, 0, 2) = 0.4f;
+    const ImageF out = paint::render_flat(lineart, labels, scene_labels, textures);
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(out.at(0, 0, c), 1.0f);  // transparent: the paper
+    EXPECT_FLOAT_EQ(out.at(1, 0, 1), 0.5f);
+    EXPECT_FLOAT_EQ(out.at(2, 0, 0), 0.5f);   // colour times line art
+    EXPECT_FLOAT_EQ(out.at(2, 0, 2), 0.125f);
+    EXPECT_NEAR(out.at(3, 0, 0), 0.8f, 1e-6);  // texel centre hit exactly
+    EXPECT_NEAR(out.at(3, 0, 2), 0.4f, 1e-6);
+    labels.at(0, 0) = 5;
+    EXPECT_THROW(paint::render_flat(lineart, labels, scene_labels, textures), InvalidArgument);
 }
 
 }  // namespace

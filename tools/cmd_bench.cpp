@@ -69,15 +69,12 @@ std::pair<int, int> parse_size(const std::string& s)
 
 int run_bench(const BenchOptions& o)
 {
-    if (o.what == "laplace") {
+    if (o.what != "filters") {
         std::vector<std::pair<int, int>> sizes;
         for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
-        return run_bench_laplace(sizes, o.repeat, o.methods);
-    }
-    if (o.what == "distance") {
-        std::vector<std::pair<int, int>> sizes;
-        for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
-        return run_bench_distance(sizes, o.repeat);
+        if (o.what == "laplace") return run_bench_laplace(sizes, o.repeat, o.methods);
+        if (o.what == "distance") return run_bench_distance(sizes, o.repeat);
+        return run_bench_paint(sizes, o.repeat);
     }
     std::unique_ptr<gpu::Context> context;
     const ops::Exec gpu_exec = o.backend.resolve(context);
@@ -137,7 +134,7 @@ Command add_bench_command(CLI::App& app)
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
     cmd->add_option("what", o->what, "filters | laplace | distance")
         ->required()
-        ->check(CLI::IsMember({"filters", "laplace", "distance"}));
+        ->check(CLI::IsMember({"filters", "laplace", "distance", "paint"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))
