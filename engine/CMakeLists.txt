@@ -35,7 +35,7 @@ set(CELKIT_OPS_SOURCES
 
 # Pipelines built from the operators (paint: LazyBrush, in progress).
 set(CELKIT_PIPELINE_SOURCES
-  src/paint/grid_cut.cpp
+  src/paint/cut_graph.cpp
   src/paint/lazybrush.cpp
   src/paint/flat.cpp
 )

@@ -5,8 +5,9 @@ add_executable(celkit_tests
   test_main.cpp
   test_image_io.cpp
   test_scene.cpp
-  test_grid_cut.cpp
+  test_cut_graph.cpp
   test_lazybrush.cpp
+  test_paint_cli.cpp
   test_gpu_core.cpp
   test_filter_kernels.cpp
   test_filters_cpu.cpp
@@ -19,9 +20,12 @@ add_executable(celkit_tests
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
 # Eigen: dense reference solves in the Laplace tests.
-# Unit tests of engine internals (e.g. paint/grid_cut.hpp) include them from engine/src.
+# Unit tests of engine internals (e.g. paint/cut_graph.hpp) include them from engine/src.
 target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen)
+# End-to-end tests run the command line.
+add_dependencies(celkit_tests celkit_cli)
+target_compile_definitions(celkit_tests PRIVATE CELKIT_CLI_PATH="$<TARGET_FILE:celkit_cli>")
 # Test code mixes integer pixel coordinates into float formulas on purpose.
 target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
 gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")

@@ -79,6 +79,23 @@ TEST(LazyBrush, RecoversRegionsOfThinAndThickStrokes)
               0.98);
 }
 
+// The README's statement: gaps up to 12 px hold with a scribble of 10 px on each side (measured
+// limits: 13 px with 10-px scribbles, 17 px with 20-px ones, the contraction's bound 2 * 8 + 1).
+TEST(LazyBrush, GapsUpTo12PxDoNotLeak)
+{
+    for (int gap : {4, 8, 12}) {
+        SCOPED_TRACE("gap " + std::to_string(gap));
+        const int w = 160, h = 130;
+        const Drawing d = draw(w, h, [gap](float x, float y) {
+            const float r = ring(x, y, 80, 65, 50, 1.0f);
+            return (x > 120 && std::abs(y - 65) < gap * 0.5f) ? 10.0f : r;
+        });
+        const std::vector<Scribble> s{scribble(1, {{75, 65}, {85, 65}}), scribble(2, {{5, 5}, {15, 5}})};
+        const ImageI32 labels = paint::lazybrush(d.intensity, s, 3, {}, kCpu);
+        EXPECT_GE(iou(labels, 1, d.stroke, [](int x, int y) { return std::hypot(x + 0.5 - 80, y + 0.5 - 65) < 50; }), 0.98);
+    }
+}
+
 TEST(LazyBrush, GapsDoNotLeakWhenBothSidesHaveScribbles)
 {
     for (int gap : {1, 2, 3}) {
@@ -133,6 +150,70 @@ TEST(LazyBrush, OneLabelFillsWhatItReaches)
     const ImageI32 labels = paint::lazybrush(d.intensity, {scribble(1, {{2, 2}})}, 2, {}, kCpu);
     EXPECT_EQ(labels.at(58, 38), 1);
     EXPECT_EQ(labels.at(30, 20), 0);  // inside the ring: not reached, background
+}
+
+// Pixels where two label images differ.
+std::size_t differing(const ImageI32& a, const ImageI32& b)
+{
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.data().size(); ++i) n += a.data()[i] != b.data()[i];
+    return n;
+}
+
+// Contracting deep paper changes no label on drawings whose gaps are narrow.
+TEST(LazyBrush, ContractionMatchesTheFullGrid)
+{
+    const int w = 173, h = 131;
+    const Drawing d = draw(w, h, [](float x, float y) {
+        const float a = std::min(ring(x, y, 50, 60, 35, 1.0f), ring(x, y, 120, 60, 40, 2.0f));
+        const float b = std::min(ring(x, y, 120, 60, 15, 0.7f), std::abs(y - 60) - 0.8f);  // a bar through both
+        return (x > 80 && x < 83) ? std::min(a, ring(x, y, 120, 60, 15, 0.7f)) : std::min(a, b);
+    });
+    const std::vector<Scribble> s{scribble(1, {{40, 40}, {55, 45}}), scribble(2, {{45, 75}, {60, 80}}),
+                                  scribble(3, {{120, 30}, {135, 35}}), scribble(4, {{120, 60}}, 5.0f),
+                                  scribble(2, {{110, 85}, {125, 90}}), scribble(0, {{3, 3}, {160, 3}})};
+    LazyBrushParams exact;
+    exact.contract_distance = 0.0f;
+    const ImageI32 a = paint::lazybrush(d.intensity, s, 5, {}, kCpu);
+    const ImageI32 b = paint::lazybrush(d.intensity, s, 5, exact, kCpu);
+    EXPECT_EQ(differing(a, b), 0u);
+}
+
+// A repaint after an edit equals painting the edited scribbles from scratch, here where the regions
+// are closed, and it only cuts the touched regions.
+TEST(LazyBrush, RepaintMatchesAFullPainting)
+{
+    const int w = 161, h = 97;
+    const Drawing d = draw(w, h, [](float x, float y) {
+        return std::min({ring(x, y, 40, 48, 30, 1.0f), ring(x, y, 115, 48, 35, 1.0f), std::abs(x - 115) - 0.8f +
+                         (std::hypot(x - 115, y - 48) > 35 ? 100.0f : 0.0f)});
+    });
+    std::vector<Scribble> s{scribble(1, {{35, 45}, {45, 50}}), scribble(2, {{100, 40}, {105, 55}}),
+                            scribble(2, {{125, 40}, {130, 55}}), scribble(0, {{3, 3}, {150, 3}})};
+    paint::LazyBrush brush(d.intensity, 4, {}, kCpu);
+    (void)brush.paint(s);
+    auto expect_full = [&](const char* what) {
+        SCOPED_TRACE(what);
+        EXPECT_EQ(differing(brush.labels(), paint::lazybrush(d.intensity, s, 4, {}, kCpu)), 0u);
+    };
+    s[0].points[1] = {48, 40};  // moved inside its ring: nothing to cut
+    (void)brush.repaint(s);
+    expect_full("move");
+    EXPECT_EQ(brush.last_cuts(), 0);
+    s[2].label = 3;  // the right half of the right ring becomes label 3: one cut of that ring
+    (void)brush.repaint(s);
+    expect_full("relabel");
+    EXPECT_EQ(brush.last_cuts(), 1);
+    EXPECT_LT(brush.last_cut_pixels(), static_cast<std::size_t>(w * h / 4));
+    s[1].hard = true;
+    (void)brush.repaint(s);
+    expect_full("hard");
+    s.erase(s.begin());  // label 1 loses its only scribble: full painting
+    (void)brush.repaint(s);
+    expect_full("remove");
+    s.push_back(scribble(1, {{30, 50}, {40, 50}}));
+    (void)brush.repaint(s);
+    expect_full("add");
 }
 
 TEST(LazyBrush, RasterizesScribblesAndRejectsBadLabels)

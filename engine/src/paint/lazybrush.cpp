@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "celkit/ops/log_filter.hpp"
-#include "grid_cut.hpp"
+#include "celkit/ops/distance.hpp"
+#include "cut_graph.hpp"
 
 namespace celkit::paint {
 
@@ -56,94 +58,262 @@ ImageI32 rasterize_scribbles(const std::vector<Scribble>& scribbles, int width, 
     return out;
 }
 
-ImageI32 lazybrush(const ImageF& intensity, const std::vector<Scribble>& scribbles, int label_count,
-                   const LazyBrushParams& params, const ops::Exec& exec)
+LazyBrush::LazyBrush(const ImageF& intensity, int label_count, const LazyBrushParams& params, const ops::Exec& exec)
+    : label_count_(label_count), params_(params)
 {
     if (intensity.empty() || intensity.channels() != 1) throw InvalidArgument("lazybrush: intensity must be 1 channel");
     if (label_count < 1) throw InvalidArgument("lazybrush: at least one label");
     if (params.background_label < 0 || params.background_label >= label_count)
         throw InvalidArgument("lazybrush: background label " + std::to_string(params.background_label) + " out of range");
-    for (const Scribble& s : scribbles)
-        if (s.label < 0 || s.label >= label_count)
-            throw InvalidArgument("lazybrush: scribble label " + std::to_string(s.label) + " out of range");
-    const int w = intensity.width(), h = intensity.height();
-    const std::size_t n = intensity.plane_size();
-
     // Prefiltered intensity: dark lines boosted by the LoG response (negative on them).
-    ImageF boosted = intensity;
+    boosted_ = intensity;
     if (params.prefilter_sigma > 0.0f) {
         const ImageF response = ops::log_filter(intensity, {params.prefilter_sigma, 1}, exec);
-        for (std::size_t i = 0; i < n; ++i)
-            boosted.data()[i] =
+        for (std::size_t i = 0; i < boosted_.data().size(); ++i)
+            boosted_.data()[i] =
                 std::clamp(intensity.data()[i] + params.boost * std::min(response.data()[i], 0.0f), 0.0f, 1.0f);
     }
-    ImageU8 hard;
-    ImageF widths;
-    const ImageI32 scribbled = rasterize_scribbles(scribbles, w, h, &hard, &widths);
+    // Deep paper: farther than contract_distance from every line pixel (Euclidean, pixel centres).
+    deep_.assign(boosted_.plane_size(), 0);
+    if (params.contract_distance > 0.0f) {
+        ops::DistanceParams dp;
+        dp.nearest = false;
+        dp.allow_empty = true;
+        const ImageF distance =
+            ops::distance_transform_cpu(ops::features_below(boosted_, params.line_threshold), dp).distance;
+        for (std::size_t i = 0; i < deep_.size(); ++i) deep_[i] = distance.data()[i] > params.contract_distance;
+    }
+}
 
-    // Reach: flood from the scribbles over non-line pixels; line pixels next to reached ones join.
-    std::vector<unsigned char> reached(n, 0);
+void LazyBrush::validate(const std::vector<Scribble>& scribbles) const
+{
+    for (const Scribble& s : scribbles)
+        if (s.label < 0 || s.label >= label_count_)
+            throw InvalidArgument("lazybrush: scribble label " + std::to_string(s.label) + " out of range");
+}
+
+void LazyBrush::rasterize(const std::vector<Scribble>& scribbles)
+{
+    scribbles_ = scribbles;
+    scribbled_ = rasterize_scribbles(scribbles, boosted_.width(), boosted_.height(), &hard_, &widths_);
+}
+
+// Flood from the scribbles over non-line pixels; line pixels next to reached ones join but do not spread.
+void LazyBrush::flood_reach()
+{
+    const std::size_t w = static_cast<std::size_t>(boosted_.width()), h = static_cast<std::size_t>(boosted_.height());
+    const std::size_t n = w * h;
+    reached_.assign(n, 0);
     std::vector<std::size_t> queue;
-    auto is_line = [&](std::size_t i) { return boosted.data()[i] < params.line_threshold; };
     for (std::size_t i = 0; i < n; ++i)
-        if (scribbled.data()[i] >= 0) {
-            reached[i] = 1;
+        if (scribbled_.data()[i] >= 0) {
+            reached_[i] = 1;
             queue.push_back(i);
         }
     for (std::size_t head = 0; head < queue.size(); ++head) {
         const std::size_t i = queue[head];
-        if (is_line(i) && scribbled.data()[i] < 0) continue;  // lines are reached but do not spread
-        const std::size_t x = i % static_cast<std::size_t>(w), y = i / static_cast<std::size_t>(w);
-        const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < static_cast<std::size_t>(w) ? i + 1 : i,
-                                   y > 0 ? i - static_cast<std::size_t>(w) : i,
-                                   y + 1 < static_cast<std::size_t>(h) ? i + static_cast<std::size_t>(w) : i};
+        if (boosted_.data()[i] < params_.line_threshold && scribbled_.data()[i] < 0) continue;
+        const std::size_t x = i % w, y = i / w;
+        const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - w : i, y + 1 < h ? i + w : i};
         for (std::size_t j : nb)
-            if (!reached[j]) {
-                reached[j] = 1;
+            if (!reached_[j]) {
+                reached_[j] = 1;
                 queue.push_back(j);
             }
     }
+}
 
-    ImageI32 labels(w, h, 1, -1);
+// Runs the cuts of `order` (ascending labels with scribbles) over the unassigned pixels (label -1);
+// the last label takes what is left. An assigned, reached neighbour with a later label (only in a
+// repaint) holds its side of the cut: its edge becomes a sink link.
+void LazyBrush::cut_sequence(const std::vector<int>& order)
+{
+    const int w = boosted_.width(), h = boosted_.height();
+    const std::size_t sw = static_cast<std::size_t>(w), n = boosted_.plane_size();
+    const float k = 2.0f * static_cast<float>(w + h);
+    const float* bright = boosted_.data().data();
+    int* labels = labels_.data().data();
+    auto smooth = [&](std::size_t a, std::size_t b) { return 1.0f + k * std::min(bright[a], bright[b]); };
+    std::vector<int> component(n, -1);
+    std::vector<std::size_t> members, area;
+    constexpr std::uint32_t kNone = ~std::uint32_t{0};
+    std::vector<std::uint32_t> node(n, kNone);
+    for (std::size_t li = 0; li + 1 < order.size(); ++li) {
+        const int label = order[li];
+        std::fill(component.begin(), component.end(), -1);
+        int next_component = 0;
+        for (std::size_t seed = 0; seed < n; ++seed) {
+            if (labels[seed] >= 0 || component[seed] >= 0) continue;
+            // One component of the open pixels: its members, bounding box and seeds of either side.
+            const int id = next_component++;
+            members.clear();
+            members.push_back(seed);
+            component[seed] = id;
+            int x0 = w, y0 = h, x1 = -1, y1 = -1;
+            bool source = false, sink = false;
+            for (std::size_t head = 0; head < members.size(); ++head) {
+                const std::size_t i = members[head];
+                const int x = static_cast<int>(i % sw), y = static_cast<int>(i / sw);
+                x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+                const int s = scribbled_.data()[i];
+                if (s == label) source = true;
+                else if (s >= 0) sink = true;
+                const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - sw : i,
+                                           y + 1 < h ? i + sw : i};
+                for (std::size_t j : nb) {
+                    if (j == i) continue;
+                    if (labels[j] < 0) {
+                        if (component[j] < 0) {
+                            component[j] = id;
+                            members.push_back(j);
+                        }
+                    } else if (reached_[j] && labels[j] > label) {
+                        sink = true;
+                    }
+                }
+            }
+            if (!source) continue;  // all of it stays for the later labels
+            if (!sink) {             // nothing pulls it away: all of it takes the label
+                for (std::size_t i : members) labels[i] = label;
+                continue;
+            }
+            // Graph nodes: one per pixel near a line, one per connected area of deep paper.
+            std::size_t nodes = 0;
+            for (std::size_t i : members) node[i] = kNone;
+            for (std::size_t i : members) {
+                if (node[i] != kNone) continue;
+                node[i] = static_cast<std::uint32_t>(nodes);
+                if (deep_[i]) {
+                    area.assign(1, i);
+                    for (std::size_t head = 0; head < area.size(); ++head) {
+                        const std::size_t a = area[head];
+                        const std::size_t ax = a % sw, ay = a / sw;
+                        const std::size_t nb[4] = {ax > 0 ? a - 1 : a, ax + 1 < sw ? a + 1 : a, ay > 0 ? a - sw : a,
+                                                   ay + 1 < static_cast<std::size_t>(h) ? a + sw : a};
+                        for (std::size_t j : nb)
+                            if (component[j] == id && deep_[j] && node[j] == kNone) {
+                                node[j] = static_cast<std::uint32_t>(nodes);
+                                area.push_back(j);
+                            }
+                    }
+                }
+                ++nodes;
+            }
+            detail::CutGraph cut(nodes);
+            for (std::size_t i : members) {
+                const int x = static_cast<int>(i % sw), y = static_cast<int>(i / sw);
+                if (x + 1 < w && component[i + 1] == id && node[i + 1] != node[i])
+                    cut.add_edge(node[i], node[i + 1], smooth(i, i + 1));
+                if (y + 1 < h && component[i + sw] == id && node[i + sw] != node[i])
+                    cut.add_edge(node[i], node[i + sw], smooth(i, i + sw));
+                float to_source = 0.0f, to_sink = 0.0f;
+                const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - sw : i,
+                                           y + 1 < h ? i + sw : i};
+                for (std::size_t j : nb)
+                    if (j != i && labels[j] >= 0 && reached_[j] && labels[j] > label) to_sink += smooth(i, j);
+                const int s = scribbled_.data()[i];
+                if (s >= 0) {
+                    const float strength =
+                        hard_.data()[i] ? kHard : params_.lambda * k / std::max(1.0f, widths_.data()[i]);
+                    (s == label ? to_source : to_sink) += strength;
+                }
+                if (to_source > 0.0f || to_sink > 0.0f) cut.add_terminals(node[i], to_source, to_sink);
+            }
+            cut.solve();
+            ++cuts_;
+            cut_pixels_ += members.size();
+            cut_nodes_ += nodes;
+            for (std::size_t i : members)
+                if (cut.source_side(node[i])) labels[i] = label;
+        }
+    }
+    const int last = order.empty() ? params_.background_label : order.back();
     for (std::size_t i = 0; i < n; ++i)
-        if (!reached[i]) labels.data()[i] = params.background_label;
+        if (labels[i] < 0) labels[i] = last;
+}
 
-    // The labels that have scribbles, in label order: each is cut against those after it.
+namespace {
+
+std::vector<int> scribbled_labels(const std::vector<Scribble>& scribbles)
+{
     std::vector<int> order;
     for (const Scribble& s : scribbles) order.push_back(s.label);
     std::sort(order.begin(), order.end());
     order.erase(std::unique(order.begin(), order.end()), order.end());
-    const float k = 2.0f * static_cast<float>(w + h);
-    auto smooth = [&](std::size_t a, std::size_t b) {
-        return 1.0f + k * std::min(boosted.data()[a], boosted.data()[b]);
-    };
-    for (std::size_t li = 0; li + 1 < order.size(); ++li) {
-        const int label = order[li];
-        detail::GridCut cut(w, h);
-        auto open = [&](std::size_t i) { return labels.data()[i] < 0; };
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-                if (!open(i)) continue;
-                if (x + 1 < w && open(i + 1)) cut.set_right(x, y, smooth(i, i + 1));
-                if (y + 1 < h && open(i + static_cast<std::size_t>(w))) cut.set_down(x, y, smooth(i, i + static_cast<std::size_t>(w)));
-                const int s = scribbled.data()[i];
-                if (s < 0) continue;
-                const float strength = hard.data()[i] ? kHard : params.lambda * k / std::max(1.0f, widths.data()[i]);
-                if (s == label) cut.set_terminals(x, y, strength, 0.0f);
-                else cut.set_terminals(x, y, 0.0f, strength);  // a later label (earlier ones are assigned)
-            }
-        cut.solve();
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-                if (open(i) && cut.source_side(x, y)) labels.data()[i] = label;
-            }
+    return order;
+}
+
+}  // namespace
+
+const ImageI32& LazyBrush::paint(const std::vector<Scribble>& scribbles)
+{
+    validate(scribbles);
+    cuts_ = 0;
+    cut_pixels_ = 0;
+    cut_nodes_ = 0;
+    rasterize(scribbles);
+    flood_reach();
+    labels_ = ImageI32(boosted_.width(), boosted_.height(), 1, -1);
+    for (std::size_t i = 0; i < reached_.size(); ++i)
+        if (!reached_[i]) labels_.data()[i] = params_.background_label;
+    cut_sequence(scribbled_labels(scribbles));
+    painted_ = true;
+    return labels_;
+}
+
+const ImageI32& LazyBrush::repaint(const std::vector<Scribble>& scribbles)
+{
+    if (!painted_) return paint(scribbles);
+    validate(scribbles);
+    const ImageI32 old_scribbled = scribbled_;
+    const ImageU8 old_hard = hard_;
+    const ImageF old_widths = widths_;
+    const std::vector<unsigned char> old_reached = reached_;
+    const std::vector<int> old_order = scribbled_labels(scribbles_);
+    rasterize(scribbles);
+    flood_reach();
+    const std::size_t n = reached_.size();
+
+    // The labels to recut: under every changed scribble pixel (old painting) and of the scribbles there.
+    std::vector<unsigned char> recut(static_cast<std::size_t>(label_count_), 0);
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool differs = scribbled_.data()[i] != old_scribbled.data()[i] || hard_.data()[i] != old_hard.data()[i] ||
+                             widths_.data()[i] != old_widths.data()[i] || reached_[i] != old_reached[i];
+        if (!differs) continue;
+        changed = true;
+        recut[static_cast<std::size_t>(labels_.data()[i])] = 1;
+        if (old_scribbled.data()[i] >= 0) recut[static_cast<std::size_t>(old_scribbled.data()[i])] = 1;
+        if (scribbled_.data()[i] >= 0) recut[static_cast<std::size_t>(scribbled_.data()[i])] = 1;
     }
-    const int last = order.empty() ? params.background_label : order.back();
-    for (int& v : labels.data())
-        if (v < 0) v = last;
-    return labels;
+    if (!changed) return labels_;
+    const std::vector<int> all = scribbled_labels(scribbles);
+    std::vector<int> order;
+    for (int l = 0; l < label_count_; ++l) {
+        if (!recut[static_cast<std::size_t>(l)]) continue;
+        const bool had = std::binary_search(old_order.begin(), old_order.end(), l);
+        const bool has = std::binary_search(all.begin(), all.end(), l);
+        if (had && !has) return paint(scribbles);  // its regions must go to their neighbours
+        if (has) order.push_back(l);
+    }
+    if (order.empty()) return paint(scribbles);
+    cuts_ = 0;
+    cut_pixels_ = 0;
+    cut_nodes_ = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        int& l = labels_.data()[i];
+        if (!reached_[i]) l = params_.background_label;
+        else if (recut[static_cast<std::size_t>(l)] || !old_reached[i]) l = -1;
+    }
+    cut_sequence(order);
+    return labels_;
+}
+
+ImageI32 lazybrush(const ImageF& intensity, const std::vector<Scribble>& scribbles, int label_count,
+                   const LazyBrushParams& params, const ops::Exec& exec)
+{
+    LazyBrush brush(intensity, label_count, params, exec);
+    return brush.paint(scribbles);
 }
 
 }  // namespace celkit::paint
