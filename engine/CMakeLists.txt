@@ -31,6 +31,8 @@ set(CELKIT_OPS_SOURCES
   src/ops/laplace_gpu.cpp
   src/ops/distance_cpu.cpp
   src/ops/distance_gpu.cpp
+  src/ops/texture_sample_cpu.cpp
+  src/ops/texture_sample_gpu.cpp
 )
 
 # Pipelines built from the operators (paint: LazyBrush, in progress).
@@ -38,6 +40,12 @@ set(CELKIT_PIPELINE_SOURCES
   src/paint/cut_graph.cpp
   src/paint/lazybrush.cpp
   src/paint/flat.cpp
+  src/render/depth.cpp
+  src/render/normals.cpp
+  src/render/rounding.cpp
+  src/render/composite_cpu.cpp
+  src/render/composite_gpu.cpp
+  src/render/frame.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

@@ -29,4 +29,6 @@ celkit_add_shaders(celkit_shaders
   laplace_add.comp
   laplace_refine.comp
   laplace_scalars.comp
+  texture_sample.comp
+  composite.comp
 )

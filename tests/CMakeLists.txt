@@ -8,6 +8,9 @@ add_executable(celkit_tests
   test_cut_graph.cpp
   test_lazybrush.cpp
   test_paint_cli.cpp
+  test_depth.cpp
+  test_render_surface.cpp
+  test_render_frame.cpp
   test_gpu_core.cpp
   test_filter_kernels.cpp
   test_filters_cpu.cpp
@@ -16,6 +19,8 @@ add_executable(celkit_tests
   test_laplace_conformance.cpp
   test_distance_cpu.cpp
   test_distance_conformance.cpp
+  test_texture_sample.cpp
+  zz_tex_exp_tmp.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
@@ -25,7 +30,8 @@ target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
 target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen)
 # End-to-end tests run the command line.
 add_dependencies(celkit_tests celkit_cli)
-target_compile_definitions(celkit_tests PRIVATE CELKIT_CLI_PATH="$<TARGET_FILE:celkit_cli>")
+target_compile_definitions(celkit_tests PRIVATE CELKIT_CLI_PATH="$<TARGET_FILE:celkit_cli>"
+                                               CELKIT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # Test code mixes integer pixel coordinates into float formulas on purpose.
 target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
 gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")

@@ -50,6 +50,27 @@ sed -e 's/\[15, 15\]/[9000, 15]/' -e "s|\.\./clipart/crawfish1_bw_ganson.png|$fr
 expect_fail "paint point outside the frame" "$work/p2.png" "outside frame 1" paint "$work/outside.json" -o "$work/p2.png"
 expect_fail "paint missing scene" "$work/p3.png" "no_such.json" paint "$work/no_such.json" -o "$work/p3.png"
 expect_fail "paint labels not png" "$work/p4.png" "16-bit PNG" paint "$scene" -o "$work/p4.png" --labels "$work/l.exr"
+# celkit render: the bundled sample with no arguments (written to the current directory), passes, and
+# bad input (nothing written).
+char="$assets/samples/character"
+check "render help" "$celkit" render --help >/dev/null
+(cd "$work" && "$celkit" render --backend cpu >"$work/render.log" 2>&1)
+check "render without arguments writes celkit-render.png" test -s "$work/celkit-render.png"
+check "render says where" grep -q "celkit-render.png" "$work/render.log"
+check "render sample on the gpu with passes" "$celkit" render "$char/scene.json" -o "$work/frame.exr" --passes "$work/passes" --stats --backend gpu
+for pass_file in labels.png depth.exr normals.exr uv.exr shading.exr ao.exr color.png; do
+    check "render pass $pass_file" test -s "$work/passes/$pass_file"
+done
+mkdir -p "$work/char" && cp -r "$char/." "$work/char/"
+sed -e 's/"front": \[440, 262\], "back": \[372, 250\]/"front": [272, 270], "back": [372, 250]/' "$char/scene.json" >"$work/char/cycle.json"
+expect_fail "render depth cycle" "$work/c1.png" "contradict.*depth\[" render "$work/char/cycle.json" -o "$work/c1.png" --backend cpu --passes "$work/c1passes"
+check "render depth cycle: no passes" test ! -e "$work/c1passes"
+rm "$work/char/textures/dots.png"
+expect_fail "render missing texture" "$work/c2.png" "labels\[7\]\.texture.*dots.png" render "$work/char/scene.json" -o "$work/c2.png"
+echo "not a png" >"$work/char/textures/dots.png"
+expect_fail "render corrupt texture" "$work/c3.png" "labels\[7\]\.texture" render "$work/char/scene.json" -o "$work/c3.png" --backend cpu
+expect_fail "render bad output format" "$work/c4.jpg" "png.*exr" render "$char/scene.json" -o "$work/c4.jpg"
+expect_fail "render frame out of range" "$work/c5.png" "frame 99" render "$char/scene.json" -o "$work/c5.png" --frame 99
 check "devices" "$celkit" devices >"$work/devices"
 check "devices marks the chosen one" grep -q '^\*' "$work/devices"
 

@@ -173,7 +173,7 @@ TEST(Scene, RoundTripsThroughTheWriter)
             "scribbles": [{"label": "cloth", "points": [[0.1, 0.2]], "width": 1.5, "hard": true},
                           {"label": "paper", "points": [[5, 6], [7, 8], [9, 10]]}],
             "depth": [{"equal": [[1, 2], [3, 4], [5, 6]]}, {"front": [0.7, 0.9], "back": [2, 3]}],
-            "shading": {"light": [-0.1, 0.2, 0.3], "ambient": 1},
+            "shading": {"light": [-0.1, 0.2, 0.3], "ambient": 1, "envmap": "env/matcap.png"},
             "rounding": {"strength": 0},
             "occlusion": {"radius": 0.1, "strength": 0},
             "pins": [{"frame": 3, "from": [1, 2], "to": [3.5, 4]}, {"frame": 2.0, "from": [0, 0], "to": [0, 0]}]})";
@@ -189,6 +189,9 @@ TEST(Scene, RoundTripsThroughTheWriter)
     EXPECT_NE(written.find("0.3"), std::string::npos) << written;  // shortest float text, not 0.30000001...
     EXPECT_EQ(written.find("0.30000"), std::string::npos) << written;
     EXPECT_LT(written.find("\"frames\""), written.find("\"labels\"")) << written;  // documented key order
+    const Scene env = parse_scene(text, "/base");
+    EXPECT_EQ(env.shading.envmap_name, "env/matcap.png");
+    EXPECT_EQ(env.shading.envmap, std::filesystem::path("/base/env/matcap.png"));
 }
 
 TEST(Scene, WriterRejectsInconsistentScenes)
@@ -284,8 +287,9 @@ TEST(Scene, RejectsMalformedScenes)
     expect_rejected(with(R"(, "shading": {"light": [0, 0, 0]})"), "shading.light: must not be the zero vector");
     expect_rejected(with(R"(, "shading": {"light": [0, 1]})"), "shading.light: expected [x, y, z]");
     expect_rejected(with(R"(, "shading": {"ambient": 1.5})"), "shading.ambient: must be in [0, 1] (got 1.5)");
-    expect_rejected(with(R"(, "shading": {"ambiant": 0.5})"), "shading.ambiant: unknown key (known: light, ambient)");
+    expect_rejected(with(R"(, "shading": {"ambiant": 0.5})"), "shading.ambiant: unknown key (known: light, ambient, envmap)");
     expect_rejected(with(R"(, "shading": [])"), "shading: expected an object, got array");
+    expect_rejected(with(R"(, "shading": {"envmap": 3})"), "shading.envmap: expected");
     expect_rejected(with(R"(, "rounding": {"strength": -0.1})"), "rounding.strength: must be >= 0");
     expect_rejected(with(R"(, "occlusion": {"radius": 0})"), "occlusion.radius: must be > 0");
     expect_rejected(with(R"(, "occlusion": {"strength": 2})"), "occlusion.strength: must be in [0, 1]");

@@ -1,8 +1,10 @@
 # The `celkit` command line.
 add_executable(celkit_cli celkit.cpp backend_choice.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp
-  bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp bench_paint.cpp bench_distance.cpp)
+  bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp)
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 target_link_libraries(celkit_cli PRIVATE celkit CLI11::CLI11)
+# `celkit render` without a scene renders the bundled sample of this source tree.
+target_compile_definitions(celkit_cli PRIVATE CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json")
 
 # Optional: OpenCV's distance transform as a yardstick in `celkit bench distance` (not required). The
 # CMake package comes with Debian's libopencv-dev; libopencv-imgproc-dev alone ships headers and
@@ -24,3 +26,8 @@ if(OpenCV_FOUND)
   target_include_directories(celkit_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(celkit_cli PRIVATE ${OpenCV_LIBS})
 endif()
+
+# The bundled character sample (assets/samples/character): `celkit-make-sample [OUT_DIR]`.
+add_executable(celkit_make_sample make_sample.cpp)
+set_target_properties(celkit_make_sample PROPERTIES OUTPUT_NAME celkit-make-sample)
+target_link_libraries(celkit_make_sample PRIVATE celkit CLI11::CLI11)

@@ -23,6 +23,7 @@ Command add_devices_command(CLI::App& app);
 Command add_filter_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_paint_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
 
 // Median of benchmark samples (cmd_bench.cpp).
 double median(std::vector<double> v);

@@ -342,7 +342,7 @@ Scene parse_document(const json& root, const std::filesystem::path& base_dir)
             scene.depth.push_back(parse_depth(depth[i], index_path("depth", i)));
     }
     if (root.contains("shading")) {
-        const json& j = object_at(root["shading"], "shading", {"light", "ambient"});
+        const json& j = object_at(root["shading"], "shading", {"light", "ambient", "envmap"});
         if (j.contains("light")) {
             const json& light = j["light"];
             if (!light.is_array() || light.size() != 3)
@@ -357,6 +357,10 @@ Scene parse_document(const json& root, const std::filesystem::path& base_dir)
             if (!(length2 > 0.0)) fail("shading.light", "must not be the zero vector");
         }
         if (j.contains("ambient")) scene.shading.ambient = range_at(j["ambient"], "shading.ambient", 0.0f, 1.0f);
+        if (j.contains("envmap")) {
+            scene.shading.envmap_name = file_at(j["envmap"], "shading.envmap");
+            scene.shading.envmap = base_dir / scene.shading.envmap_name;
+        }
     }
     if (root.contains("rounding")) {
         const json& j = object_at(root["rounding"], "rounding", {"strength"});
@@ -521,6 +525,7 @@ Scene load_scene(const std::filesystem::path& file)
         if (scene.labels[i].kind == LabelKind::texture)
             require(scene.labels[i].texture, scene.labels[i].texture_name,
                     key_path(index_path("labels", i), "texture"));
+    if (!scene.shading.envmap_name.empty()) require(scene.shading.envmap, scene.shading.envmap_name, "shading.envmap");
     return scene;
 }
 
@@ -589,6 +594,7 @@ std::string scene_to_json(const Scene& scene)
     root["shading"] = {
         {"light", {tidy(scene.shading.light[0]), tidy(scene.shading.light[1]), tidy(scene.shading.light[2])}},
         {"ambient", tidy(scene.shading.ambient)}};
+    if (!scene.shading.envmap_name.empty()) root["shading"]["envmap"] = scene.shading.envmap_name;
     root["rounding"] = {{"strength", tidy(scene.rounding.strength)}};
     root["occlusion"] = {{"radius", tidy(scene.occlusion.radius)}, {"strength", tidy(scene.occlusion.strength)}};
 

@@ -31,6 +31,9 @@
 #include "celkit/shaders/log_rows.spv.h"
 #include "celkit/shaders/upsample4x.spv.h"
 
+#include "celkit/shaders/texture_sample.spv.h"
+#include "celkit/shaders/composite.spv.h"
+
 namespace celkit::gpu::kernels {
 
 namespace {
@@ -84,5 +87,14 @@ const KernelDecl laplace_update{"laplace_update", celkit_spirv_laplace_update, {
 const KernelDecl laplace_add{"laplace_add", celkit_spirv_laplace_add, {B, B}, kLaplacePush, kTile};
 const KernelDecl laplace_refine{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kLaplacePush, kTile};
 const KernelDecl laplace_scalars{"laplace_scalars", celkit_spirv_laplace_scalars, {B, B}, sizeof(LaplaceScalarsPush), {256, 1, 1}};
+
+// Texture sampling: 8 x 8 lanes of kTextureSampleBlock pixels each, a 32 x 8 tile (on lavapipe within
+// noise of 16 x 4 and of 4-row column blocks; blocks of 8 pixels were slower).
+const KernelDecl texture_sample{"texture_sample", celkit_spirv_texture_sample,
+                                {BindingKind::sampled_image, B, B, B}, sizeof(TextureSamplePush), {8, 8, 1}};
+
+// Compositing: one lane per pixel, 8 x 8.
+const KernelDecl composite{"composite", celkit_spirv_composite, {BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B},
+                           sizeof(CompositePush), {8, 8, 1}};
 
 }  // namespace celkit::gpu::kernels

@@ -3,6 +3,7 @@
 #include "celkit/gpu/memory.hpp"
 
 #include <algorithm>
+#include <string>
 #include <utility>
 
 #include "celkit/gpu/context.hpp"
@@ -228,14 +229,20 @@ void Buffer::release()
 void Buffer::flush() const { allocator_->flush(allocation_, 0, size_); }
 void Buffer::invalidate() const { allocator_->invalidate(allocation_, 0, size_); }
 
-Image2D::Image2D(Context& context, std::uint32_t width, std::uint32_t height, VkFormat format)
-    : allocator_(&context.allocator()), device_(context.device()), format_(format), width_(width), height_(height)
+Image2D::Image2D(Context& context, std::uint32_t width, std::uint32_t height, VkFormat format, std::uint32_t mip_levels)
+    : allocator_(&context.allocator()), device_(context.device()), format_(format), width_(width), height_(height),
+      mip_levels_(mip_levels)
 {
+    std::uint32_t full_chain = 1;
+    while ((std::max(width, height) >> full_chain) > 0) ++full_chain;
+    if (mip_levels < 1 || mip_levels > full_chain)
+        throw InvalidArgument("image of " + std::to_string(width) + "x" + std::to_string(height) + " cannot have " +
+                              std::to_string(mip_levels) + " mip levels (1 to " + std::to_string(full_chain) + ")");
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     info.imageType = VK_IMAGE_TYPE_2D;
     info.format = format;
     info.extent = {width, height, 1};
-    info.mipLevels = 1;
+    info.mipLevels = mip_levels;
     info.arrayLayers = 1;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -253,7 +260,7 @@ Image2D::Image2D(Context& context, std::uint32_t width, std::uint32_t height, Vk
         view.image = image_;
         view.viewType = VK_IMAGE_VIEW_TYPE_2D;
         view.format = format;
-        view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mip_levels, 0, 1};
         CELKIT_VK_CHECK(vkCreateImageView(device_, &view, nullptr, &view_));
     } catch (...) {
         release();
@@ -266,7 +273,7 @@ Image2D::~Image2D() { release(); }
 Image2D::Image2D(Image2D&& o) noexcept
     : allocator_(o.allocator_), device_(o.device_), image_(std::exchange(o.image_, VK_NULL_HANDLE)),
       view_(std::exchange(o.view_, VK_NULL_HANDLE)), format_(o.format_), width_(o.width_), height_(o.height_),
-      layout_(o.layout_), allocation_(std::exchange(o.allocation_, Allocation{}))
+      mip_levels_(o.mip_levels_), layout_(o.layout_), allocation_(std::exchange(o.allocation_, Allocation{}))
 {
 }
 
@@ -281,6 +288,7 @@ Image2D& Image2D::operator=(Image2D&& o) noexcept
         format_ = o.format_;
         width_ = o.width_;
         height_ = o.height_;
+        mip_levels_ = o.mip_levels_;
         layout_ = o.layout_;
         allocation_ = std::exchange(o.allocation_, Allocation{});
     }
@@ -297,17 +305,35 @@ void Image2D::release()
     allocation_ = {};
 }
 
-Sampler::Sampler(Context& context, VkFilter filter) : device_(context.device())
+Sampler::Sampler(Context& context, VkFilter filter) : Sampler(context, SamplerDesc{filter}) {}
+
+Sampler::Sampler(Context& context, const SamplerDesc& desc) : device_(context.device())
 {
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    info.magFilter = filter;
-    info.minFilter = filter;
-    info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    info.maxLod = 0.0f;
+    info.magFilter = desc.filter;
+    info.minFilter = desc.filter;
+    info.mipmapMode = desc.mipmap;
+    info.addressModeU = info.addressModeV = info.addressModeW = desc.address;
+    info.minLod = 0.0f;
+    info.maxLod = desc.max_lod;
     CELKIT_VK_CHECK(vkCreateSampler(device_, &info, nullptr, &sampler_));
 }
 
-Sampler::~Sampler() { vkDestroySampler(device_, sampler_, nullptr); }
+Sampler::~Sampler()
+{
+    if (sampler_) vkDestroySampler(device_, sampler_, nullptr);
+}
+
+Sampler::Sampler(Sampler&& o) noexcept : device_(o.device_), sampler_(std::exchange(o.sampler_, VK_NULL_HANDLE)) {}
+
+Sampler& Sampler::operator=(Sampler&& o) noexcept
+{
+    if (this != &o) {
+        if (sampler_) vkDestroySampler(device_, sampler_, nullptr);
+        device_ = o.device_;
+        sampler_ = std::exchange(o.sampler_, VK_NULL_HANDLE);
+    }
+    return *this;
+}
 
 }  // namespace celkit::gpu

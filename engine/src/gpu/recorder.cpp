@@ -78,7 +78,7 @@ void Recorder::touch_image_layout(Image2D& image)
     b.newLayout = VK_IMAGE_LAYOUT_GENERAL;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = image.handle();
-    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, image.mip_levels(), 0, 1};
     vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
                          VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
                          nullptr, 1, &b);
@@ -278,6 +278,25 @@ void Recorder::copy_buffer_to_image(const Buffer& src, Image2D& dst)
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {dst.width(), dst.height(), 1};
     vkCmdCopyBufferToImage(cmd_, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_GENERAL, 1, &region);
+    end_pass("buffer_to_image");
+}
+
+void Recorder::copy_buffer_to_image(const Buffer& src, Image2D& dst, std::span<const VkDeviceSize> level_offsets)
+{
+    if (level_offsets.size() != dst.mip_levels())
+        throw Error("recorder: " + std::to_string(level_offsets.size()) + " level offsets for an image of " +
+                    std::to_string(dst.mip_levels()) + " mip levels");
+    touch_image_layout(dst);
+    sync({{src.handle(), Access::read}, {dst.handle(), Access::write}});
+    begin_pass();
+    std::vector<VkBufferImageCopy> regions(level_offsets.size());
+    for (std::uint32_t k = 0; k < regions.size(); ++k) {
+        regions[k].bufferOffset = level_offsets[k];
+        regions[k].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, k, 0, 1};
+        regions[k].imageExtent = {std::max(1u, dst.width() >> k), std::max(1u, dst.height() >> k), 1};
+    }
+    vkCmdCopyBufferToImage(cmd_, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_GENERAL,
+                           static_cast<std::uint32_t>(regions.size()), regions.data());
     end_pass("buffer_to_image");
 }
 

@@ -1,6 +1,7 @@
 // Laplace/Poisson problems shared by both backends: construction, validation, method names, the gauge
 // (anchors for components without Dirichlet data, right-hand side projected onto the range of A) and the
 // fp64 residual of a solution. The equations and the residual are defined in ops/laplace.hpp.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -222,14 +223,61 @@ std::vector<double> relative_residuals(const LaplaceProblem& gauged, const Image
     return result;
 }
 
-LaplaceResult solve_laplace(const LaplaceProblem& problem, const LaplaceParams& params, const Exec& exec)
+namespace {
+
+ImageF crop(const ImageF& image, int x0, int y0, int w, int h)
 {
-    validate(problem);
+    if (image.empty()) return {};
+    ImageF out(w, h, image.channels());
+    for (int c = 0; c < image.channels(); ++c)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) out.at(x, y, c) = image.at(x0 + x, y0 + y, c);
+    return out;
+}
+
+LaplaceResult solve_on(const LaplaceProblem& problem, const LaplaceParams& params, const Exec& exec)
+{
     if (exec.backend == Backend::gpu) {
         if (!exec.context) throw InvalidArgument("solve_laplace: the gpu backend needs a context (Exec::gpu)");
         return solve_laplace_gpu(problem, params, *exec.context, exec.pass_times);
     }
     return solve_laplace_cpu(problem, params);
+}
+
+}  // namespace
+
+LaplaceResult solve_laplace(const LaplaceProblem& problem, const LaplaceParams& params, const Exec& exec)
+{
+    validate(problem);
+    // Solve on the bounding box of the non-outside pixels: a character's regions often cover a small
+    // part of the frame, and the grid solver's cost is per grid cell. Row-major order (and with it the
+    // gauge's anchors) is the same in the box.
+    const int w = problem.width(), h = problem.height();
+    int x0 = w, y0 = h, x1 = -1, y1 = -1;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (problem.kind.at(x, y) != static_cast<std::uint8_t>(PixelKind::outside))
+                x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    const long long box = x1 < 0 ? 0 : static_cast<long long>(x1 - x0 + 1) * (y1 - y0 + 1);
+    if (box == 0 || box * 10 > static_cast<long long>(w) * h * 9) return solve_on(problem, params, exec);
+    const int bw = x1 - x0 + 1, bh = y1 - y0 + 1;
+    LaplaceProblem sub;
+    sub.kind = ImageU8(bw, bh, 1);
+    for (int y = 0; y < bh; ++y)
+        for (int x = 0; x < bw; ++x) sub.kind.at(x, y) = problem.kind.at(x0 + x, y0 + y);
+    sub.weights = crop(problem.weights, x0, y0, bw, bh);
+    sub.values = crop(problem.values, x0, y0, bw, bh);
+    sub.rhs = crop(problem.rhs, x0, y0, bw, bh);
+    const ImageF initial = params.initial ? crop(*params.initial, x0, y0, bw, bh) : ImageF();
+    LaplaceParams sub_params = params;
+    sub_params.initial = params.initial ? &initial : nullptr;
+    LaplaceResult r = solve_on(sub, sub_params, exec);
+    ImageF full(w, h, problem.channels(), 0.0f);
+    for (int c = 0; c < problem.channels(); ++c)
+        for (int y = 0; y < bh; ++y)
+            for (int x = 0; x < bw; ++x) full.at(x0 + x, y0 + y, c) = r.solution.at(x, y, c);
+    r.solution = std::move(full);
+    return r;
 }
 
 }  // namespace celkit::ops

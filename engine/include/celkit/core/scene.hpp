@@ -65,6 +65,10 @@ struct Shading {
     // length. Default [0.4, 0.5, 0.77].
     std::array<float, 3> light{0.4f, 0.5f, 0.77f};
     float ambient = 0.25f;  // in [0,1]; default 0.25
+    // Optional environment/matcap image indexed by the normal (Lumo), as written and resolved against
+    // Scene::base_dir; empty: Lambert shading from `light`.
+    std::string envmap_name;
+    std::filesystem::path envmap;
     bool operator==(const Shading&) const = default;
 };
 

@@ -120,4 +120,30 @@ extern const KernelDecl laplace_add;            // e, x
 extern const KernelDecl laplace_refine;         // e, x, x64
 extern const KernelDecl laplace_scalars;        // partials, state
 
+// Texture sampling (ops/texture_sample.hpp, shaders/texture_sample.comp).
+struct TextureSamplePush {
+    std::int32_t width, height, label, pad0;
+    float m[6];         // coordinate map -> level-0 texel coordinates (Affine2)
+    float inv_size[2];  // 1 / level-0 texture size
+    float max_lod;      // levels - 1
+    float pad1;
+};
+static_assert(sizeof(TextureSamplePush) == 56);
+// Consecutive pixels of a row per invocation (BLOCK in texture_sample.comp).
+inline constexpr std::uint32_t kTextureSampleBlock = 4;
+
+extern const KernelDecl texture_sample;  // texture (sampled), coords, labels -> rgba (label's pixels)
+
+// Compositing of a rendered frame (render/composite.hpp, shaders/composite.comp).
+struct CompositePush {
+    std::int32_t width, height, use_envmap, pad0;
+    float light[3];  // normalised (a vec3 at offset 16, std430-aligned)
+    float ambient;
+    float ao_strength;
+    float pad[3];
+};
+static_assert(sizeof(CompositePush) == 48);
+
+extern const KernelDecl composite;  // envmap (sampled), labels, table, depth, blurred, normals, ink, base -> color, shade, ao
+
 }  // namespace celkit::gpu::kernels

@@ -96,11 +96,13 @@ private:
 };
 
 // A 2D image usable as storage image and sampled texture, always kept in VK_IMAGE_LAYOUT_GENERAL after
-// its first use (the recorder performs the one UNDEFINED -> GENERAL transition).
+// its first use (the recorder performs the one UNDEFINED -> GENERAL transition, of all mip levels).
+// With mip_levels > 1 (level k: max(1, width >> k) x max(1, height >> k)) the view covers every level:
+// bind it as a sampled image only (storage-image descriptors need single-level views).
 class Image2D {
 public:
     Image2D() = default;
-    Image2D(Context& context, std::uint32_t width, std::uint32_t height, VkFormat format);
+    Image2D(Context& context, std::uint32_t width, std::uint32_t height, VkFormat format, std::uint32_t mip_levels = 1);
     ~Image2D();
     Image2D(Image2D&& other) noexcept;
     Image2D& operator=(Image2D&& other) noexcept;
@@ -110,6 +112,7 @@ public:
     VkFormat format() const { return format_; }
     std::uint32_t width() const { return width_; }
     std::uint32_t height() const { return height_; }
+    std::uint32_t mip_levels() const { return mip_levels_; }
     VkImageLayout layout() const { return layout_; }
     void set_layout(VkImageLayout layout) { layout_ = layout; }
 
@@ -121,21 +124,40 @@ private:
     VkImageView view_ = VK_NULL_HANDLE;
     VkFormat format_ = VK_FORMAT_UNDEFINED;
     std::uint32_t width_ = 0, height_ = 0;
+    std::uint32_t mip_levels_ = 1;
     VkImageLayout layout_ = VK_IMAGE_LAYOUT_UNDEFINED;
     Allocation allocation_;
 };
 
-// Clamp-to-edge sampler (linear or nearest), unnormalised coordinates off.
+// Sampler state; normalised coordinates always. The defaults are the clamp-to-edge, single-level
+// sampler of Sampler(context, filter).
+struct SamplerDesc {
+    VkFilter filter = VK_FILTER_LINEAR;  // min and mag
+    VkSamplerAddressMode address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;  // u, v and w
+    VkSamplerMipmapMode mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    float max_lod = 0.0f;  // levels - 1 for a mipmapped texture; min lod 0, no bias
+
+    // Repeat addressing, bilinear within a level and linear between levels (trilinear), all `levels`.
+    static SamplerDesc repeat_trilinear(std::uint32_t levels)
+    {
+        return {VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_MIPMAP_MODE_LINEAR,
+                static_cast<float>(levels > 0 ? levels - 1 : 0)};
+    }
+};
+
 class Sampler {
 public:
-    Sampler(Context& context, VkFilter filter);
+    Sampler(Context& context, VkFilter filter);  // clamp-to-edge, linear or nearest, level 0 only
+    Sampler(Context& context, const SamplerDesc& desc);
     ~Sampler();
+    Sampler(Sampler&& other) noexcept;
+    Sampler& operator=(Sampler&& other) noexcept;
     Sampler(const Sampler&) = delete;
     Sampler& operator=(const Sampler&) = delete;
     VkSampler handle() const { return sampler_; }
 
 private:
-    VkDevice device_;
+    VkDevice device_ = VK_NULL_HANDLE;
     VkSampler sampler_ = VK_NULL_HANDLE;
 };
 

@@ -77,6 +77,9 @@ public:
     // Buffer -> buffer copy; not limited by maxStorageBufferRange (stitches banded results together).
     void copy(const Buffer& src, VkDeviceSize src_offset, const Buffer& dst, VkDeviceSize dst_offset, VkDeviceSize size);
     void copy_buffer_to_image(const Buffer& src, Image2D& dst);
+    // Every mip level of `dst` in one copy: level k's tightly packed texels start at level_offsets[k]
+    // (one offset per level, each a multiple of the texel size).
+    void copy_buffer_to_image(const Buffer& src, Image2D& dst, std::span<const VkDeviceSize> level_offsets);
     void copy_image_to_buffer(Image2D& src, const Buffer& dst);
 
     // An object (scratch buffer, GPU image) kept alive until submit() has finished with it.

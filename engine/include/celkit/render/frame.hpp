@@ -1,0 +1,90 @@
+// One frame of the TexToons look (sections 3.3 and 4), from a painted frame (line art + label pass):
+// depth layers from the scene's constraints -> Lumo normals (Laplace solve) -> texture rounding
+// (weighted Laplace solve) -> textures sampled -> shading, ambient occlusion and line art composited.
+// The solves run on exec's backend (GPU: multigrid; CPU: the direct reference); on the GPU the texture
+// sampling, depth blur and composite are one submit with every pass resident, read back once.
+//
+// The renderer keeps the last frame's solutions: re-rendering the same frame (same key) with the same
+// labels and depth reuses the normals, and a changed rounding strength warm-starts its solve from the
+// last coordinates, so changing light, ambient or occlusion costs only the composite.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "celkit/core/image.hpp"
+#include "celkit/core/scene.hpp"
+#include "celkit/ops/backend.hpp"
+#include "celkit/ops/laplace.hpp"
+#include "celkit/ops/texture_sample.hpp"
+
+namespace celkit::render {
+
+// The scene's images a render needs: one mip chain per label (empty unless a texture label) and the
+// optional matcap. IoError / InvalidArgument naming the scene path of the file that cannot be read,
+// e.g. `labels[2].texture: textures/cloth.png: no such file`.
+struct SceneAssets {
+    std::vector<ops::MipChain> textures;
+    std::optional<ops::MipChain> envmap;
+};
+SceneAssets load_scene_assets(const Scene& scene);
+
+struct RenderSettings {
+    Shading shading;
+    Rounding rounding;
+    Occlusion occlusion;
+    double tolerance = 1e-5;  // relative residual (2-norm) of both solves
+    static RenderSettings of(const Scene& scene) { return {scene.shading, scene.rounding, scene.occlusion, 1e-5}; }
+};
+
+struct FramePasses {
+    ImageI32 labels;  // the label pass given
+    ImageF depth;     // 1 channel: depth level, larger = nearer, paper 0
+    ImageF normals;   // 3 channels: unit normals in shaded regions, 0 elsewhere
+    ImageF uv;        // 2 channels: texture coordinates in pixels (rounded in textured regions; identity elsewhere)
+    ImageF base;      // 4 channels: flat colours / sampled textures, paper white
+    ImageF shading;   // 3 channels: shade factor
+    ImageF ao;        // 1 channel in [0, 1], 1 = unoccluded
+    ImageF color;     // 3 channels: the frame
+};
+
+struct StageTime {
+    std::string stage;
+    double wall_ms = 0.0;  // host wall time of the stage
+    double gpu_ms = -1.0;  // sum of its GPU pass timestamps (-1: CPU stage or no timestamps)
+};
+
+struct FrameStats {
+    std::vector<StageTime> stages;
+    ops::LaplaceReport normals, rounding;  // iterations 0 and converged when reused
+    bool normals_reused = false, rounding_reused = false;
+};
+
+class FrameRenderer {
+public:
+    FrameRenderer(std::vector<Label> labels, SceneAssets assets, const ops::Exec& exec);
+
+    // frame_key identifies the frame for warm starts (e.g. its index). lineart: 1-4 channels in [0, 1]
+    // (RGBA composited on white by the caller); labels: the label pass, lineart's size; depth: the
+    // frame's depth constraints (InvalidArgument on contradictions). progress (optional) is told each
+    // stage's name before it runs.
+    FramePasses render(int frame_key, const ImageF& lineart, const ImageI32& labels,
+                       const std::vector<DepthConstraint>& depth, const RenderSettings& settings,
+                       FrameStats* stats = nullptr, const std::function<void(std::string_view)>& progress = {});
+
+private:
+    std::vector<Label> labels_;
+    SceneAssets assets_;
+    ops::Exec exec_;
+    // Last frame, for reuse and warm starts.
+    int key_ = -1;
+    ImageI32 last_labels_;
+    std::vector<DepthConstraint> last_depth_;
+    ImageF last_nxy_, last_uv_;
+    float last_strength_ = -1.0f;
+};
+
+}  // namespace celkit::render

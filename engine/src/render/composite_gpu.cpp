@@ -1,0 +1,54 @@
+// Compositing (render/composite.hpp), GPU path: the depth blur (Gaussian operator) and one dispatch of
+// shaders/composite.comp.
+#include <cmath>
+
+#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/recorder.hpp"
+#include "celkit/ops/gaussian_blur.hpp"
+#include "celkit/render/composite.hpp"
+
+namespace celkit::render {
+
+std::vector<float> label_table(const std::vector<LabelStyle>& styles)
+{
+    std::vector<float> t;
+    for (const LabelStyle& s : styles) t.insert(t.end(), {s.color[0], s.color[1], s.color[2], static_cast<float>(s.mode)});
+    return t;
+}
+
+void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buffer& labels, const gpu::Buffer& table,
+                   const gpu::GpuImage& base, const gpu::GpuImage& depth, const gpu::GpuImage& normals,
+                   ops::GpuTexture& envmap, bool use_envmap, const CompositeParams& params,
+                   const GpuCompositeTargets& out)
+{
+    namespace k = gpu::kernels;
+    using gpu::Access;
+    using gpu::Binding;
+    if (ink.channels() != 3) throw InvalidArgument("composite_gpu: the line art must have 3 channels");
+    const float len = std::sqrt(params.light[0] * params.light[0] + params.light[1] * params.light[1] +
+                                params.light[2] * params.light[2]);
+    if (!(len > 0.0f)) throw InvalidArgument("composite: the light direction must not be zero");
+    const auto& blurred = rec.transient<gpu::GpuImage>(rec.context(), depth.width(), depth.height(), 1);
+    ops::gaussian_blur_gpu(rec, depth, blurred, {0.5f * params.occlusion_radius});
+    k::CompositePush push{depth.width(),
+                          depth.height(),
+                          use_envmap ? 1 : 0,
+                          0,
+                          {params.light[0] / len, params.light[1] / len, params.light[2] / len},
+                          params.ambient,
+                          params.occlusion_strength,
+                          {0.0f, 0.0f, 0.0f}};
+    rec.dispatch(k::composite,
+                 {Binding::sampled_image(envmap.image(), envmap.sampler()), Binding::buffer(labels, Access::read),
+                  Binding::buffer(table, Access::read), Binding::buffer(depth.buffer(), Access::read),
+                  Binding::buffer(blurred.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::read),
+                  Binding::buffer(ink.buffer(), Access::read), Binding::buffer(base.buffer(), Access::read_write),
+                  Binding::buffer(out.color.buffer(), Access::write), Binding::buffer(out.shading.buffer(), Access::write),
+                  Binding::buffer(out.ao.buffer(), Access::write)},
+                 push,
+                 gpu::groups_for(k::composite, static_cast<std::uint32_t>(depth.width()),
+                                 static_cast<std::uint32_t>(depth.height())),
+                 "composite");
+}
+
+}  // namespace celkit::render

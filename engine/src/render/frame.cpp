@@ -1,0 +1,219 @@
+// FrameRenderer (render/frame.hpp): the stages of one frame, their reuse and warm starts, and the one
+// GPU submit of texturing and compositing.
+#include "celkit/render/frame.hpp"
+
+#include <chrono>
+#include <numeric>
+
+#include "celkit/core/image_io.hpp"
+#include "celkit/gpu/context.hpp"
+#include "celkit/gpu/gpu_image.hpp"
+#include "celkit/gpu/recorder.hpp"
+#include "celkit/render/composite.hpp"
+#include "celkit/render/depth.hpp"
+#include "celkit/render/normals.hpp"
+#include "celkit/render/rounding.hpp"
+
+namespace celkit::render {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+ops::MipChain read_chain(const std::filesystem::path& file, const std::string& json_path)
+{
+    try {
+        return ops::build_mip_chain(io::read_image(file).pixels);
+    } catch (const IoError& e) {
+        throw IoError(json_path + ": " + e.what());
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(json_path + ": " + e.what());
+    }
+}
+
+double gpu_sum(const std::vector<gpu::PassTime>& times)
+{
+    double sum = 0.0;
+    for (const gpu::PassTime& t : times) {
+        if (t.gpu_ms < 0.0) return -1.0;
+        sum += t.gpu_ms;
+    }
+    return times.empty() ? -1.0 : sum;
+}
+
+// Line art as the composite multiplies it: grey or RGB; alpha composited on white paper.
+ImageF ink_of(const ImageF& lineart)
+{
+    if (lineart.channels() == 1 || lineart.channels() == 3) return lineart;
+    return io::to_luminance(lineart);
+}
+
+ImageF expand_to_rgb(const ImageF& ink)
+{
+    if (ink.channels() == 3) return ink;
+    ImageF rgb(ink.width(), ink.height(), 3);
+    for (int c = 0; c < 3; ++c)
+        std::copy(ink.data().begin(), ink.data().end(), rgb.data().begin() + static_cast<std::ptrdiff_t>(c * ink.plane_size()));
+    return rgb;
+}
+
+}  // namespace
+
+SceneAssets load_scene_assets(const Scene& scene)
+{
+    SceneAssets a;
+    a.textures.resize(scene.labels.size());
+    for (std::size_t i = 0; i < scene.labels.size(); ++i)
+        if (scene.labels[i].kind == LabelKind::texture)
+            a.textures[i] = read_chain(scene.labels[i].texture, "labels[" + std::to_string(i) + "].texture");
+    if (!scene.shading.envmap_name.empty()) a.envmap = read_chain(scene.shading.envmap, "shading.envmap");
+    return a;
+}
+
+FrameRenderer::FrameRenderer(std::vector<Label> labels, SceneAssets assets, const ops::Exec& exec)
+    : labels_(std::move(labels)), assets_(std::move(assets)), exec_(exec)
+{
+    if (assets_.textures.size() != labels_.size()) throw InvalidArgument("FrameRenderer: one texture slot per label");
+    for (std::size_t i = 0; i < labels_.size(); ++i)
+        if (labels_[i].kind == LabelKind::texture && assets_.textures[i].levels.empty())
+            throw InvalidArgument("FrameRenderer: label \"" + labels_[i].name + "\" has no texture loaded");
+    if (exec_.backend == ops::Backend::gpu && !exec_.context) throw InvalidArgument("FrameRenderer: GPU without a context");
+}
+
+FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const ImageI32& labels,
+                                  const std::vector<DepthConstraint>& depth, const RenderSettings& settings,
+                                  FrameStats* stats, const std::function<void(std::string_view)>& progress)
+{
+    const int w = labels.width(), h = labels.height();
+    if (lineart.width() != w || lineart.height() != h) throw InvalidArgument("render: the label pass must match the frame's size");
+    FrameStats local;
+    FrameStats& st = stats ? *stats : local;
+    st = {};
+    auto stage = [&](const char* name) {
+        if (progress) progress(name);
+        return Clock::now();
+    };
+    std::vector<gpu::PassTime> times;
+    ops::Exec exec = exec_;
+    exec.pass_times = &times;
+    auto finish = [&](const char* name, Clock::time_point t0) {
+        st.stages.push_back({name, ms_since(t0), exec.backend == ops::Backend::gpu ? gpu_sum(times) : -1.0});
+        times.clear();
+    };
+    const bool same_frame = frame_key == key_ && last_labels_.width() == w && last_labels_.height() == h;
+    const bool same_surface = same_frame && last_depth_ == depth &&
+                              std::equal(labels.data().begin(), labels.data().end(), last_labels_.data().begin());
+
+    FramePasses out;
+    out.labels = labels;
+    auto t0 = stage("depth");
+    const DepthLayers layers = resolve_depth(labels, labels_, depth);
+    out.depth = depth_map(layers);
+    finish("depth", t0);
+
+    t0 = stage("normals");
+    ops::LaplaceParams params;
+    params.tolerance = settings.tolerance;
+    ImageF nxy;
+    if (same_surface && !last_nxy_.empty()) {
+        nxy = last_nxy_;
+        st.normals_reused = true;
+        st.normals.converged = true;
+    } else {
+        params.initial = same_frame && !last_nxy_.empty() ? &last_nxy_ : nullptr;
+        ops::LaplaceResult r = ops::solve_laplace(normal_problem(layers, labels_), params, exec);
+        nxy = std::move(r.solution);
+        st.normals = r.report;
+    }
+    out.normals = complete_normals(nxy, shaded_mask(layers, labels_));
+    finish("normals", t0);
+
+    t0 = stage("rounding");
+    const float strength = settings.rounding.strength;
+    const ops::LaplaceProblem rp = rounding_problem(layers, labels_, out.normals, strength);
+    if (rp.width() == 0) {
+        out.uv = identity_coords(w, h);
+        st.rounding.converged = true;
+    } else if (same_surface && strength == last_strength_ && !last_uv_.empty()) {
+        out.uv = last_uv_;
+        st.rounding_reused = true;
+        st.rounding.converged = true;
+    } else {
+        params.initial = same_frame && last_uv_.width() == w ? &last_uv_ : nullptr;
+        ops::LaplaceResult r = ops::solve_laplace(rp, params, exec);
+        out.uv = std::move(r.solution);
+        st.rounding = r.report;
+        // Outside the textured regions the solution is 0: the identity there.
+        const ImageF id = identity_coords(w, h);
+        for (std::size_t i = 0; i < rp.kind.data().size(); ++i)
+            if (rp.kind.data()[i] == static_cast<std::uint8_t>(ops::PixelKind::outside))
+                for (int c = 0; c < 2; ++c) out.uv.data()[c * rp.kind.plane_size() + i] = id.data()[c * rp.kind.plane_size() + i];
+    }
+    finish("rounding", t0);
+
+    t0 = stage("composite");
+    const std::vector<LabelStyle> styles = label_styles(labels_);
+    CompositeParams cp;
+    cp.light = settings.shading.light;
+    cp.ambient = settings.shading.ambient;
+    cp.occlusion_radius = settings.occlusion.radius;
+    cp.occlusion_strength = settings.occlusion.strength;
+    cp.envmap = assets_.envmap ? &*assets_.envmap : nullptr;
+    const ImageF ink = ink_of(lineart);
+    if (exec.backend == ops::Backend::cpu) {
+        ImageF base(w, h, 4, 0.0f);
+        for (std::size_t l = 0; l < labels_.size(); ++l)
+            if (labels_[l].kind == LabelKind::texture)
+                ops::sample_texture_cpu(assets_.textures[l], out.uv, labels, static_cast<int>(l),
+                                        ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), base);
+        CompositeResult c = composite_cpu(ink, labels, styles, base, out.depth, out.normals, cp);
+        out.base = std::move(c.base);
+        out.shading = std::move(c.shading);
+        out.ao = std::move(c.ao);
+        out.color = std::move(c.color);
+    } else {
+        gpu::Context& ctx = *exec.context;
+        gpu::Recorder rec(ctx);
+        gpu::GpuImage g_ink(ctx, w, h, 3), g_depth(ctx, w, h, 1), g_normals(ctx, w, h, 3), g_uv(ctx, w, h, 2),
+            g_base(ctx, w, h, 4), g_color(ctx, w, h, 3), g_shade(ctx, w, h, 3), g_ao(ctx, w, h, 1);
+        const gpu::Buffer g_labels(ctx, labels.plane_size() * sizeof(std::int32_t),
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                   gpu::MemoryUsage::device_local);
+        gpu::upload(rec, g_ink, expand_to_rgb(ink));
+        gpu::upload(rec, g_depth, out.depth);
+        gpu::upload(rec, g_normals, out.normals);
+        gpu::upload(rec, g_uv, out.uv);
+        rec.upload(g_labels, std::as_bytes(labels.data()));
+        rec.fill(g_base.buffer(), 0u);
+        for (std::size_t l = 0; l < labels_.size(); ++l) {
+            if (labels_[l].kind != LabelKind::texture) continue;
+            auto& texture = rec.transient<ops::GpuTexture>(rec, assets_.textures[l]);
+            ops::sample_texture_gpu(rec, texture, g_uv, g_labels, static_cast<int>(l),
+                                    ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), g_base);
+        }
+        const ops::MipChain white = white_texture();
+        auto& envmap = rec.transient<ops::GpuTexture>(rec, cp.envmap ? *cp.envmap : white);
+        const std::vector<float> table = label_table(styles);
+        composite_gpu(rec, g_ink, g_labels, rec.constants(table), g_base, g_depth, g_normals, envmap, cp.envmap != nullptr,
+                      cp, {g_color, g_shade, g_ao});
+        gpu::download(rec, g_color, out.color);
+        gpu::download(rec, g_base, out.base);
+        gpu::download(rec, g_shade, out.shading);
+        gpu::download(rec, g_ao, out.ao);
+        times = rec.submit();
+        if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times.begin(), times.end());
+    }
+    finish("composite", t0);
+
+    key_ = frame_key;
+    last_labels_ = labels;
+    last_depth_ = depth;
+    last_nxy_ = std::move(nxy);
+    last_uv_ = rp.width() == 0 ? ImageF() : out.uv;
+    last_strength_ = strength;
+    return out;
+}
+
+}  // namespace celkit::render

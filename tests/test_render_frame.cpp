@@ -1,0 +1,233 @@
+// The frame renderer (render/frame.hpp) end to end: ambient occlusion behind an occluder's edge, the
+// whole pipeline on the CPU vs the GPU per pass (a synthetic scene of odd size and the bundled sample),
+// reuse and warm starts on re-rendering, and refused inputs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "celkit/core/image_io.hpp"
+#include "celkit/paint/lazybrush.hpp"
+#include "celkit/render/frame.hpp"
+#include "gpu_test.hpp"
+
+namespace celkit::test {
+namespace {
+
+class RenderFrame : public GpuTest {
+protected:
+    ops::Exec gpu() { return ops::Exec::gpu(context()); }
+};
+
+// A 4x4 two-colour checker texture (enough structure to see the sampling).
+ops::MipChain checker()
+{
+    ImageF t(4, 4, 3);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            for (int c = 0; c < 3; ++c) t.at(x, y, c) = (x / 2 + y / 2) % 2 ? 0.9f : 0.3f + 0.1f * c;
+    return ops::build_mip_chain(t);
+}
+
+struct Synthetic {
+    std::vector<Label> labels;
+    ImageF lineart;
+    ImageI32 label_image;
+    std::vector<DepthConstraint> depth;
+};
+
+// 97x83: paper, a textured body rectangle, a coloured disc overlapping it (in front), lines drawn
+// around both.
+Synthetic synthetic()
+{
+    Synthetic s;
+    Label paper{"paper"}, body{"body"}, disc{"disc"};
+    body.kind = LabelKind::texture;
+    body.scale = 2.0f;
+    body.rotation = 30.0f;
+    disc.kind = LabelKind::color;
+    disc.color = {0.9f, 0.5f, 0.2f};
+    s.labels = {paper, body, disc};
+    const int w = 97, h = 83;
+    s.lineart = ImageF(w, h, 1, 1.0f);
+    s.label_image = ImageI32(w, h, 1, 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float px = x + 0.5f, py = y + 0.5f;
+            const bool in_body = px > 10 && px < 70 && py > 12 && py < 72;
+            const float dd = std::hypot(px - 68, py - 40);
+            if (in_body) s.label_image.at(x, y) = 1;
+            if (dd < 20) s.label_image.at(x, y) = 2;
+            const bool body_edge = in_body && (px < 12 || px > 68 || py < 14 || py > 70) && dd > 20;
+            if (body_edge || std::abs(dd - 20) < 1.0f) s.lineart.at(x, y) = 0.15f;
+        }
+    DepthConstraint c;
+    c.front = {70, 40};
+    c.back = {30, 40};
+    s.depth = {c};
+    return s;
+}
+
+render::SceneAssets assets_for(const std::vector<Label>& labels)
+{
+    render::SceneAssets a;
+    a.textures.resize(labels.size());
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        if (labels[i].kind == LabelKind::texture) a.textures[i] = checker();
+    return a;
+}
+
+float max_abs_diff(const ImageF& a, const ImageF& b)
+{
+    EXPECT_EQ(a.data().size(), b.data().size());
+    float d = 0.0f;
+    for (std::size_t i = 0; i < a.data().size() && i < b.data().size(); ++i) d = std::max(d, std::abs(a.data()[i] - b.data()[i]));
+    return d;
+}
+
+double mean_abs_diff(const ImageF& a, const ImageF& b)
+{
+    double d = 0.0;
+    for (std::size_t i = 0; i < a.data().size(); ++i) d += std::abs(a.data()[i] - b.data()[i]);
+    return d / static_cast<double>(a.data().size());
+}
+
+render::RenderSettings settings()
+{
+    render::RenderSettings s;
+    s.rounding.strength = 0.8f;
+    s.occlusion = {8.0f, 0.6f};
+    return s;
+}
+
+TEST_F(RenderFrame, OcclusionDarkensBehindAnOccludersEdge)
+{
+    const Synthetic s = synthetic();
+    for (const ops::Exec& exec : {ops::Exec::cpu(), gpu()}) {
+        render::FrameRenderer r(s.labels, assets_for(s.labels), exec);
+        const render::FramePasses p = r.render(1, s.lineart, s.label_image, s.depth, settings());
+        // Body pixels just left of the disc (which is in front): darkened by about strength / 2.
+        EXPECT_LT(p.ao.at(46, 40), 1.0f - 0.3f * 0.6f);
+        EXPECT_GT(p.ao.at(46, 40), 1.0f - 0.6f - 1e-6f);
+        // Far from any nearer region, on the disc itself (nearer) and on paper: unoccluded.
+        EXPECT_FLOAT_EQ(p.ao.at(20, 40), 1.0f);
+        EXPECT_FLOAT_EQ(p.ao.at(68, 40), 1.0f);
+        EXPECT_FLOAT_EQ(p.ao.at(2, 2), 1.0f);
+        for (float v : p.ao.data()) ASSERT_TRUE(v >= 0.0f && v <= 1.0f);
+        // Depth: paper 0, body 1, disc 2.
+        EXPECT_EQ(p.depth.at(2, 2), 0.0f);
+        EXPECT_EQ(p.depth.at(20, 40), 1.0f);
+        EXPECT_EQ(p.depth.at(68, 40), 2.0f);
+    }
+}
+
+// Tolerances (max abs unless stated; measured in brackets on lavapipe): normals 1e-4 [1.2e-5] and uv
+// 0.01 px [2.3e-3] (solves to 1e-6 relative residual), depth exact, AO 1e-5 [0], shading 1e-4 [6.8e-6];
+// the frame and base colours mean 1/255 [1.6e-4] and max 0.02 [4.5e-3] (bilinear weights of the
+// 8-bit texels at slightly different coordinates).
+void expect_passes_match(const render::FramePasses& c, const render::FramePasses& g)
+{
+    std::printf("CPU vs GPU max abs: normals %.2e uv %.2e ao %.2e shading %.2e color %.2e (mean %.2e) base mean %.2e\n",
+                max_abs_diff(c.normals, g.normals), max_abs_diff(c.uv, g.uv), max_abs_diff(c.ao, g.ao),
+                max_abs_diff(c.shading, g.shading), max_abs_diff(c.color, g.color), mean_abs_diff(c.color, g.color),
+                mean_abs_diff(c.base, g.base));
+    EXPECT_EQ(max_abs_diff(c.depth, g.depth), 0.0f);
+    EXPECT_LT(max_abs_diff(c.normals, g.normals), 1e-4f);
+    EXPECT_LT(max_abs_diff(c.uv, g.uv), 0.01f);
+    EXPECT_LT(max_abs_diff(c.ao, g.ao), 1e-5f);
+    EXPECT_LT(max_abs_diff(c.shading, g.shading), 1e-4f);
+    EXPECT_LT(mean_abs_diff(c.color, g.color), 1.0 / 255);
+    EXPECT_LT(max_abs_diff(c.color, g.color), 0.02f);
+    EXPECT_LT(mean_abs_diff(c.base, g.base), 1.0 / 255);
+}
+
+TEST_F(RenderFrame, CpuAndGpuAgreePerPass)
+{
+    const Synthetic s = synthetic();
+    render::RenderSettings st = settings();
+    st.tolerance = 1e-6;
+    render::FrameRenderer cpu(s.labels, assets_for(s.labels), ops::Exec::cpu());
+    render::FrameRenderer gpu_r(s.labels, assets_for(s.labels), gpu());
+    const render::FramePasses c = cpu.render(1, s.lineart, s.label_image, s.depth, st);
+    const render::FramePasses g = gpu_r.render(1, s.lineart, s.label_image, s.depth, st);
+    expect_passes_match(c, g);
+    // Textured body pixels are not flat: rounding moved their coordinates.
+    EXPECT_GT(std::abs(c.uv.at(15, 40, 0) - 15.5f), 0.05f);
+}
+
+TEST_F(RenderFrame, BundledSampleCpuAndGpuAgree)
+{
+    const Scene scene = load_scene(std::filesystem::path(CELKIT_ASSETS_DIR) / "samples/character/scene.json");
+    const ImageF grey = io::to_luminance(io::read_image(scene.frames.front()).pixels);
+    const ImageI32 labels = paint::lazybrush(grey, scene.scribbles, static_cast<int>(scene.labels.size()), {}, ops::Exec::cpu());
+    render::RenderSettings st = render::RenderSettings::of(scene);
+    st.tolerance = 1e-6;
+    render::FrameRenderer cpu(scene.labels, render::load_scene_assets(scene), ops::Exec::cpu());
+    render::FrameRenderer gpu_r(scene.labels, render::load_scene_assets(scene), gpu());
+    const render::FramePasses c = cpu.render(1, grey, labels, scene.depth, st);
+    const render::FramePasses g = gpu_r.render(1, grey, labels, scene.depth, st);
+    expect_passes_match(c, g);
+}
+
+TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)
+{
+    const Synthetic s = synthetic();
+    for (const ops::Exec& exec : {ops::Exec::cpu(), gpu()}) {
+        render::FrameRenderer r(s.labels, assets_for(s.labels), exec);
+        render::FrameStats cold, relit, rerounded;
+        render::RenderSettings st = settings();
+        (void)r.render(1, s.lineart, s.label_image, s.depth, st, &cold);
+        EXPECT_FALSE(cold.normals_reused);
+        st.shading.light = {-0.3f, 0.2f, 0.9f};
+        const render::FramePasses p = r.render(1, s.lineart, s.label_image, s.depth, st, &relit);
+        EXPECT_TRUE(relit.normals_reused);
+        EXPECT_TRUE(relit.rounding_reused);
+        render::FrameRenderer fresh(s.labels, assets_for(s.labels), exec);
+        EXPECT_LT(max_abs_diff(p.color, fresh.render(1, s.lineart, s.label_image, s.depth, st).color), 1e-6f);
+        st.rounding.strength = 0.9f;  // a new rounding solve, warm-started from the last coordinates
+        (void)r.render(1, s.lineart, s.label_image, s.depth, st, &rerounded);
+        EXPECT_TRUE(rerounded.normals_reused);
+        EXPECT_FALSE(rerounded.rounding_reused);
+        EXPECT_TRUE(rerounded.rounding.converged);
+        if (exec.backend == ops::Backend::gpu) {
+            EXPECT_LT(rerounded.rounding.iterations, cold.rounding.iterations);
+        }
+    }
+}
+
+TEST_F(RenderFrame, RefusesContradictionsAndBadAssets)
+{
+    Synthetic s = synthetic();
+    DepthConstraint back = s.depth[0];
+    std::swap(back.front, back.back);
+    s.depth.push_back(back);
+    render::FrameRenderer r(s.labels, assets_for(s.labels), ops::Exec::cpu());
+    try {
+        (void)r.render(1, s.lineart, s.label_image, s.depth, settings());
+        FAIL() << "a depth cycle was accepted";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("depth[0]"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("depth[1]"), std::string::npos) << e.what();
+    }
+    // A texture label without its texture, and an unreadable texture file.
+    EXPECT_THROW(render::FrameRenderer(s.labels, render::SceneAssets{{{}, {}, {}}, {}}, ops::Exec::cpu()), InvalidArgument);
+    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("celkit_render_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "bad.png") << "not a png";
+    Scene scene;
+    scene.labels = s.labels;
+    scene.labels[1].texture_name = "bad.png";
+    scene.labels[1].texture = dir / "bad.png";
+    try {
+        (void)render::load_scene_assets(scene);
+        FAIL() << "a corrupt texture was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("labels[1].texture"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace celkit::test

@@ -1,0 +1,155 @@
+// Lumo normals and texture rounding (render/normals.hpp, render/rounding.hpp) against analytic shapes:
+// a disc in front of the paper gets the hemisphere (n = ((x, y) / R, sqrt(1 - r^2 / R^2))), a disc
+// partly covered by a nearer rectangle keeps smooth normals under the occluder's border (no false
+// rim), and rounding pulls coordinates toward the centre and compresses them at the rim, leaving the
+// identity at strength 0. Each on the CPU (direct solve) and the GPU (multigrid), and CPU vs GPU.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "celkit/render/normals.hpp"
+#include "celkit/render/rounding.hpp"
+#include "gpu_test.hpp"
+
+namespace celkit::test {
+namespace {
+
+std::vector<Label> disc_labels()
+{
+    Label paper{"paper"}, disc{"disc"}, box{"box"};
+    disc.kind = LabelKind::texture;
+    box.kind = LabelKind::color;
+    return {paper, disc, box};
+}
+
+// Paper with a disc of radius r at (cx, cy); optionally a rectangle x >= box_x (label 2) in front.
+ImageI32 disc_image(int w, int h, float cx, float cy, float r, int box_x = -1)
+{
+    ImageI32 labels(w, h, 1, 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (std::hypot(x + 0.5f - cx, y + 0.5f - cy) < r) labels.at(x, y) = 1;
+            if (box_x >= 0 && x >= box_x && y > 10 && y < h - 10) labels.at(x, y) = 2;
+        }
+    return labels;
+}
+
+struct Surface {
+    render::DepthLayers layers;
+    ImageF normals;
+    ops::LaplaceReport report;
+};
+
+Surface solve_normals(const ImageI32& labels, const std::vector<DepthConstraint>& depth, const ops::Exec& exec)
+{
+    Surface s;
+    s.layers = render::resolve_depth(labels, disc_labels(), depth);
+    const ops::LaplaceProblem p = render::normal_problem(s.layers, disc_labels());
+    ops::LaplaceParams params;
+    params.tolerance = 1e-6;
+    const ops::LaplaceResult r = ops::solve_laplace(p, params, exec);
+    s.report = r.report;
+    s.normals = render::complete_normals(r.solution, render::shaded_mask(s.layers, disc_labels()));
+    return s;
+}
+
+class RenderSurface : public GpuTest {
+protected:
+    ops::Exec gpu() { return ops::Exec::gpu(context()); }
+};
+
+// Max-norm errors (on 35-px discs). The Dirichlet ring lies on the disc's outermost pixels, about half a pixel inside the radius.
+void expect_hemisphere(const ImageF& n, float cx, float cy, float r)
+{
+    const float re = r - 0.5f;
+    double err = 0.0, inner_err = 0.0, unit = 0.0;
+    int count = 0;
+    for (int y = 0; y < n.height(); ++y)
+        for (int x = 0; x < n.width(); ++x) {
+            const float dx = x + 0.5f - cx, dy = y + 0.5f - cy;
+            if (std::hypot(dx, dy) >= r - 1.0f) continue;
+            const double e = std::max(std::abs(n.at(x, y, 0) - dx / re), std::abs(n.at(x, y, 1) - dy / re));
+            err = std::max(err, e);
+            if (std::hypot(dx, dy) < r - 3.0f) inner_err = std::max(inner_err, e);
+            unit = std::max(unit, std::abs(std::hypot(n.at(x, y, 0), n.at(x, y, 1), n.at(x, y, 2)) - 1.0));
+            ++count;
+        }
+    ASSERT_GT(count, 100);
+    // Next to the rim the pixel staircase tilts the rim normals by a few degrees.
+    EXPECT_LT(err, 0.08) << "max |n_xy - (x, y) / R| inside the disc";
+    EXPECT_LT(inner_err, 0.04) << "max |n_xy - (x, y) / R| 3 px inside the rim";
+    EXPECT_LT(unit, 1e-5) << "| |n| - 1 |";
+    EXPECT_GT(n.at(int(cx), int(cy), 2), 0.99f);  // facing the viewer at the centre
+}
+
+TEST_F(RenderSurface, DiscInFrontOfPaperIsAHemisphere)
+{
+    const int w = 101, h = 87;
+    const ImageI32 labels = disc_image(w, h, 50.3f, 43.1f, 35.0f);
+    const Surface cpu = solve_normals(labels, {}, ops::Exec::cpu());
+    const Surface gpu_s = solve_normals(labels, {}, gpu());
+    expect_hemisphere(cpu.normals, 50.3f, 43.1f, 35.0f);
+    expect_hemisphere(gpu_s.normals, 50.3f, 43.1f, 35.0f);
+    EXPECT_TRUE(gpu_s.report.converged);
+    float diff = 0.0f;
+    for (std::size_t i = 0; i < cpu.normals.data().size(); ++i)
+        diff = std::max(diff, std::abs(cpu.normals.data()[i] - gpu_s.normals.data()[i]));
+    EXPECT_LT(diff, 2e-3f) << "CPU vs GPU normals, max abs";
+    // Outside the disc: zero (paper is not shaded).
+    EXPECT_EQ(cpu.normals.at(2, 2, 2), 0.0f);
+}
+
+TEST_F(RenderSurface, OccludedBorderIsNeumannWithoutARim)
+{
+    const int w = 121, h = 97;
+    const float cx = 50.0f, cy = 48.5f, r = 38.0f;
+    const int box_x = 65;
+    const ImageI32 labels = disc_image(w, h, cx, cy, r, box_x);
+    DepthConstraint front;
+    front.front = {100, 48};
+    front.back = {30, 48};
+    for (const ops::Exec& exec : {ops::Exec::cpu(), gpu()}) {
+        const Surface s = solve_normals(labels, {front}, exec);
+        // Disc pixels just left of the box, well inside the disc: nz stays high, and the normals vary
+        // smoothly into the border (no rim where the box covers the disc).
+        for (int y = 35; y <= 62; ++y) {
+            const int x = box_x - 1;
+            ASSERT_EQ(labels.at(x, y), 1);
+            EXPECT_GT(s.normals.at(x, y, 2), 0.6f) << "y " << y;
+            EXPECT_LT(std::abs(s.normals.at(x, y, 0) - s.normals.at(x - 1, y, 0)), 0.05f) << "y " << y;
+        }
+        // The box itself is nearer than the disc: it has a rim at its left edge, pointing left.
+        EXPECT_LT(s.normals.at(box_x, 48, 0), -0.9f);
+    }
+}
+
+TEST_F(RenderSurface, RoundingCompressesTowardTheSilhouette)
+{
+    const int w = 91, h = 91;
+    const float c = 45.5f, r = 40.0f;
+    const ImageI32 labels = disc_image(w, h, c, c, r);
+    EXPECT_EQ(render::rounding_problem(solve_normals(labels, {}, ops::Exec::cpu()).layers, disc_labels(),
+                                       solve_normals(labels, {}, ops::Exec::cpu()).normals, 0.0f)
+                  .width(),
+              0);  // strength 0: no solve, the identity
+    for (const ops::Exec& exec : {ops::Exec::cpu(), gpu()}) {
+        const Surface s = solve_normals(labels, {}, exec);
+        const ops::LaplaceProblem p = render::rounding_problem(s.layers, disc_labels(), s.normals, 1.0f);
+        ops::LaplaceParams params;
+        params.tolerance = 1e-6;
+        const ImageF uv = ops::solve_laplace(p, params, exec).solution;
+        const int y = 45;
+        for (int x = 10; x < 81; ++x) {
+            const float off = x + 0.5f - c;
+            EXPECT_LE(std::abs(uv.at(x, y, 0) - c), std::abs(off) + 1e-3f) << x;  // pulled toward the centre
+            EXPECT_NEAR(uv.at(x, y, 1), y + 0.5f, 0.05f) << x;                    // symmetric: v unchanged
+        }
+        const float centre_step = uv.at(46, y, 0) - uv.at(45, y, 0);
+        const float rim_step = uv.at(83, y, 0) - uv.at(82, y, 0);
+        EXPECT_LT(centre_step, 0.9f);  // magnified in the middle ...
+        EXPECT_GT(rim_step, 1.5f);     // ... compressed at the rim
+    }
+}
+
+}  // namespace
+}  // namespace celkit::test

@@ -1,0 +1,784 @@
+// `celkit-make-sample [OUT_DIR]`: writes the bundled character sample (default assets/samples/character):
+// frame01..08.png, 720x576 grey inked line art of a small cartoon character in a slowly changing pose
+// (the front arm swings, the body drifts, the head tilts), four small tileable RGB textures, and
+// scene.json, which paints the frames (labels, scribbles, depth, shading). The same bytes on every run:
+// all randomness is fixed-seed hash noise.
+//
+// Drawing model: every part (head, hair, shirt, sleeves, ...) is a signed distance field in its own
+// coordinates, placed in the frame by a rigid transform. Parts are drawn back to front, each erasing what
+// lies behind it (its fill is paper) and then inking its outline, so a part in front hides the outline of
+// the part behind it, as in a drawing with overlapping parts (what the depth constraints order). Ink coverage
+// is computed from the distance to the outline with a smooth 1-px falloff; the stroke width varies with
+// fixed-seed noise along the stroke and is thicker on the character's outer contour.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "celkit/core/error.hpp"
+#include "celkit/core/image.hpp"
+#include "celkit/core/image_io.hpp"
+#include "celkit/core/scene.hpp"
+
+namespace {
+
+using celkit::ImageF;
+namespace fs = std::filesystem;
+
+constexpr int frame_width = 720;
+constexpr int frame_height = 576;
+constexpr int frame_count = 8;
+
+// ---- small 2-D geometry -------------------------------------------------------------------------------
+
+struct Vec2 {
+    double x = 0.0;
+    double y = 0.0;
+};
+Vec2 operator+(Vec2 a, Vec2 b)
+{
+    return {a.x + b.x, a.y + b.y};
+}
+Vec2 operator-(Vec2 a, Vec2 b)
+{
+    return {a.x - b.x, a.y - b.y};
+}
+Vec2 operator*(Vec2 a, double s)
+{
+    return {a.x * s, a.y * s};
+}
+double dot(Vec2 a, Vec2 b)
+{
+    return a.x * b.x + a.y * b.y;
+}
+double length(Vec2 a)
+{
+    return std::sqrt(dot(a, a));
+}
+double clamp01(double v)
+{
+    return std::clamp(v, 0.0, 1.0);
+}
+double mix(double a, double b, double t)
+{
+    return a + (b - a) * t;
+}
+double smooth(double t)
+{
+    return t * t * (3.0 - 2.0 * t);
+}  // t in [0, 1]
+
+double radians(double degrees)
+{
+    return degrees * std::numbers::pi / 180.0;
+}
+
+// p -> R p + t (a rotation and a translation).
+struct Rigid {
+    double c = 1.0, s = 0.0;
+    Vec2 t;
+    Vec2 apply(Vec2 p) const { return {c * p.x - s * p.y + t.x, s * p.x + c * p.y + t.y}; }
+    Rigid inverse() const { return {c, -s, {-(c * t.x + s * t.y), -(-s * t.x + c * t.y)}}; }
+};
+
+Rigid compose(const Rigid& a, const Rigid& b)  // a after b
+{
+    return {a.c * b.c - a.s * b.s, a.s * b.c + a.c * b.s, a.apply(b.t)};
+}
+
+Rigid translation(Vec2 v)
+{
+    return {1.0, 0.0, v};
+}
+
+// Rotation by `degrees` about `pivot` (y points down, so positive angles turn clockwise on screen).
+Rigid rotation_about(Vec2 pivot, double degrees)
+{
+    const double c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+    return {c, s, pivot - Vec2{c * pivot.x - s * pivot.y, s * pivot.x + c * pivot.y}};
+}
+
+// ---- fixed-seed hash noise ----------------------------------------------------------------------------
+
+std::uint32_t hash(std::uint32_t x, std::uint32_t y, std::uint32_t seed)
+{
+    std::uint32_t h = seed * 0x9E3779B9u ^ x * 0x85EBCA6Bu ^ (y + 0x68E31DA4u) * 0xC2B2AE35u;
+    h ^= h >> 16;
+    h *= 0x7FEB352Du;
+    h ^= h >> 15;
+    h *= 0x846CA68Bu;
+    h ^= h >> 16;
+    return h;
+}
+
+double hash_unit(int x, int y, std::uint32_t seed)  // in [-1, 1]
+{
+    return static_cast<double>(hash(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), seed)) /
+               2147483647.5 -
+           1.0;
+}
+
+// Value noise in [-1, 1] with quintic interpolation; period > 0 wraps the lattice (tileable).
+double value_noise(double x, double y, std::uint32_t seed, int period = 0)
+{
+    const double fx = std::floor(x), fy = std::floor(y);
+    const double u = x - fx, v = y - fy;
+    const double su = u * u * u * (u * (u * 6.0 - 15.0) + 10.0), sv = v * v * v * (v * (v * 6.0 - 15.0) + 10.0);
+    const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+    auto at = [&](int a, int b) {
+        if (period > 0) {
+            a = ((a % period) + period) % period;
+            b = ((b % period) + period) % period;
+        }
+        return hash_unit(a, b, seed);
+    };
+    return mix(mix(at(i, j), at(i + 1, j), su), mix(at(i, j + 1), at(i + 1, j + 1), su), sv);
+}
+
+// ---- signed distances (negative inside) ---------------------------------------------------------------
+
+// Ellipse, the usual first-order approximation (exact on the axes, close to Euclidean near the curve).
+double sd_ellipse(Vec2 p, Vec2 c, double rx, double ry)
+{
+    const Vec2 q = p - c;
+    const double k0 = std::hypot(q.x / rx, q.y / ry), k1 = std::hypot(q.x / (rx * rx), q.y / (ry * ry));
+    return k1 > 0.0 ? k0 * (k0 - 1.0) / k1 : -std::min(rx, ry);
+}
+
+// Segment a-b with a radius going linearly from ra to rb (a tapered capsule).
+double sd_capsule(Vec2 p, Vec2 a, Vec2 b, double ra, double rb)
+{
+    const Vec2 e = b - a;
+    const double h = clamp01(dot(p - a, e) / dot(e, e));
+    return length(p - a - e * h) - mix(ra, rb, h);
+}
+
+// Simple polygon (exact; after Inigo Quilez's sdPolygon).
+double sd_polygon(Vec2 p, std::span<const Vec2> v)
+{
+    double d = dot(p - v[0], p - v[0]);
+    double sign = 1.0;
+    for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i, ++i) {
+        const Vec2 e = v[j] - v[i], w = p - v[i];
+        const Vec2 b = w - e * clamp01(dot(w, e) / dot(e, e));
+        d = std::min(d, dot(b, b));
+        const bool c1 = p.y >= v[i].y, c2 = p.y<v[j].y, c3 = e.x * w.y> e.y * w.x;
+        if ((c1 && c2 && c3) || (!c1 && !c2 && !c3)) sign = -sign;
+    }
+    return sign * std::sqrt(d);
+}
+
+double smooth_union(double a, double b, double k)
+{
+    const double h = std::max(k - std::abs(a - b), 0.0) / k;
+    return std::min(a, b) - h * h * k * 0.25;
+}
+
+using Shape = std::function<double(Vec2)>;
+
+// ---- strokes and parts --------------------------------------------------------------------------------
+
+// An open stroke inside a part (mouth, nose, creases): a polyline whose width tapers towards its ends.
+struct Stroke {
+    std::vector<Vec2> points;
+    double width = 2.5;
+};
+
+Vec2 bezier(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double t)
+{
+    const double u = 1.0 - t;
+    return a * (u * u * u) + b * (3.0 * u * u * t) + c * (3.0 * u * t * t) + d * (t * t * t);
+}
+
+Stroke curve(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double width)
+{
+    Stroke s{{}, width};
+    for (int i = 0; i <= 24; ++i) s.points.push_back(bezier(a, b, c, d, i / 24.0));
+    return s;
+}
+
+struct Part {
+    int label = 0;  // index into the scene's labels (also the ground truth written by --truth)
+    Rigid to_frame;
+    Shape shape;             // part coordinates
+    std::vector<Vec2> gaps;  // part coordinates near the outline: the ink breaks there (1-2 px)
+    std::vector<Stroke> strokes;
+    std::vector<Shape> blobs;  // solid ink (eyes, buttons)
+    std::uint32_t seed = 1;
+
+    Rigid to_part;                                  // filled in by prepare()
+    std::vector<std::pair<Vec2, Vec2>> gap_frames;  // gap centre on the outline, outline tangent
+
+    // Signed distance with a slight hand-drawn wobble (noise in part coordinates, so it moves with the part).
+    double distance(Vec2 local) const
+    {
+        return shape(local) + 0.45 * value_noise(local.x / 19.0, local.y / 19.0, seed);
+    }
+
+    Vec2 gradient(Vec2 q) const
+    {
+        const double e = 0.25;
+        return {(distance(q + Vec2{e, 0}) - distance(q - Vec2{e, 0})) / (2 * e),
+                (distance(q + Vec2{0, e}) - distance(q - Vec2{0, e})) / (2 * e)};
+    }
+
+    void prepare()
+    {
+        to_part = to_frame.inverse();
+        for (Vec2 g : gaps) {
+            for (int i = 0; i < 6; ++i) {  // Newton steps onto the outline
+                const Vec2 n = gradient(g);
+                g = g - n * (distance(g) / std::max(dot(n, n), 1e-6));
+            }
+            const Vec2 n = gradient(g);
+            const double len = std::max(length(n), 1e-6);
+            gap_frames.push_back({g, Vec2{-n.y / len, n.x / len}});
+        }
+    }
+};
+
+// Ink coverage of a stroke of `width` at distance `d` from its centre line: a smooth 1-px edge.
+double stroke_coverage(double d, double width)
+{
+    return smooth(clamp01(width * 0.5 - d + 0.5));
+}
+
+// Distance to a polyline and the normalised arc length of the nearest point.
+std::pair<double, double> polyline_distance(Vec2 p, const std::vector<Vec2>& pts)
+{
+    double total = 0.0;
+    for (std::size_t i = 1; i < pts.size(); ++i) total += length(pts[i] - pts[i - 1]);
+    double best = 1e30, best_s = 0.0, run = 0.0;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+        const Vec2 e = pts[i] - pts[i - 1];
+        const double seg = length(e);
+        const double h = seg > 0.0 ? clamp01(dot(p - pts[i - 1], e) / (seg * seg)) : 0.0;
+        const double d = length(p - pts[i - 1] - e * h);
+        if (d < best) {
+            best = d;
+            best_s = total > 0.0 ? (run + h * seg) / total : 0.5;
+        }
+        run += seg;
+    }
+    return {best, best_s};
+}
+
+// ---- the character ------------------------------------------------------------------------------------
+
+enum LabelIndex { paper, skin, hair, shirt, sleeve, trousers, shoes, ball, label_count };
+
+// Rest pose (frame 1) joints, frame pixels.
+const Vec2 neck{360, 195};
+const Vec2 back_shoulder{315, 221}, back_elbow{262, 284}, back_wrist{246, 336}, back_hand{240, 357};
+const Vec2 front_shoulder{408, 216}, front_elbow{458, 284}, front_wrist{474, 336}, front_hand{480, 357};
+const Vec2 ball_centre{222, 400};
+
+struct Pose {
+    Vec2 body;             // upper body offset, pixels
+    double head_tilt = 0;  // degrees about the neck
+    double front_swing = 0, front_bend = 0, back_swing = 0;
+};
+
+// Frame k (0-based): smooth, small changes between consecutive frames.
+Pose pose_for_frame(int k)
+{
+    const double t = k;
+    return {{2.0 * t, 1.2 * std::sin(0.8 * t)}, 1.1 * t, -2.4 * t, 1.2 * t, 0.9 * t};
+}
+
+Shape ellipse(Vec2 c, double rx, double ry)
+{
+    return [=](Vec2 p) { return sd_ellipse(p, c, rx, ry); };
+}
+
+Shape hand_shape(Vec2 centre, Vec2 thumb)
+{
+    return [=](Vec2 p) { return smooth_union(sd_ellipse(p, centre, 18, 17), sd_ellipse(p, thumb, 7, 9), 5.0); };
+}
+
+Shape arm_shape(Vec2 s, Vec2 e, Vec2 w)
+{
+    return [=](Vec2 p) { return smooth_union(sd_capsule(p, s, e, 23, 19), sd_capsule(p, e, w, 19, 17), 6.0); };
+}
+
+std::vector<Part> build_character(const Pose& pose)
+{
+    std::vector<Part> parts;
+    parts.reserve(16);  // `add` hands out references
+    auto add = [&](int label, Rigid to_frame, Shape shape, std::uint32_t seed) -> Part& {
+        Part p;
+        p.label = label;
+        p.to_frame = to_frame;
+        p.shape = std::move(shape);
+        p.seed = seed;
+        parts.push_back(std::move(p));
+        return parts.back();
+    };
+    const Rigid body = translation(pose.body);
+    const Rigid legs = translation(pose.body * 0.5);
+    const Rigid head = compose(body, rotation_about(neck, pose.head_tilt));
+    const Rigid back_arm = compose(body, rotation_about(back_shoulder, pose.back_swing));
+    const Rigid front_arm = compose(body, rotation_about(front_shoulder, pose.front_swing));
+    const Rigid front_forearm = compose(front_arm, rotation_about(front_elbow, pose.front_bend));
+
+    // Back to front.
+    add(ball, back_arm, ellipse(ball_centre, 38, 38), 11).gaps = {{ball_centre.x - 37, ball_centre.y + 10}};
+
+    Part& bhand = add(skin, back_arm, hand_shape(back_hand, back_hand + Vec2{17, -1}), 12);
+    bhand.strokes = {
+        curve(back_hand + Vec2{-8, 8}, back_hand + Vec2{-3, 12}, back_hand + Vec2{3, 12}, back_hand + Vec2{8, 9}, 1.8)};
+
+    add(sleeve, back_arm, arm_shape(back_shoulder, back_elbow, back_wrist), 13);
+
+    {
+        // Waist follows the upper body, the hems stay with the feet (the legs lean a little).
+        const Vec2 waist = pose.body * 0.5, crotch = pose.body * 0.25;
+        const std::vector<Vec2> outline{Vec2{304, 340} + waist,
+                                        Vec2{416, 340} + waist,
+                                        {424, 500},
+                                        {374, 500},
+                                        Vec2{360, 416} + crotch,
+                                        {346, 500},
+                                        {296, 500}};
+        Part& t = add(
+            trousers, legs, [outline](Vec2 p) { return sd_polygon(p, outline) - 4.0; }, 14);
+        t.strokes = {curve(Vec2{360, 373} + waist, Vec2{360.5, 385} + waist, Vec2{360, 395} + crotch,
+                           Vec2{359, 404} + crotch, 2.0),
+                     curve({318, 452}, {322, 462}, {323, 472}, {321, 482}, 1.8),
+                     curve({402, 452}, {398, 462}, {397, 472}, {399, 482}, 1.8)};
+        t.gaps = {{296.5, 470}};
+    }
+
+    for (const double side : {-1.0, 1.0}) {
+        const Vec2 c{360 + side * 52, 508};
+        Part& s = add(
+            shoes, legs,
+            [c, side](Vec2 p) {
+                return std::max(sd_ellipse(p, c + Vec2{side * 4, 0}, 40, 19), p.y - (c.y + 13));
+            },
+            side < 0 ? 15u : 16u);
+        s.strokes = {curve(c + Vec2{-side * 14, -12}, c + Vec2{-side * 8, -7}, c + Vec2{-side * 2, -7},
+                           c + Vec2{side * 3, -11}, 1.8)};
+    }
+
+    {
+        static const std::vector<Vec2> outline{{320, 208}, {400, 208}, {414, 352}, {306, 352}};
+        Part& s = add(
+            shirt, body, [](Vec2 p) { return sd_polygon(p, outline) - 18.0; }, 17);
+        s.blobs = {ellipse({360, 262}, 3.2, 3.2), ellipse({360, 306}, 3.2, 3.2)};
+        s.gaps = {{289, 330}};
+    }
+
+    for (const double side : {-1.0, 1.0}) {
+        const Vec2 c{360 + side * 70, 148};
+        Part& e = add(skin, head, ellipse(c, 15, 19), side < 0 ? 18u : 19u);
+        e.strokes = {
+            curve(c + Vec2{side * 1, -7}, c + Vec2{side * 6, -5}, c + Vec2{side * 6, 4}, c + Vec2{side * 1, 7}, 1.8)};
+    }
+
+    {
+        Part& h = add(skin, head, ellipse({360, 122}, 68, 74), 20);
+        h.blobs = {ellipse({336, 128}, 6.5, 10), ellipse({384, 128}, 6.5, 10)};
+        h.strokes = {curve({334, 163}, {346, 178}, {374, 178}, {386, 163}, 2.6),
+                     curve({358, 136}, {366, 144}, {366, 151}, {357, 152}, 2.0),
+                     curve({324, 110}, {330, 105}, {340, 104}, {347, 107}, 2.2),
+                     curve({373, 107}, {380, 104}, {390, 105}, {396, 110}, 2.2)};
+    }
+
+    {
+        // Hair: a cap over the head whose lower edge is a wavy fringe, with a tuft on top.
+        auto fringe = [](double x) {
+            const double u = x - 360.0;
+            return 84.0 + 0.0095 * u * u + 5.0 * std::sin(u * 0.21);
+        };
+        auto hair_shape = [fringe](Vec2 p) {
+            const double slope = (fringe(p.x + 0.5) - fringe(p.x - 0.5));
+            const double below_fringe = (p.y - fringe(p.x)) / std::sqrt(1.0 + slope * slope);
+            const double cap = std::max(sd_ellipse(p, {360, 106}, 79, 70), below_fringe);
+            return smooth_union(cap, sd_capsule(p, {352, 42}, {380, 18}, 10, 3), 8.0);
+        };
+        Part& h = add(hair, head, hair_shape, 21);
+        h.strokes = {curve({330, 70}, {338, 58}, {350, 50}, {364, 47}, 1.8),
+                     curve({390, 62}, {396, 70}, {402, 78}, {404, 90}, 1.8)};
+        h.gaps = {{372, fringe(372)}};
+    }
+
+    Part& fhand = add(skin, front_forearm, hand_shape(front_hand, front_hand + Vec2{-17, -1}), 22);
+    fhand.strokes = {curve(front_hand + Vec2{8, 8}, front_hand + Vec2{3, 12}, front_hand + Vec2{-3, 12},
+                           front_hand + Vec2{-8, 9}, 1.8)};
+
+    {
+        const Vec2 wrist = rotation_about(front_elbow, pose.front_bend).apply(front_wrist);
+        Part& a = add(sleeve, front_arm, arm_shape(front_shoulder, front_elbow, wrist), 23);
+        a.gaps = {{416, 244}};
+    }
+
+    for (Part& p : parts) p.prepare();
+    return parts;
+}
+
+struct Rendered {
+    ImageF art;    // grey, paper 1
+    ImageF truth;  // label of the topmost part whose inside holds the pixel centre (0: paper)
+};
+
+Rendered render(const std::vector<Part>& parts)
+{
+    Rendered out{ImageF(frame_width, frame_height, 1, 1.0f), ImageF(frame_width, frame_height, 1, 0.0f)};
+    std::vector<double> d(parts.size());
+    std::vector<Vec2> local(parts.size());
+    for (int y = 0; y < frame_height; ++y)
+        for (int x = 0; x < frame_width; ++x) {
+            const Vec2 p{x + 0.5, y + 0.5};
+            double all = 1e30;
+            for (std::size_t i = 0; i < parts.size(); ++i) {
+                local[i] = parts[i].to_part.apply(p);
+                d[i] = parts[i].distance(local[i]);
+                all = std::min(all, d[i]);
+            }
+            if (all > 12.0) continue;  // far from the character: paper
+            double ink = 0.0;
+            int top = paper;
+            for (std::size_t i = 0; i < parts.size(); ++i) {
+                const Part& part = parts[i];
+                if (d[i] > 8.0) continue;
+                const Vec2 q = local[i];
+                ink *= 1.0 - clamp01(0.5 - d[i]);  // the part's paper hides what lies behind it
+                if (d[i] < 0.0) top = part.label;
+                // Outer contour (no other part around) 4-5 px, inner contours 2-3 px, +-14% noise.
+                const double outer = clamp01(1.0 + (all - d[i]) / 6.0);
+                const double noise = value_noise(q.x / 23.0, q.y / 23.0, part.seed + 100);
+                const double width = std::clamp(mix(2.4, 4.5, outer) * (1.0 + 0.14 * noise), 2.0, 5.0);
+                double cover = stroke_coverage(std::abs(d[i]), width);
+                for (const auto& [g, tangent] : part.gap_frames) {
+                    const Vec2 r = q - g;
+                    if (std::abs(dot(r, Vec2{-tangent.y, tangent.x})) < 8.0)
+                        cover *= smooth(clamp01(std::abs(dot(r, tangent)) - 1.25 + 0.5));
+                }
+                ink = std::max(ink, cover);
+                for (const Stroke& s : part.strokes) {
+                    const auto [dist, along] = polyline_distance(q, s.points);
+                    const double taper = 0.35 + 0.65 * std::sin(std::numbers::pi * along);
+                    ink = std::max(ink, stroke_coverage(dist, s.width * taper + 0.3));
+                }
+                for (const Shape& b : part.blobs) ink = std::max(ink, smooth(clamp01(0.5 - b(q))));
+            }
+            out.art.at(x, y) = static_cast<float>(1.0 - ink);
+            out.truth.at(x, y) = static_cast<float>(top);
+        }
+    return out;
+}
+
+// ---- textures (tileable: every pattern's period divides the tile) -------------------------------------
+
+using Rgb = std::array<double, 3>;
+
+Rgb mix(const Rgb& a, const Rgb& b, double t)
+{
+    return {mix(a[0], b[0], t), mix(a[1], b[1], t), mix(a[2], b[2], t)};
+}
+
+void put(ImageF& image, int x, int y, const Rgb& c, double brightness = 1.0)
+{
+    for (int ch = 0; ch < 3; ++ch)
+        image.at(x, y, ch) = static_cast<float>(clamp01(c[static_cast<std::size_t>(ch)] * brightness));
+}
+
+// 2/2 twill: 16 warp and 16 weft threads of 4 px; each thread is rounded across and shaded where it dives.
+ImageF cloth_texture()
+{
+    constexpr int size = 64, pitch = 4, threads = size / pitch;
+    const Rgb warp{0.24, 0.55, 0.52}, weft{0.62, 0.83, 0.76};
+    ImageF image(size, size, 3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const int i = x / pitch, j = y / pitch;
+            const double u = (x % pitch + 0.5) / pitch, v = (y % pitch + 0.5) / pitch;
+            const int phase = (i + j) % 4;
+            const bool warp_up = phase < 2;
+            const double across = warp_up ? u : v;  // across the visible thread
+            const double along = warp_up ? (phase + v) / 2.0 : ((phase - 2) + u) / 2.0;
+            const double shade = (0.74 + 0.26 * std::sin(std::numbers::pi * across)) *
+                                 (0.86 + 0.14 * std::sin(std::numbers::pi * along));
+            const double thread = 1.0 + 0.05 * hash_unit(warp_up ? i : j + threads, 0, 31);
+            const double fibre = 1.0 + 0.025 * hash_unit(x, y, 32);
+            put(image, x, y, warp_up ? warp : weft, shade * thread * fibre);
+        }
+    return image;
+}
+
+// fBm of periodic value noise (periods 4..32 lattice cells across the tile), mapped to denim blues.
+ImageF noise_texture()
+{
+    constexpr int size = 128;
+    const Rgb dark{0.16, 0.25, 0.43}, light{0.44, 0.58, 0.78};
+    ImageF image(size, size, 3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            double v = 0.0, amplitude = 0.5;
+            for (int octave = 0, period = 4; octave < 4; ++octave, period *= 2, amplitude *= 0.5) {
+                const double scale = static_cast<double>(period) / size;
+                v += amplitude * value_noise(x * scale, y * scale, 40u + static_cast<std::uint32_t>(octave), period);
+            }
+            put(image, x, y, mix(dark, light, clamp01(0.5 + 0.9 * v)));
+        }
+    return image;
+}
+
+// Diagonal red and cream stripes (period 16 along x - y, against the twill of the cloth) with a thin navy line in the
+// cream; 4x4 samples.
+ImageF stripes_texture()
+{
+    constexpr int size = 64;
+    const Rgb red{0.84, 0.31, 0.27}, cream{0.97, 0.91, 0.78}, navy{0.18, 0.22, 0.38};
+    ImageF image(size, size, 3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            Rgb sum{0, 0, 0};
+            for (int sy = 0; sy < 4; ++sy)
+                for (int sx = 0; sx < 4; ++sx) {
+                    const double s = std::fmod(x + (sx + 0.5) / 4.0 - y - (sy + 0.5) / 4.0 + 64.0, 16.0);
+                    const Rgb& c = s < 8.0 ? red : (std::abs(s - 12.0) < 1.4 ? navy : cream);
+                    for (std::size_t ch = 0; ch < 3; ++ch) sum[ch] += c[ch] / 16.0;
+                }
+            put(image, x, y, sum);
+        }
+    return image;
+}
+
+// Red dots (radius 5) on yellow, rows 16 px apart, every other row shifted by 8 px.
+ImageF dots_texture()
+{
+    constexpr int size = 64;
+    const Rgb yellow{0.98, 0.80, 0.30}, red{0.88, 0.30, 0.22};
+    ImageF image(size, size, 3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const Vec2 p{x + 0.5, y + 0.5};
+            double d = 1e30;
+            for (int row = -1; row <= 4; ++row)
+                for (int col = -1; col <= 4; ++col) {
+                    const Vec2 c{col * 16.0 + 8.0 + (row % 2 != 0 ? 8.0 : 0.0), row * 16.0 + 8.0};
+                    d = std::min(d, length(p - c));
+                }
+            put(image, x, y, mix(yellow, red, clamp01(5.0 - d + 0.5)));
+        }
+    return image;
+}
+
+// ---- the scene ----------------------------------------------------------------------------------------
+
+const char* const label_names[label_count] = {"paper", "skin", "hair", "shirt", "sleeve", "trousers", "shoes", "ball"};
+
+struct SampleScribble {
+    int label;
+    std::vector<Vec2> points;
+    double width;
+    bool sloppy = false;  // crosses a line on purpose (LazyBrush cuts it off there)
+};
+
+// Frame 1 coordinates (the rest pose).
+std::vector<SampleScribble> sample_scribbles()
+{
+    return {
+        {paper, {{30, 12}, {690, 12}, {690, 560}, {30, 560}, {30, 60}}, 4},
+        {hair, {{352, 66}, {384, 63}}, 4},
+        {skin, {{318, 140}, {322, 168}}, 4},  // face
+        {skin, {{291, 154}, {292, 160}}, 3},  // ears
+        {skin, {{434, 154}, {433, 160}}, 3},
+        {skin, {{229, 356}, {236, 358}}, 3},  // hands
+        {skin, {{484, 358}, {491, 356}}, 3},
+        {shirt, {{340, 236}, {348, 296}}, 5},
+        {shirt, {{328, 318}, {346, 342}}, 4},
+        {sleeve, {{286, 240}, {266, 286}, {254, 318}}, 4},
+        {sleeve, {{418, 232}, {456, 288}, {467, 322}}, 4},
+        {trousers, {{330, 400}, {332, 440}}, 4},
+        {trousers, {{392, 400}, {390, 440}}, 4},
+        {trousers, {{340, 398}, {344, 362}}, 3, true},  // sloppy: runs 8 px up into the shirt
+        {shoes, {{290, 506}, {312, 508}}, 4},
+        {shoes, {{398, 508}, {420, 506}}, 4},
+        {ball, {{208, 396}, {230, 412}}, 5},
+    };
+}
+
+struct SampleDepth {
+    std::vector<Vec2> points;  // front, back; or the equal points
+    std::vector<int> labels;   // the label of each point's region (checked against the drawing)
+    bool equal = false;
+};
+
+std::vector<SampleDepth> sample_depth()
+{
+    return {
+        {{{440, 262}, {372, 250}}, {sleeve, shirt}},    // front sleeve in front of the shirt
+        {{{345, 186}, {360, 225}}, {skin, shirt}},      // head in front of the shirt
+        {{{306, 272}, {272, 270}}, {shirt, sleeve}},    // shirt in front of the back sleeve
+        {{{232, 356}, {218, 410}}, {skin, ball}},       // back hand in front of the ball
+        {{{468, 326}, {487, 358}}, {sleeve, skin}},     // front sleeve in front of the front hand
+        {{{300, 506}, {330, 470}}, {shoes, trousers}},  // shoe in front of the trousers
+        {{{369, 64}, {321, 150}}, {hair, skin}, true},  // hair and face at one depth
+    };
+}
+
+std::string number(double v)
+{
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", std::round(v * 10.0) / 10.0);
+    return buffer;
+}
+
+std::string point_text(Vec2 p)
+{
+    return "[" + number(p.x) + ", " + number(p.y) + "]";
+}
+
+std::string points_text(const std::vector<Vec2>& points)
+{
+    std::string s = "[";
+    for (std::size_t i = 0; i < points.size(); ++i) s += (i ? ", " : "") + point_text(points[i]);
+    return s + "]";
+}
+
+std::string scene_json()
+{
+    std::string s = "{\n  \"frames\": [";
+    for (int k = 1; k <= frame_count; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%s\"frame%02d.png\"", k > 1 ? ", " : "", k);
+        s += name;
+    }
+    s += "],\n  \"labels\": [\n";
+    const char* const label_lines[label_count] = {
+        R"({"name": "paper", "transparent": true})",
+        R"({"name": "skin", "color": "#f4c7a1"})",
+        R"({"name": "hair", "color": "#a5522e"})",
+        R"({"name": "shirt", "texture": "textures/cloth.png"})",
+        R"({"name": "sleeve", "texture": "textures/stripes.png"})",
+        R"({"name": "trousers", "texture": "textures/noise.png"})",
+        R"({"name": "shoes", "color": "#5a3a2e"})",
+        R"({"name": "ball", "texture": "textures/dots.png", "scale": 0.75})",
+    };
+    for (int i = 0; i < label_count; ++i)
+        s += std::string("    ") + label_lines[i] + (i + 1 < label_count ? ",\n" : "\n");
+    s += "  ],\n  \"scribbles\": [\n";
+    const auto scribbles = sample_scribbles();
+    for (std::size_t i = 0; i < scribbles.size(); ++i)
+        s += std::string("    {\"label\": \"") + label_names[scribbles[i].label] +
+             "\", \"points\": " + points_text(scribbles[i].points) + ", \"width\": " + number(scribbles[i].width) +
+             "}" + (i + 1 < scribbles.size() ? ",\n" : "\n");
+    s += "  ],\n  \"depth\": [\n";
+    const auto depth = sample_depth();
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+        s += depth[i].equal ? "    {\"equal\": " + points_text(depth[i].points) + "}"
+                            : "    {\"front\": " + point_text(depth[i].points[0]) +
+                                  ", \"back\": " + point_text(depth[i].points[1]) + "}";
+        s += i + 1 < depth.size() ? ",\n" : "\n";
+    }
+    s += "  ],\n"
+         "  \"shading\": {\"light\": [-0.4, -0.5, 0.77], \"ambient\": 0.25},\n"
+         "  \"rounding\": {\"strength\": 0.5},\n"
+         "  \"occlusion\": {\"radius\": 10, \"strength\": 0.5},\n"
+         "  \"fps\": 12\n"
+         "}\n";
+    return s;
+}
+
+// Every scribble (but the sloppy one's overshoot) must lie inside its region of frame 1, away from ink,
+// and every depth point inside a region: catches a scribble left behind by an edit of the drawing.
+void check_scene_against(const Rendered& frame1)
+{
+    auto label_at = [&](Vec2 p) {
+        return static_cast<int>(frame1.truth.at(static_cast<int>(p.x), static_cast<int>(p.y)));
+    };
+    for (const SampleScribble& s : sample_scribbles()) {
+        if (s.sloppy) continue;
+        for (std::size_t i = 0; i + 1 < s.points.size(); ++i)
+            for (int k = 0; k <= 20; ++k) {
+                const Vec2 p = s.points[i] + (s.points[i + 1] - s.points[i]) * (k / 20.0);
+                if (label_at(p) != s.label || frame1.art.at(static_cast<int>(p.x), static_cast<int>(p.y)) < 0.9f)
+                    throw celkit::InvalidArgument("scribble for " + std::string(label_names[s.label]) + " at " +
+                                                  point_text(p) + " is not inside its region (found " +
+                                                  label_names[label_at(p)] + ")");
+            }
+    }
+    for (const SampleDepth& d : sample_depth())
+        for (std::size_t i = 0; i < d.points.size(); ++i) {
+            const Vec2 p = d.points[i];
+            if (label_at(p) != d.labels[i] || frame1.art.at(static_cast<int>(p.x), static_cast<int>(p.y)) < 0.9f)
+                throw celkit::InvalidArgument("depth point " + point_text(p) + " is not inside a " +
+                                              label_names[d.labels[i]] + " region (found " + label_names[label_at(p)] +
+                                              ")");
+        }
+}
+
+std::string frame_name(const char* stem, int k)
+{
+    char name[32];
+    std::snprintf(name, sizeof name, "%s%02d.png", stem, k);
+    return name;
+}
+
+int run(const fs::path& out_dir, const std::string& truth_dir)
+{
+    fs::create_directories(out_dir / "textures");
+    if (!truth_dir.empty()) fs::create_directories(truth_dir);
+    Rendered first;
+    for (int k = 1; k <= frame_count; ++k) {
+        const Rendered frame = render(build_character(pose_for_frame(k - 1)));
+        if (k == 1) first = frame;
+        celkit::io::write_png(out_dir / frame_name("frame", k), frame.art);
+        if (!truth_dir.empty()) {
+            ImageF pass = frame.truth;
+            for (float& v : pass.data()) v /= 65535.0f;
+            celkit::io::write_png(fs::path(truth_dir) / frame_name("truth", k), pass, 16);
+        }
+    }
+    celkit::io::write_png(out_dir / "textures/cloth.png", cloth_texture());
+    celkit::io::write_png(out_dir / "textures/noise.png", noise_texture());
+    celkit::io::write_png(out_dir / "textures/stripes.png", stripes_texture());
+    celkit::io::write_png(out_dir / "textures/dots.png", dots_texture());
+
+    check_scene_against(first);
+    const std::string json = scene_json();
+    const celkit::Scene scene = celkit::parse_scene(json, out_dir);  // refuse to write an invalid scene
+    celkit::check_points_inside(scene, frame_width, frame_height);
+    celkit::io::write_file_atomic(out_dir / "scene.json", std::as_bytes(std::span(json.data(), json.size())));
+    std::printf("%s: %d frames %dx%d, 4 textures, scene.json (%zu labels, %zu scribbles, %zu depth constraints)\n",
+                out_dir.string().c_str(), frame_count, frame_width, frame_height, scene.labels.size(),
+                scene.scribbles.size(), scene.depth.size());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"celkit-make-sample - writes the bundled character sample (frames, textures, scene.json)"};
+    std::string out_dir = "assets/samples/character";
+    std::string truth_dir;
+    app.add_option("out_dir", out_dir, "output directory")->capture_default_str();
+    app.add_option(
+        "--truth", truth_dir,
+        "also write truth01..08.png here: 16-bit label indices of the drawn parts (as `celkit paint --labels`)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        return run(out_dir, truth_dir);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "celkit-make-sample: error: %s\n", e.what());
+        return 1;
+    }
+}
