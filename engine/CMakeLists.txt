@@ -43,6 +43,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/depth.cpp
   src/render/normals.cpp
   src/render/rounding.cpp
+  src/render/gradient.cpp
   src/render/composite_cpu.cpp
   src/render/composite_gpu.cpp
   src/render/frame.cpp

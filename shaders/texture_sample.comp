@@ -18,6 +18,7 @@ layout(std430, set = 0, binding = 2) readonly buffer Labels { int labels[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Dst { float dst[]; };      // 4 planes
 layout(push_constant) uniform Push {
     int width, height, label, pad0;
+    int x0, y0, x1, y1;  // pixels written: [x0, x1) x [y0, y1) (the label's bounds)
     float m[6];     // texel = (m0 x + m1 y + m2, m3 x + m4 y + m5)
     vec2 inv_size;  // 1 / level-0 size: texel -> normalised coordinates
     float max_lod;  // levels - 1
@@ -28,13 +29,14 @@ const int BLOCK = 4;
 
 void main()
 {
-    const int x0 = int(gl_GlobalInvocationID.x) * BLOCK, y = int(gl_GlobalInvocationID.y);
-    if (x0 >= pc.width || y >= pc.height) return;
+    const int x0 = pc.x0 + int(gl_GlobalInvocationID.x) * BLOCK, y = pc.y0 + int(gl_GlobalInvocationID.y);
+    if (x0 >= pc.x1 || y >= pc.y1) return;
     const int w = pc.width, plane = w * pc.height, label = pc.label;
     const int row = y * w, below = min(y + 1, pc.height - 1) * w, above = max(y - 1, 0) * w;
     // Pixels x0 - 1 .. x0 + BLOCK of this row (constant indices after unrolling: registers); reads at
-    // clamped columns are always in bounds, and `own` is false outside the image. Labels first: lanes
-    // with none of the label's pixels leave before reading coordinates.
+    // clamped columns are always in bounds, and `own` is false outside the image (neighbours outside
+    // the written rectangle count). Labels first: lanes with none of the label's pixels leave before
+    // reading coordinates (lavapipe still runs the rest under an empty mask: hence the rectangle).
     bool own[BLOCK + 2];
     bool any = false;
     for (int k = 0; k < BLOCK + 2; ++k) {
@@ -64,7 +66,7 @@ void main()
         const float rho2 = max(dot(tdx, tdx), dot(tdy, tdy));
         const float lod = min(rho2 > 1.0 ? 0.5 * log2(rho2) : 0.0, pc.max_lod);  // log2 rho, no log2(0)
         const vec4 rgba = textureLod(tex, (a * c[k] + b) * pc.inv_size, lod);
-        if (own[k]) {
+        if (own[k] && x < pc.x1) {
             const int i = row + x;
             dst[i] = rgba.r;
             dst[i + plane] = rgba.g;

@@ -35,6 +35,7 @@ check "filter help lists --sigma" grep -q -- "--sigma" "$work/help"
 check "bench help" "$celkit" bench --help >/dev/null
 check "bench laplace runs" "$celkit" bench laplace --sizes 33x21 --repeat 1 --methods multigrid,direct,cg >/dev/null
 check "bench paint runs" "$celkit" bench paint --sizes 64x48 --repeat 1 >/dev/null
+check "bench render runs" "$celkit" bench render --sizes 96x80 --repeat 1 >/dev/null
 
 # celkit paint on the bundled scene, and bad scenes.
 scene="$assets/samples/crawfish_scene.json"

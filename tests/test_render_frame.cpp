@@ -197,6 +197,50 @@ TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)
     }
 }
 
+// Section 3.3 gradients: harmonic between the stops inside the region that holds them (exact at the
+// stops, monotone between them, symmetric), CPU vs GPU within 1e-4, the label's other region flat; a stop on another label is
+// refused.
+TEST_F(RenderFrame, ColourGradientsInterpolateTheirStops)
+{
+    Synthetic s = synthetic();
+    // Label 2 (the disc) gets a second region, and stops red at its left and blue at its right.
+    for (int y = 70; y < 80; ++y)
+        for (int x = 80; x < 95; ++x) s.label_image.at(x, y) = 2;
+    s.labels[2].gradient = {{{50.5f, 40.5f}, {1.0f, 0.0f, 0.0f}}, {{85.5f, 40.5f}, {0.0f, 0.0f, 1.0f}}};
+    ImageF bases[2];
+    int k = 0;
+    for (const ops::Exec& exec : {ops::Exec::cpu(), gpu()}) {
+        render::FrameRenderer r(s.labels, assets_for(s.labels), exec);
+        render::RenderSettings st = settings();
+        st.tolerance = 1e-6;
+        const ImageF base = r.render(1, s.lineart, s.label_image, s.depth, st).base;
+        EXPECT_NEAR(base.at(50, 40, 0), 1.0f, 1e-6f);
+        EXPECT_NEAR(base.at(85, 40, 2), 1.0f, 1e-6f);
+        for (int x = 51; x < 85; ++x) {
+            EXPECT_LE(base.at(x, 40, 0), base.at(x - 1, 40, 0) + 1e-5f) << x;  // red falls, blue rises
+            EXPECT_GE(base.at(x, 40, 2), base.at(x - 1, 40, 2) - 1e-5f) << x;
+            EXPECT_NEAR(base.at(x, 40, 0) + base.at(x, 40, 2), 1.0f, 1e-4f) << x;  // stops sum to 1
+        }
+        EXPECT_NEAR(base.at(67, 40, 0), 0.5f, 0.02f);  // symmetric about the middle
+        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(base.at(90, 75, c), s.labels[2].color[c]);  // no stop: flat
+        bases[k++] = base;
+    }
+    float gradient_diff = 0.0f;  // on the gradient's label (the textured body differs by bilinear rounding)
+    for (int c = 0; c < 3; ++c)
+        for (int y = 0; y < s.label_image.height(); ++y)
+            for (int x = 0; x < s.label_image.width(); ++x)
+                if (s.label_image.at(x, y) == 2) gradient_diff = std::max(gradient_diff, std::abs(bases[0].at(x, y, c) - bases[1].at(x, y, c)));
+    EXPECT_LT(gradient_diff, 1e-4f) << "CPU vs GPU gradient";
+    s.labels[2].gradient[1].point = {20.5f, 40.5f};  // on the body
+    render::FrameRenderer r(s.labels, assets_for(s.labels), ops::Exec::cpu());
+    try {
+        (void)r.render(1, s.lineart, s.label_image, s.depth, settings());
+        FAIL() << "a stop on another label was accepted";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("labels[2].gradient[1].point"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(RenderFrame, RefusesContradictionsAndBadAssets)
 {
     Synthetic s = synthetic();

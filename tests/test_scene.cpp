@@ -169,6 +169,7 @@ TEST(Scene, RoundTripsThroughTheWriter)
     const std::string text =
         R"({"frames": ["a.png", "b.png", "/abs/c.png"], "fps": 24.5,
             "labels": [{"name": "paper", "transparent": true}, {"name": "skin", "color": "#F2C9A0"},
+                       {"name": "sky", "color": "#000000", "gradient": [{"point": [1, 2], "color": "#ff0000"}, {"point": [3.5, 4], "color": "#0000ff"}]},
                        {"name": "cloth", "texture": "t/cloth.png", "scale": 0.3, "rotation": -12.5, "offset": [1.25, -3]}],
             "scribbles": [{"label": "cloth", "points": [[0.1, 0.2]], "width": 1.5, "hard": true},
                           {"label": "paper", "points": [[5, 6], [7, 8], [9, 10]]}],
@@ -236,6 +237,13 @@ TEST(Scene, RejectsMalformedScenes)
     expect_rejected(head + R"({"color": "#000000"}]})", "labels[1]: missing \"name\"");
     expect_rejected(head + R"({"name": 5, "color": "#000000"}]})", "labels[1].name: expected a string, got number");
     expect_rejected(head + R"({"name": "x"}]})", "labels[1]: needs one of");
+    expect_rejected(head + R"({"name": "x", "texture": "t.png", "gradient": []}]})",
+                    "labels[1].gradient: only allowed with \"color\"");
+    expect_rejected(head + R"({"name": "x", "color": "#000000", "gradient": []}]})", "labels[1].gradient: must not be empty");
+    expect_rejected(head + R"({"name": "x", "color": "#000000", "gradient": [{"point": [1, 2]}]}]})",
+                    "labels[1].gradient[0]: missing \"color\"");
+    expect_rejected(head + R"({"name": "x", "color": "#000000", "gradient": [{"point": [1], "color": "#000000"}]}]})",
+                    "labels[1].gradient[0].point");
     expect_rejected(head + R"({"name": "x", "transparent": false}]})", "labels[1]: needs one of");
     expect_rejected(head + R"({"name": "x", "transparent": 1}]})", "labels[1].transparent: expected true or false");
     expect_rejected(head + R"({"name": "x", "transparent": true, "color": "#000000"}]})",
@@ -251,7 +259,7 @@ TEST(Scene, RejectsMalformedScenes)
                     "labels[1].rotation: expected a number, got null");
     expect_rejected(
         head + R"({"name": "x", "textur": "t.png"}]})",
-        "labels[1].textur: unknown key (known: name, transparent, color, texture, scale, rotation, offset)");
+        "labels[1].textur: unknown key (known: name, transparent, color, gradient, texture, scale, rotation, offset)");
 
     // Scribbles.
     expect_rejected(

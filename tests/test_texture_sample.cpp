@@ -303,6 +303,35 @@ TEST(TextureSampleCpu, OtherLabelsUntouched)
             }
 }
 
+TEST(TextureSampleCpu, LabelBoundsAndRegions)
+{
+    ImageI32 labels(9, 7, 1, 0);
+    labels.at(2, 1) = labels.at(6, 4) = labels.at(3, 5) = 4;
+    const ops::PixelRect b = ops::label_bounds(labels, 4);
+    EXPECT_EQ(b.x, 2);
+    EXPECT_EQ(b.y, 1);
+    EXPECT_EQ(b.width, 5);
+    EXPECT_EQ(b.height, 5);
+    EXPECT_TRUE(ops::label_bounds(labels, 5).empty());
+    const ops::PixelRect clipped = ops::PixelRect{-3, 5, 20, 10}.clipped(9, 7);
+    EXPECT_EQ(clipped.x, 0);
+    EXPECT_EQ(clipped.y, 5);
+    EXPECT_EQ(clipped.width, 9);
+    EXPECT_EQ(clipped.height, 2);
+    EXPECT_TRUE((ops::PixelRect{10, 0, 3, 3}.clipped(9, 7).empty()));
+    // A region only limits the pixels written; the lod still sees neighbours outside it.
+    const MipChain chain = ops::build_mip_chain(random_texture(16, 16, 15));
+    const ImageF coords = centre_coords(9, 7);
+    const ImageI32 all(9, 7, 1, 0);
+    ImageF whole, part(9, 7, 4, -7.0f);
+    ops::sample_texture_cpu(chain, coords, all, 0, Affine2::scaling(3.0f), whole);
+    ops::sample_texture_cpu(chain, coords, all, 0, Affine2::scaling(3.0f), part, ops::PixelRect{8, 2, 5, 3});
+    for (int y = 0; y < 7; ++y)
+        for (int x = 0; x < 9; ++x)
+            for (int c = 0; c < 4; ++c)
+                EXPECT_EQ(part.at(x, y, c), x == 8 && y >= 2 && y < 5 ? whole.at(x, y, c) : -7.0f) << x << "," << y;
+}
+
 // ---- CPU vs GPU ----
 
 struct Case {
@@ -424,6 +453,48 @@ TEST_F(TextureSampleGpu, RandomTexelsAndTiming)
         std::printf("[texture_sample] random 256x256 texels: max |gpu - cpu| = %.2f/255; 720x576 dispatch %.2f ms (%s)\n",
                     worst * 255.0f, best, context().caps().name.c_str());
     }
+}
+
+// An explicit region on the GPU: the label's pixels outside it stay untouched, those inside match the
+// CPU reference with the same region; an empty region records nothing.
+TEST_F(TextureSampleGpu, RegionLimitsWrites)
+{
+    const int w = 61, h = 29;
+    ImageF coords;
+    ImageI32 labels;
+    make_scene(w, h, coords, labels);
+    const MipChain chain = ops::build_mip_chain(smooth_texture(37, 23, 16));
+    const Affine2 map = Affine2::placement(0.5f, 10.0f, {2.0f, 1.0f});
+    const ops::PixelRect region{13, 3, 30, 17};
+    ImageF cpu(w, h, 4, -7.0f);
+    ops::sample_texture_cpu(chain, coords, labels, 1, map, cpu, region);
+    gpu::Recorder rec(context());
+    ops::GpuTexture texture(rec, chain);
+    EXPECT_EQ(texture.level_count(), chain.level_count());
+    gpu::GpuImage gpu_coords(context(), w, h, 2), rgba(context(), w, h, 4);
+    const gpu::Buffer label_buffer(context(), labels.plane_size() * 4,
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                   gpu::MemoryUsage::device_local);
+    gpu::upload(rec, gpu_coords, coords);
+    gpu::upload(rec, rgba, ImageF(w, h, 4, -7.0f));
+    rec.upload(label_buffer, std::as_bytes(labels.data()));
+    ops::sample_texture_gpu(rec, texture, gpu_coords, label_buffer, 1, map, rgba, region);
+    ops::sample_texture_gpu(rec, texture, gpu_coords, label_buffer, 1, Affine2::scaling(9.0f), rgba, ops::PixelRect{});
+    ImageF gpu;
+    gpu::download(rec, rgba, gpu);
+    rec.submit();
+    int written = 0;
+    for (int c = 0; c < 4; ++c)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                if (cpu.at(x, y, c) == -7.0f) {
+                    ASSERT_EQ(gpu.at(x, y, c), -7.0f) << x << "," << y;
+                } else {
+                    ++written;
+                    ASSERT_NEAR(gpu.at(x, y, c), cpu.at(x, y, c), tolerance()) << x << "," << y;
+                }
+            }
+    EXPECT_GT(written, 100);
 }
 
 }  // namespace

@@ -37,6 +37,8 @@ Command add_distance_command(CLI::App& app);
 int run_bench_distance(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench paint` (bench_paint.cpp).
 int run_bench_paint(const std::vector<std::pair<int, int>>& sizes, int repeat);
+// `celkit bench render` (bench_render.cpp).
+int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat);
 
 // Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a
 // note on stderr), "cpu" or "gpu". CELKIT_VALIDATION=1 turns the validation layer on.

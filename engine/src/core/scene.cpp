@@ -224,7 +224,7 @@ float positive_at(const json& j, const std::string& path)
 
 Label parse_label(const json& j, const std::string& path, const std::filesystem::path& base_dir)
 {
-    object_at(j, path, {"name", "transparent", "color", "texture", "scale", "rotation", "offset"});
+    object_at(j, path, {"name", "transparent", "color", "gradient", "texture", "scale", "rotation", "offset"});
     Label label;
     if (!j.contains("name")) fail(path, "missing \"name\"");
     label.name = string_at(j["name"], key_path(path, "name"));
@@ -237,12 +237,25 @@ Label parse_label(const json& j, const std::string& path, const std::filesystem:
                        " one of \"transparent\": true, \"color\" or \"texture\"");
     for (const char* key : {"scale", "rotation", "offset"})
         if (j.contains(key) && !j.contains("texture")) fail(key_path(path, key), "only allowed with \"texture\"");
+    if (j.contains("gradient") && !j.contains("color")) fail(key_path(path, "gradient"), "only allowed with \"color\"");
 
     if (transparent) {
         label.kind = LabelKind::transparent;
     } else if (j.contains("color")) {
         label.kind = LabelKind::color;
         label.color = color_at(j["color"], key_path(path, "color"));
+        if (j.contains("gradient")) {
+            const std::string gpath = key_path(path, "gradient");
+            const json& stops = array_at(j["gradient"], gpath, false);
+            for (std::size_t i = 0; i < stops.size(); ++i) {
+                const std::string spath = index_path(gpath, i);
+                object_at(stops[i], spath, {"point", "color"});
+                if (!stops[i].contains("point")) fail(spath, "missing \"point\"");
+                if (!stops[i].contains("color")) fail(spath, "missing \"color\"");
+                label.gradient.push_back(
+                    {point_at(stops[i]["point"], key_path(spath, "point")), color_at(stops[i]["color"], key_path(spath, "color"))});
+            }
+        }
     } else {
         label.kind = LabelKind::texture;
         label.texture_name = file_at(j["texture"], key_path(path, "texture"));
@@ -546,6 +559,12 @@ std::string scene_to_json(const Scene& scene)
                 break;
             case LabelKind::color:
                 l["color"] = color_text(label.color);
+                if (!label.gradient.empty()) {
+                    ordered stops = ordered::array();
+                    for (const GradientStop& g : label.gradient)
+                        stops.push_back(ordered{{"point", point_json(g.point)}, {"color", color_text(g.color)}});
+                    l["gradient"] = std::move(stops);
+                }
                 break;
             case LabelKind::texture:
                 l["texture"] = label.texture_name;
@@ -624,6 +643,10 @@ void check_points_inside(const Scene& scene, int width, int height)
     if (width <= 0 || height <= 0)
         throw InvalidArgument("check_points_inside: frame size must be positive (got " + std::to_string(width) + "x" +
                               std::to_string(height) + ")");
+    for (std::size_t i = 0; i < scene.labels.size(); ++i)
+        for (std::size_t k = 0; k < scene.labels[i].gradient.size(); ++k)
+            check_inside(scene.labels[i].gradient[k].point,
+                         key_path(index_path(key_path(index_path("labels", i), "gradient"), k), "point"), width, height);
     for (std::size_t i = 0; i < scene.scribbles.size(); ++i)
         for (std::size_t k = 0; k < scene.scribbles[i].points.size(); ++k)
             check_inside(scene.scribbles[i].points[k], index_path(key_path(index_path("scribbles", i), "points"), k),

@@ -183,17 +183,41 @@ std::array<float, 4> sample_trilinear(const MipChain& texture, float tx, float t
     return out;
 }
 
+PixelRect label_bounds(const ImageI32& labels, int label)
+{
+    int x0 = labels.width(), y0 = labels.height(), x1 = -1, y1 = -1;
+    for (int y = 0; y < labels.height(); ++y)
+        for (int x = 0; x < labels.width(); ++x)
+            if (labels.at(x, y) == label) {
+                x0 = std::min(x0, x);
+                x1 = std::max(x1, x);
+                y0 = std::min(y0, y);
+                y1 = std::max(y1, y);
+            }
+    if (x1 < 0) return {};
+    return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+PixelRect PixelRect::clipped(int image_width, int image_height) const
+{
+    const int x0 = std::max(x, 0), y0 = std::max(y, 0);
+    const int x1 = std::min(x + width, image_width), y1 = std::min(y + height, image_height);
+    if (empty() || x1 <= x0 || y1 <= y0) return {};
+    return {x0, y0, x1 - x0, y1 - y0};
+}
+
 void sample_texture_cpu(const MipChain& texture, const ImageF& coords, const ImageI32& labels, int label,
-                        const Affine2& map, ImageF& rgba_out)
+                        const Affine2& map, ImageF& rgba_out, std::optional<PixelRect> region)
 {
     check_inputs(texture, coords, labels);
     const int w = coords.width(), h = coords.height();
     if (rgba_out.empty()) rgba_out = ImageF(w, h, 4);
     if (rgba_out.width() != w || rgba_out.height() != h || rgba_out.channels() != 4)
         throw InvalidArgument("texture sampling: the output must be 4 channels of the coordinate map's size");
+    const PixelRect r = region.value_or(PixelRect{0, 0, w, h}).clipped(w, h);
     const auto& m = map.m;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
+    for (int y = r.y; y < r.y + r.height; ++y)
+        for (int x = r.x; x < r.x + r.width; ++x) {
             if (labels.at(x, y) != label) continue;
             const float cx = coords.at(x, y, 0), cy = coords.at(x, y, 1);
             const float tx = m[0] * cx + m[1] * cy + m[2], ty = m[3] * cx + m[4] * cy + m[5];

@@ -54,7 +54,7 @@ GpuTexture::GpuTexture(gpu::Recorder& recorder, const MipChain& chain)
 }
 
 void sample_texture_gpu(gpu::Recorder& rec, GpuTexture& texture, const gpu::GpuImage& coords, const gpu::Buffer& labels,
-                        int label, const Affine2& map, const gpu::GpuImage& rgba_out)
+                        int label, const Affine2& map, const gpu::GpuImage& rgba_out, std::optional<PixelRect> region)
 {
     namespace k = gpu::kernels;
     using gpu::Access;
@@ -64,24 +64,29 @@ void sample_texture_gpu(gpu::Recorder& rec, GpuTexture& texture, const gpu::GpuI
         throw InvalidArgument("sample_texture_gpu: the output must be 4 channels of the coordinate map's size");
     if (labels.size() < VkDeviceSize{coords.plane_elements()} * sizeof(std::int32_t))
         throw InvalidArgument("sample_texture_gpu: the label buffer is smaller than one int32 per pixel");
-    k::TextureSamplePush push{coords.width(), coords.height(), label, 0, {}, {}, 0.0f, 0.0f};
+    const int w = coords.width(), h = coords.height();
+    const PixelRect r = region.value_or(PixelRect{0, 0, w, h}).clipped(w, h);
+    if (r.empty()) return;
+    k::TextureSamplePush push{w, h, label, 0, r.x, r.y, r.x + r.width, r.y + r.height, {}, {}, 0.0f, 0.0f};
     std::copy(map.m.begin(), map.m.end(), push.m);
     push.inv_size[0] = 1.0f / static_cast<float>(texture.width());  // the CPU reference's factors
     push.inv_size[1] = 1.0f / static_cast<float>(texture.height());
     push.max_lod = static_cast<float>(texture.level_count() - 1);
-    const auto w = static_cast<std::uint32_t>(coords.width()), h = static_cast<std::uint32_t>(coords.height());
+    const auto groups = gpu::groups_for(k::texture_sample, static_cast<std::uint32_t>(r.width),
+                                        static_cast<std::uint32_t>(r.height), 1, {k::kTextureSampleBlock, 1, 1});
     rec.dispatch(k::texture_sample,
                  {Binding::sampled_image(texture.image(), texture.sampler()), Binding::buffer(coords.buffer(), Access::read),
                   Binding::buffer(labels, Access::read), Binding::buffer(rgba_out.buffer(), Access::write)},
-                 push, gpu::groups_for(k::texture_sample, w, h, 1, {k::kTextureSampleBlock, 1, 1}), "texture_sample");
+                 push, groups, "texture_sample");
 }
 
 ImageF sample_texture(const MipChain& texture, const ImageF& coords, const ImageI32& labels, int label,
                       const Affine2& map, const ImageF& rgba_in, const Exec& exec)
 {
+    const PixelRect bounds = label_bounds(labels, label);
     if (exec.backend == Backend::cpu) {
         ImageF out = rgba_in;
-        sample_texture_cpu(texture, coords, labels, label, map, out);
+        sample_texture_cpu(texture, coords, labels, label, map, out, bounds);
         return out;
     }
     if (coords.channels() != 2) throw InvalidArgument("texture sampling: the coordinate map needs 2 channels");
@@ -100,7 +105,7 @@ ImageF sample_texture(const MipChain& texture, const ImageF& coords, const Image
     gpu::upload(rec, gpu_coords, coords);
     gpu::upload(rec, rgba, rgba_in);
     rec.upload(label_buffer, std::as_bytes(labels.data()));
-    sample_texture_gpu(rec, gpu_texture, gpu_coords, label_buffer, label, map, rgba);
+    sample_texture_gpu(rec, gpu_texture, gpu_coords, label_buffer, label, map, rgba, bounds);
     ImageF out;
     gpu::download(rec, rgba, out);
     detail::report_times(exec, rec.submit());

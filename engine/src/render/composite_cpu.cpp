@@ -12,7 +12,7 @@ std::vector<LabelStyle> label_styles(const std::vector<Label>& scene_labels)
     std::vector<LabelStyle> styles;
     for (const Label& l : scene_labels) {
         LabelStyle s;
-        s.mode = l.kind == LabelKind::transparent ? 0 : l.kind == LabelKind::color ? 1 : 2;
+        s.mode = l.kind == LabelKind::transparent ? 0 : l.kind == LabelKind::color && l.gradient.empty() ? 1 : 2;
         if (l.kind == LabelKind::color) s.color = l.color;
         styles.push_back(s);
     }

@@ -11,6 +11,7 @@
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/render/composite.hpp"
 #include "celkit/render/depth.hpp"
+#include "celkit/render/gradient.hpp"
 #include "celkit/render/normals.hpp"
 #include "celkit/render/rounding.hpp"
 
@@ -153,6 +154,25 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     }
     finish("rounding", t0);
 
+    // Colour gradients: the base colours of their labels (a third solve, only when a label has stops).
+    ImageF base_in;
+    const ops::LaplaceProblem gp = gradient_problem(layers, labels_);
+    if (gp.width() != 0) {
+        t0 = stage("gradients");
+        if (same_surface && !last_gradient_.empty()) {
+            base_in = last_gradient_;
+        } else {
+            // Stops are single pixels, so the system is ill-conditioned (a small residual can still leave a
+            // visible colour error): this solve runs 100x tighter than the others (mixed precision on the GPU).
+            ops::LaplaceParams gparams = params;
+            gparams.initial = nullptr;
+            gparams.tolerance = settings.tolerance * 0.01;
+            base_in = gradient_base(layers, labels_, gp, ops::solve_laplace(gp, gparams, exec).solution);
+        }
+        finish("gradients", t0);
+    }
+    if (base_in.empty()) base_in = ImageF(w, h, 4, 0.0f);
+
     t0 = stage("composite");
     const std::vector<LabelStyle> styles = label_styles(labels_);
     CompositeParams cp;
@@ -163,7 +183,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     cp.envmap = assets_.envmap ? &*assets_.envmap : nullptr;
     const ImageF ink = ink_of(lineart);
     if (exec.backend == ops::Backend::cpu) {
-        ImageF base(w, h, 4, 0.0f);
+        ImageF base = base_in;
         for (std::size_t l = 0; l < labels_.size(); ++l)
             if (labels_[l].kind == LabelKind::texture)
                 ops::sample_texture_cpu(assets_.textures[l], out.uv, labels, static_cast<int>(l),
@@ -186,7 +206,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         gpu::upload(rec, g_normals, out.normals);
         gpu::upload(rec, g_uv, out.uv);
         rec.upload(g_labels, std::as_bytes(labels.data()));
-        rec.fill(g_base.buffer(), 0u);
+        gpu::upload(rec, g_base, base_in);
         for (std::size_t l = 0; l < labels_.size(); ++l) {
             if (labels_[l].kind != LabelKind::texture) continue;
             auto& texture = rec.transient<ops::GpuTexture>(rec, assets_.textures[l]);
@@ -213,6 +233,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     last_nxy_ = std::move(nxy);
     last_uv_ = rp.width() == 0 ? ImageF() : out.uv;
     last_strength_ = strength;
+    last_gradient_ = gp.width() != 0 ? base_in : ImageF();
     return out;
 }
 

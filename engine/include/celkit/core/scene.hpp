@@ -24,6 +24,13 @@ struct ScenePoint {
 
 enum class LabelKind { transparent, color, texture };
 
+// A control point of a colour gradient (TexToons section 3.3): the colour at a point of frame 1.
+struct GradientStop {
+    ScenePoint point;
+    std::array<float, 3> color{0.0f, 0.0f, 0.0f};  // RGB in [0,1], written as "#rrggbb"
+    bool operator==(const GradientStop&) const = default;
+};
+
 // A label's index in Scene::labels is its value in the label pass.
 struct Label {
     std::string name;  // non-empty, unique within the scene
@@ -31,6 +38,9 @@ struct Label {
     // kind == color: RGB in [0,1] as written ("#rrggbb" / 255); written back as "#rrggbb",
     // so values that are not multiples of 1/255 are rounded on save.
     std::array<float, 3> color{0.0f, 0.0f, 0.0f};
+    // kind == color, optional: a smooth gradient through these colours (harmonic interpolation inside
+    // each region of the label that holds a stop; regions without one keep `color`).
+    std::vector<GradientStop> gradient;
     // kind == texture: the file as written in the scene (relative to the scene file unless absolute)
     // and resolved against Scene::base_dir.
     std::string texture_name;

@@ -123,12 +123,13 @@ extern const KernelDecl laplace_scalars;        // partials, state
 // Texture sampling (ops/texture_sample.hpp, shaders/texture_sample.comp).
 struct TextureSamplePush {
     std::int32_t width, height, label, pad0;
-    float m[6];         // coordinate map -> level-0 texel coordinates (Affine2)
-    float inv_size[2];  // 1 / level-0 texture size
-    float max_lod;      // levels - 1
+    std::int32_t x0, y0, x1, y1;  // pixels written: [x0, x1) x [y0, y1), inside the image
+    float m[6];                   // coordinate map -> level-0 texel coordinates (Affine2)
+    float inv_size[2];            // 1 / level-0 texture size
+    float max_lod;                // levels - 1
     float pad1;
 };
-static_assert(sizeof(TextureSamplePush) == 56);
+static_assert(sizeof(TextureSamplePush) == 72);
 // Consecutive pixels of a row per invocation (BLOCK in texture_sample.comp).
 inline constexpr std::uint32_t kTextureSampleBlock = 4;
 

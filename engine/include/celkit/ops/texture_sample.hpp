@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "celkit/core/image.hpp"
@@ -55,11 +56,23 @@ struct Affine2 {
     static Affine2 placement(float scale, float rotation_degrees, std::array<float, 2> offset);
 };
 
+// A rectangle of pixels: x .. x + width - 1, y .. y + height - 1.
+struct PixelRect {
+    int x = 0, y = 0, width = 0, height = 0;
+    bool empty() const { return width <= 0 || height <= 0; }
+    // The part inside a width x height image (empty if none).
+    PixelRect clipped(int image_width, int image_height) const;
+};
+
+// The bounding box of the pixels of `label` (empty when there are none).
+PixelRect label_bounds(const ImageI32& labels, int label);
+
 // CPU reference. coords: 2 channels; labels: 1 channel of the same size; rgba_out: 4 channels of that
-// size (an empty image is allocated, zero). Writes RGBA at the pixels whose label is `label`, leaves
-// the others untouched.
+// size (an empty image is allocated, zero). Writes RGBA at the pixels whose label is `label` inside
+// `region` (default: the whole image; clipped to it), leaves every other pixel untouched. The region
+// only limits what is written: differences for the level of detail still reach neighbours outside it.
 void sample_texture_cpu(const MipChain& texture, const ImageF& coords, const ImageI32& labels, int label,
-                        const Affine2& map, ImageF& rgba_out);
+                        const Affine2& map, ImageF& rgba_out, std::optional<PixelRect> region = std::nullopt);
 
 // Pieces of the reference, for tests and callers that need them: the level of detail at pixel (x, y)
 // (of label labels(x, y)) and one trilinear sample at level-0 texel coordinates (tx, ty).
@@ -85,14 +98,18 @@ private:
     gpu::Sampler sampler_;
 };
 
-// GPU path: one dispatch. coords: 2 channels; labels: one int32 per pixel (coords' size, row-major);
-// rgba_out: 4 channels of coords' size, written at the pixels of `label` only. Non-const texture: the
-// recorder keeps the image's layout state.
+// GPU path: one dispatch over `region` (as in the CPU reference). coords: 2 channels; labels: one int32
+// per pixel (coords' size, row-major); rgba_out: 4 channels of coords' size, written at the pixels of
+// `label` only. Pass the label's bounds when known: the dispatch costs its area whatever the label
+// covers (lavapipe runs every instruction under the lane mask, even where no lane is active). Non-const
+// texture: the recorder keeps the image's layout state.
 void sample_texture_gpu(gpu::Recorder& recorder, GpuTexture& texture, const gpu::GpuImage& coords,
-                        const gpu::Buffer& labels, int label, const Affine2& map, const gpu::GpuImage& rgba_out);
+                        const gpu::Buffer& labels, int label, const Affine2& map, const gpu::GpuImage& rgba_out,
+                        std::optional<PixelRect> region = std::nullopt);
 
-// Either backend, host images in and out (on the GPU: uploads, one dispatch, one submit, one readback).
-// Returns rgba_in (4 channels, coords' size) with the pixels of `label` sampled.
+// Either backend, host images in and out (on the GPU: uploads, one dispatch over the label's bounds,
+// one submit, one readback). Returns rgba_in (4 channels, coords' size) with the pixels of `label`
+// sampled.
 ImageF sample_texture(const MipChain& texture, const ImageF& coords, const ImageI32& labels, int label,
                       const Affine2& map, const ImageF& rgba_in, const Exec& exec);
 

@@ -31,7 +31,8 @@ struct CompositeParams {
     const ops::MipChain* envmap = nullptr;  // optional matcap (only its level 0 is read)
 };
 
-// How a label is drawn: mode 0 transparent (paper), 1 its flat colour, 2 the base image (texture).
+// How a label is drawn: mode 0 transparent (paper), 1 its flat colour, 2 the base image (texture or
+// colour gradient).
 struct LabelStyle {
     int mode = 0;
     std::array<float, 3> color{1.0f, 1.0f, 1.0f};

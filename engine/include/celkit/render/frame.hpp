@@ -1,6 +1,7 @@
 // One frame of the TexToons look (sections 3.3 and 4), from a painted frame (line art + label pass):
 // depth layers from the scene's constraints -> Lumo normals (Laplace solve) -> texture rounding
-// (weighted Laplace solve) -> textures sampled -> shading, ambient occlusion and line art composited.
+// (weighted Laplace solve) -> colour gradients (Laplace solve, only for labels with stops) -> textures
+// sampled -> shading, ambient occlusion and line art composited.
 // The solves run on exec's backend (GPU: multigrid; CPU: the direct reference); on the GPU the texture
 // sampling, depth blur and composite are one submit with every pass resident, read back once.
 //
@@ -83,7 +84,7 @@ private:
     int key_ = -1;
     ImageI32 last_labels_;
     std::vector<DepthConstraint> last_depth_;
-    ImageF last_nxy_, last_uv_;
+    ImageF last_nxy_, last_uv_, last_gradient_;
     float last_strength_ = -1.0f;
 };
 
