@@ -3,6 +3,7 @@
 #include "celkit/render/frame.hpp"
 
 #include <chrono>
+#include <memory>
 #include <numeric>
 
 #include "celkit/core/image_io.hpp"
@@ -16,6 +17,20 @@
 #include "celkit/render/rounding.hpp"
 
 namespace celkit::render {
+
+// The GPU backend's resident passes and textures (render() keeps them between calls).
+struct FrameRenderer::GpuResident {
+    int width = 0, height = 0;
+    bool valid = false;  // holds the last rendered surface
+    std::unique_ptr<gpu::GpuImage> ink, depth, normals, uv, base, color, shade, ao;
+    std::unique_ptr<gpu::Buffer> labels;
+    std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
+    std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
+    ImageF ink_host, base_host;
+};
+
+FrameRenderer::~FrameRenderer() = default;
+FrameRenderer::FrameRenderer(FrameRenderer&&) noexcept = default;
 
 namespace {
 
@@ -196,33 +211,54 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     } else {
         gpu::Context& ctx = *exec.context;
         gpu::Recorder rec(ctx);
-        gpu::GpuImage g_ink(ctx, w, h, 3), g_depth(ctx, w, h, 1), g_normals(ctx, w, h, 3), g_uv(ctx, w, h, 2),
-            g_base(ctx, w, h, 4), g_color(ctx, w, h, 3), g_shade(ctx, w, h, 3), g_ao(ctx, w, h, 1);
-        const gpu::Buffer g_labels(ctx, labels.plane_size() * sizeof(std::int32_t),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                   gpu::MemoryUsage::device_local);
-        gpu::upload(rec, g_ink, expand_to_rgb(ink));
-        gpu::upload(rec, g_depth, out.depth);
-        gpu::upload(rec, g_normals, out.normals);
-        gpu::upload(rec, g_uv, out.uv);
-        rec.upload(g_labels, std::as_bytes(labels.data()));
-        gpu::upload(rec, g_base, base_in);
-        for (std::size_t l = 0; l < labels_.size(); ++l) {
-            if (labels_[l].kind != LabelKind::texture) continue;
-            auto& texture = rec.transient<ops::GpuTexture>(rec, assets_.textures[l]);
-            ops::sample_texture_gpu(rec, texture, g_uv, g_labels, static_cast<int>(l),
-                                    ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), g_base);
+        if (!gpu_ || gpu_->width != w || gpu_->height != h) {
+            auto g = std::make_unique<GpuResident>();
+            g->width = w, g->height = h;
+            auto image = [&](int channels) { return std::make_unique<gpu::GpuImage>(ctx, w, h, channels); };
+            g->ink = image(3), g->depth = image(1), g->normals = image(3), g->uv = image(2), g->base = image(4);
+            g->color = image(3), g->shade = image(3), g->ao = image(1);
+            g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
+                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                      gpu::MemoryUsage::device_local);
+            if (gpu_) g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap);
+            gpu_ = std::move(g);
         }
-        const ops::MipChain white = white_texture();
-        auto& envmap = rec.transient<ops::GpuTexture>(rec, cp.envmap ? *cp.envmap : white);
+        GpuResident& g = *gpu_;
+        if (g.textures.empty()) {  // once per renderer: every texture and the matcap, recorded here
+            g.textures.resize(labels_.size());
+            for (std::size_t l = 0; l < labels_.size(); ++l)
+                if (labels_[l].kind == LabelKind::texture) g.textures[l] = std::make_unique<ops::GpuTexture>(rec, assets_.textures[l]);
+            g.envmap = std::make_unique<ops::GpuTexture>(rec, cp.envmap ? *cp.envmap : white_texture());
+        }
+        // The surface passes stay resident while the frame's labels, depth, rounding, gradients and line
+        // art are unchanged: then only the composite runs (a light or occlusion change).
+        const bool resident = g.valid && same_surface && st.normals_reused && (rp.width() == 0 || st.rounding_reused) &&
+                              std::equal(ink.data().begin(), ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
+        if (!resident) {
+            gpu::upload(rec, *g.ink, expand_to_rgb(ink));
+            gpu::upload(rec, *g.depth, out.depth);
+            gpu::upload(rec, *g.normals, out.normals);
+            gpu::upload(rec, *g.uv, out.uv);
+            rec.upload(*g.labels, std::as_bytes(labels.data()));
+            gpu::upload(rec, *g.base, base_in);
+            for (std::size_t l = 0; l < labels_.size(); ++l)
+                if (g.textures[l])
+                    ops::sample_texture_gpu(rec, *g.textures[l], *g.uv, *g.labels, static_cast<int>(l),
+                                            ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset),
+                                            *g.base);
+        }
         const std::vector<float> table = label_table(styles);
-        composite_gpu(rec, g_ink, g_labels, rec.constants(table), g_base, g_depth, g_normals, envmap, cp.envmap != nullptr,
-                      cp, {g_color, g_shade, g_ao});
-        gpu::download(rec, g_color, out.color);
-        gpu::download(rec, g_base, out.base);
-        gpu::download(rec, g_shade, out.shading);
-        gpu::download(rec, g_ao, out.ao);
+        composite_gpu(rec, *g.ink, *g.labels, rec.constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
+                      cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao});
+        gpu::download(rec, *g.color, out.color);
+        if (!resident) gpu::download(rec, *g.base, g.base_host);
+        gpu::download(rec, *g.shade, out.shading);
+        gpu::download(rec, *g.ao, out.ao);
+        g.valid = false;  // until the submit succeeds
         times = rec.submit();
+        g.valid = true;
+        if (!resident) g.ink_host = ink;
+        out.base = g.base_host;
         if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times.begin(), times.end());
     }
     finish("composite", t0);

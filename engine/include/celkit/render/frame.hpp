@@ -7,10 +7,12 @@
 //
 // The renderer keeps the last frame's solutions: re-rendering the same frame (same key) with the same
 // labels and depth reuses the normals, and a changed rounding strength warm-starts its solve from the
-// last coordinates, so changing light, ambient or occlusion costs only the composite.
+// last coordinates. On the GPU the passes and textures stay resident between renders, so changing
+// light, ambient or occlusion costs one composite dispatch (and the depth blur) and its readback.
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -67,6 +69,8 @@ struct FrameStats {
 class FrameRenderer {
 public:
     FrameRenderer(std::vector<Label> labels, SceneAssets assets, const ops::Exec& exec);
+    ~FrameRenderer();
+    FrameRenderer(FrameRenderer&&) noexcept;
 
     // frame_key identifies the frame for warm starts (e.g. its index). lineart: 1-4 channels in [0, 1]
     // (RGBA composited on white by the caller); labels: the label pass, lineart's size; depth: the
@@ -86,6 +90,8 @@ private:
     std::vector<DepthConstraint> last_depth_;
     ImageF last_nxy_, last_uv_, last_gradient_;
     float last_strength_ = -1.0f;
+    struct GpuResident;
+    std::unique_ptr<GpuResident> gpu_;
 };
 
 }  // namespace celkit::render
