@@ -9,7 +9,10 @@
 // row's labels and coordinates (BLOCK + 2 with the left and right neighbours) are read once for all of
 // them, and the row above is read only where the row below cannot give the vertical difference. On
 // lavapipe, where every non-uniform buffer read is a per-lane loop, that is 20% less time than one
-// pixel per invocation with all neighbours read; the texture reads themselves are about a third.
+// pixel per invocation with all neighbours read; the texture reads are about 40% of what remains.
+// lavapipe runs the whole shader under the lane mask even when no lane is active (an early return or
+// an `if`, divergent or uniform, skips nothing: a dispatch where no pixel has the label costs 60% of
+// one where all have it), so the dispatch covers only the rectangle [x0, x1) x [y0, y1).
 #include "common.glsl"
 
 layout(set = 0, binding = 0) uniform sampler2D tex;
@@ -36,7 +39,7 @@ void main()
     // Pixels x0 - 1 .. x0 + BLOCK of this row (constant indices after unrolling: registers); reads at
     // clamped columns are always in bounds, and `own` is false outside the image (neighbours outside
     // the written rectangle count). Labels first: lanes with none of the label's pixels leave before
-    // reading coordinates (lavapipe still runs the rest under an empty mask: hence the rectangle).
+    // reading coordinates.
     bool own[BLOCK + 2];
     bool any = false;
     for (int k = 0; k < BLOCK + 2; ++k) {

@@ -20,7 +20,6 @@ add_executable(celkit_tests
   test_distance_cpu.cpp
   test_distance_conformance.cpp
   test_texture_sample.cpp
-  zz_tex_exp_tmp.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)

@@ -41,7 +41,8 @@ ImageF smooth_texture(int w, int h, unsigned seed)
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 const float fx = 2 * std::numbers::pi_v<float> * x / w, fy = 2 * std::numbers::pi_v<float> * y / h;
-                t.at(x, y, c) = std::clamp(0.5f + 0.35f * std::sin(2 * fx + c) * std::cos(3 * fy) + noise(rng), 0.0f, 1.0f);
+                t.at(x, y, c) =
+                    std::clamp(0.5f + 0.35f * std::sin(2 * fx + c) * std::cos(3 * fy) + noise(rng), 0.0f, 1.0f);
             }
     return t;
 }
@@ -75,7 +76,8 @@ std::array<float, 4> brute_bilinear(const ImageF& level, double u, double v)
     v -= h * std::floor(v / h);
     for (int y = -h; y < 2 * h; ++y)
         for (int x = -w; x < 2 * w; ++x) {
-            const double wx = std::max(0.0, 1.0 - std::abs(u - (x + 0.5))), wy = std::max(0.0, 1.0 - std::abs(v - (y + 0.5)));
+            const double wx = std::max(0.0, 1.0 - std::abs(u - (x + 0.5))),
+                         wy = std::max(0.0, 1.0 - std::abs(v - (y + 0.5)));
             if (wx * wy == 0.0) continue;
             const auto t = texel(level, x, y);
             for (int c = 0; c < 4; ++c) acc[c] += wx * wy * t[c];
@@ -111,7 +113,8 @@ TEST(TextureSampleCpu, MipLevelsAreAreaAverages)
         for (int x = 0; x < 2; ++x)
             for (int c = 0; c < 4; ++c) {
                 const float mean = (t.at(2 * x, 2 * y, c) + t.at(2 * x + 1, 2 * y, c) + t.at(2 * x, 2 * y + 1, c) +
-                                    t.at(2 * x + 1, 2 * y + 1, c)) / 4;
+                                    t.at(2 * x + 1, 2 * y + 1, c)) /
+                                   4;
                 EXPECT_NEAR(chain.levels[1].at(x, y, c), mean, 0.5f / 255 + 1e-6f);
             }
     const ImageF odd = random_texture(3, 3, 3);  // 3x3 -> 1x1: the mean of all nine
@@ -163,7 +166,8 @@ TEST(TextureSampleCpu, IdentityMapReproducesTexelsAtLod0)
     for (int y = 0; y < 23; ++y)
         for (int x = 0; x < 37; ++x) {
             EXPECT_EQ(ops::texture_lod(chain, coords, labels, Affine2::identity(), x, y), 0.0f);
-            for (int c = 0; c < 4; ++c) ASSERT_NEAR(out.at(x, y, c), chain.levels[0].at(x, y, c), 1e-5f) << x << "," << y;
+            for (int c = 0; c < 4; ++c)
+                ASSERT_NEAR(out.at(x, y, c), chain.levels[0].at(x, y, c), 1e-5f) << x << "," << y;
         }
 }
 
@@ -177,7 +181,8 @@ TEST(TextureSampleCpu, ConstantTextureAtEveryLod)
     for (int c = 0; c < 4; ++c) q[c] = std::round(colour[c] * 255) / 255;
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> pos(-100.0f, 100.0f), lod(0.0f, 5.0f);
-    for (int i = 0; i < 200; ++i) expect_rgba_near(ops::sample_trilinear(chain, pos(rng), pos(rng), lod(rng)), q, 1e-6f, "");
+    for (int i = 0; i < 200; ++i)
+        expect_rgba_near(ops::sample_trilinear(chain, pos(rng), pos(rng), lod(rng)), q, 1e-6f, "");
     for (float scale : {0.3f, 1.0f, 3.7f, 40.0f}) {
         ImageF out;
         ops::sample_texture_cpu(chain, centre_coords(9, 7), ImageI32(9, 7, 1), 0, Affine2::scaling(scale), out);
@@ -192,7 +197,8 @@ TEST(TextureSampleCpu, BilinearHalfwayIsTheMean)
     const ImageF& l0 = chain.levels[0];
     for (int y = 0; y < 5; ++y)
         for (int x = 0; x < 7; ++x) {
-            const auto a = texel(l0, x, y), b = texel(l0, x + 1, y), c = texel(l0, x, y + 1), d = texel(l0, x + 1, y + 1);
+            const auto a = texel(l0, x, y), b = texel(l0, x + 1, y), c = texel(l0, x, y + 1),
+                       d = texel(l0, x + 1, y + 1);
             std::array<float, 4> two{}, four{};
             for (int k = 0; k < 4; ++k) {
                 two[k] = (a[k] + b[k]) / 2;
@@ -248,13 +254,14 @@ TEST(TextureSampleCpu, LodFromCoordinateDerivatives)
     const ImageI32 labels(20, 12, 1, 0);
     // Coordinates scaled by 4, or a map scaling by 4 (rotated too): lod 2.
     for (const auto& [coords, map] :
-         {std::pair{centre_coords(20, 12, 4.0f), Affine2::identity()}, std::pair{centre_coords(20, 12), Affine2::scaling(4.0f)},
+         {std::pair{centre_coords(20, 12, 4.0f), Affine2::identity()},
+          std::pair{centre_coords(20, 12), Affine2::scaling(4.0f)},
           std::pair{centre_coords(20, 12), Affine2::placement(0.25f, 30.0f, {3.0f, -2.0f})}})
         for (int y = 0; y < 12; ++y)
             for (int x = 0; x < 20; ++x) ASSERT_NEAR(ops::texture_lod(chain, coords, labels, map, x, y), 2.0f, 1e-5f);
     const ImageF coords = centre_coords(20, 12);
     EXPECT_NEAR(ops::texture_lod(chain, coords, labels, Affine2::scaling(3.7f), 5, 5), std::log2(3.7f), 1e-5f);
-    EXPECT_EQ(ops::texture_lod(chain, coords, labels, Affine2::scaling(0.5f), 5, 5), 0.0f);    // magnified
+    EXPECT_EQ(ops::texture_lod(chain, coords, labels, Affine2::scaling(0.5f), 5, 5), 0.0f);     // magnified
     EXPECT_EQ(ops::texture_lod(chain, coords, labels, Affine2::scaling(1000.0f), 5, 5), 6.0f);  // clamped to the last
     // Anisotropic: the larger derivative decides.
     Affine2 aniso = Affine2::identity();
@@ -294,12 +301,15 @@ TEST(TextureSampleCpu, OtherLabelsUntouched)
     for (int y = 0; y < 7; ++y)
         for (int x = 0; x < 9; ++x) labels.at(x, y) = (x + 2 * y) % 3;
     const ImageF in(9, 7, 4, -7.0f);
-    const ImageF out = ops::sample_texture(chain, centre_coords(9, 7), labels, 1, Affine2::scaling(2.0f), in, Exec::cpu());
+    const ImageF out =
+        ops::sample_texture(chain, centre_coords(9, 7), labels, 1, Affine2::scaling(2.0f), in, Exec::cpu());
     for (int y = 0; y < 7; ++y)
         for (int x = 0; x < 9; ++x)
             for (int c = 0; c < 4; ++c) {
-                if (labels.at(x, y) == 1) EXPECT_GE(out.at(x, y, c), 0.0f);
-                else EXPECT_EQ(out.at(x, y, c), -7.0f);
+                if (labels.at(x, y) == 1)
+                    EXPECT_GE(out.at(x, y, c), 0.0f);
+                else
+                    EXPECT_EQ(out.at(x, y, c), -7.0f);
             }
 }
 
@@ -406,8 +416,9 @@ TEST_P(TextureSampleConformance, MatchesCpu)
 }
 
 INSTANTIATE_TEST_SUITE_P(TextureSampleOddSizes, TextureSampleConformance,
-                         ::testing::Values(Case{1, 1, 64, 64}, Case{17, 5, 37, 23}, Case{333, 257, 64, 64},
-                                           Case{333, 257, 37, 23}, Case{720, 576, 64, 64}),
+                         ::testing::Values(Case{1, 1, 64, 64}, Case{17, 5, 37, 23}, Case{17, 5, 3, 2},
+                                           Case{17, 5, 1, 1}, Case{333, 257, 64, 64}, Case{333, 257, 37, 23},
+                                           Case{720, 576, 64, 64}),
                          [](const auto& i) {
                              const Case& c = i.param;
                              return std::to_string(c.w) + "x" + std::to_string(c.h) + "_tex" + std::to_string(c.tw) +
@@ -444,14 +455,17 @@ TEST_F(TextureSampleGpu, RandomTexelsAndTiming)
         gpu::download(rec, rgba, gpu);
         const std::vector<gpu::PassTime> times = rec.submit();
         float worst = 0.0f;
-        for (std::size_t i = 0; i < cpu.data().size(); ++i) worst = std::max(worst, std::abs(gpu.data()[i] - cpu.data()[i]));
+        for (std::size_t i = 0; i < cpu.data().size(); ++i)
+            worst = std::max(worst, std::abs(gpu.data()[i] - cpu.data()[i]));
         EXPECT_LE(worst, tolerance());
         double best = -1.0;
         int seen = 0;
         for (const auto& t : times)
-            if (t.name == "texture_sample" && seen++ > 0 && t.gpu_ms >= 0.0) best = best < 0.0 ? t.gpu_ms : std::min(best, t.gpu_ms);
-        std::printf("[texture_sample] random 256x256 texels: max |gpu - cpu| = %.2f/255; 720x576 dispatch %.2f ms (%s)\n",
-                    worst * 255.0f, best, context().caps().name.c_str());
+            if (t.name == "texture_sample" && seen++ > 0 && t.gpu_ms >= 0.0)
+                best = best < 0.0 ? t.gpu_ms : std::min(best, t.gpu_ms);
+        std::printf(
+            "[texture_sample] random 256x256 texels: max |gpu - cpu| = %.2f/255; 720x576 dispatch %.2f ms (%s)\n",
+            worst * 255.0f, best, context().caps().name.c_str());
     }
 }
 

@@ -17,6 +17,7 @@
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/paint/lazybrush.hpp"
+#include "celkit/render/depth.hpp"
 #include "celkit/render/frame.hpp"
 #include "commands.hpp"
 
@@ -76,6 +77,31 @@ Scene scaled_scene(Scene scene, int src_w, int src_h, int w, int h)
     }
     scene.occlusion.radius *= s;
     return scene;
+}
+
+// Shrunk far below its own size the drawing loses strokes and regions merge, so a depth constraint
+// may no longer hold (front and back in one region): keep, in order, each constraint that is
+// consistent with those kept before it, and say which were dropped.
+std::vector<DepthConstraint> consistent_depth(const ImageI32& labels, const Scene& scene)
+{
+    try {
+        (void)render::resolve_depth(labels, scene.labels, scene.depth);
+        return scene.depth;
+    } catch (const InvalidArgument&) {
+    }
+    std::vector<DepthConstraint> kept;
+    std::string dropped;
+    for (std::size_t i = 0; i < scene.depth.size(); ++i) {
+        kept.push_back(scene.depth[i]);
+        try {
+            (void)render::resolve_depth(labels, scene.labels, kept);
+        } catch (const InvalidArgument&) {
+            kept.pop_back();
+            dropped += (dropped.empty() ? "depth[" : ", depth[") + std::to_string(i) + "]";
+        }
+    }
+    std::printf("  (%s dropped: they contradict the label pass painted at this size)\n", dropped.c_str());
+    return kept;
 }
 
 constexpr std::array<const char*, 4> kStages{"depth", "normals", "rounding", "composite"};
@@ -160,7 +186,7 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
 
     bool warmed_up = false;
     for (auto [w, h] : sizes) {
-        const Scene sc = scaled_scene(scene, src_w, src_h, w, h);
+        Scene sc = scaled_scene(scene, src_w, src_h, w, h);
         const ImageF pixels = resize_bilinear(frame.pixels, w, h);
         const ImageF grey = io::to_luminance(pixels);
         const ImageF lineart = pixels.channels() == 2 || pixels.channels() == 4 ? grey : pixels;
@@ -168,6 +194,10 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
         const ImageI32 labels = paint::lazybrush(grey, sc.scribbles, static_cast<int>(sc.labels.size()),
                                                  paint::LazyBrushParams{}, ops::Exec::cpu());
         const double paint_ms = ms_since(t0);
+        std::printf("\n%dx%d (scale %.2f, occlusion radius %.1f px; painted in %.0f ms)\n", w, h,
+                    std::sqrt(static_cast<double>(w) * h / (static_cast<double>(src_w) * src_h)), sc.occlusion.radius,
+                    paint_ms);
+        sc.depth = consistent_depth(labels, sc);
         if (have_gpu && !warmed_up) {
             // Pipelines are built on first use and cached by the context: keep that out of the times.
             (void)measure(sc, assets, lineart, labels, gpu_exec, 1);
@@ -177,9 +207,6 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
         std::array<PhaseSamples, 3> gpu;
         if (have_gpu) gpu = measure(sc, assets, lineart, labels, gpu_exec, repeat);
 
-        std::printf("\n%dx%d (scale %.2f, occlusion radius %.1f px; painted in %.0f ms)\n", w, h,
-                    std::sqrt(static_cast<double>(w) * h / (static_cast<double>(src_w) * src_h)), sc.occlusion.radius,
-                    paint_ms);
         std::printf("%-13s %-10s %10s %10s %8s %11s %9s %9s\n", "phase", "stage", "CPU ms", "GPU ms", "GPU/CPU",
                     "GPU ts ms", "CPU iter", "GPU iter");
         for (std::size_t p = 0; p < kPhases.size(); ++p) {
@@ -194,7 +221,7 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
                 if (g >= 0.0) std::snprintf(g_text, sizeof g_text, "%.1f", g);
                 if (g >= 0.0 && c > 0.0) std::snprintf(ratio, sizeof ratio, "%.2fx", g / c);
                 if (ts >= 0.0) std::snprintf(ts_text, sizeof ts_text, "%.1f", ts);
-                std::string ci = "", gi = "";
+                std::string ci, gi;
                 if (stage == "normals" || stage == "rounding") {
                     const bool n = stage == "normals";
                     auto text = [&](const render::FrameStats& s) {
@@ -203,8 +230,12 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
                     ci = text(cpu[p].last);
                     gi = have_gpu ? text(gpu[p].last) : "-";
                 }
-                std::printf("%-13s %-10s %10.1f %10s %8s %11s %9s %9s\n", r == 0 ? kPhases[p] : "", stage.c_str(), c,
-                            g_text, ratio, ts_text, ci.c_str(), gi.c_str());
+                char line[160];
+                std::snprintf(line, sizeof line, "%-13s %-10s %10.1f %10s %8s %11s %9s %9s", r == 0 ? kPhases[p] : "",
+                              stage.c_str(), c, g_text, ratio, ts_text, ci.c_str(), gi.c_str());
+                std::string text = line;
+                text.erase(text.find_last_not_of(' ') + 1);
+                std::printf("%s\n", text.c_str());
             }
         }
         std::fflush(stdout);

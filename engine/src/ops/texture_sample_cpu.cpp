@@ -12,7 +12,10 @@ namespace celkit::ops {
 
 namespace {
 
-float quantise(float v) { return std::round(std::clamp(v, 0.0f, 1.0f) * 255.0f) / 255.0f; }
+float quantise(float v)
+{
+    return std::round(std::clamp(v, 0.0f, 1.0f) * 255.0f) / 255.0f;
+}
 
 ImageF to_rgba(const ImageF& t)
 {
@@ -21,8 +24,10 @@ ImageF to_rgba(const ImageF& t)
     for (int k = 0; k < 4; ++k) {
         // grey -> r, g, b; grey + alpha -> r, g, b + a; RGB(A) as is; missing alpha stays 1
         int src = k;
-        if (c <= 2) src = k < 3 ? 0 : (c == 2 ? 1 : -1);
-        else if (k == 3 && c == 3) src = -1;
+        if (c <= 2)
+            src = k < 3 ? 0 : (c == 2 ? 1 : -1);
+        else if (k == 3 && c == 3)
+            src = -1;
         if (src < 0) continue;
         const auto from = t.plane(src);
         const auto to = out.plane(k);
@@ -62,7 +67,8 @@ ImageF downsample(const ImageF& src)
             for (int x = 0; x < nw; ++x) {
                 const Taps& t = tx[static_cast<std::size_t>(x)];
                 double acc = 0.0;
-                for (std::size_t k = 0; k < t.w.size(); ++k) acc += t.w[k] * src.at(t.first + static_cast<int>(k), y, c);
+                for (std::size_t k = 0; k < t.w.size(); ++k)
+                    acc += t.w[k] * src.at(t.first + static_cast<int>(k), y, c);
                 rows.at(x, y, c) = static_cast<float>(acc);
             }
     for (int c = 0; c < 4; ++c)
@@ -70,7 +76,8 @@ ImageF downsample(const ImageF& src)
             for (int x = 0; x < nw; ++x) {
                 const Taps& t = ty[static_cast<std::size_t>(y)];
                 double acc = 0.0;
-                for (std::size_t k = 0; k < t.w.size(); ++k) acc += t.w[k] * rows.at(x, t.first + static_cast<int>(k), c);
+                for (std::size_t k = 0; k < t.w.size(); ++k)
+                    acc += t.w[k] * rows.at(x, t.first + static_cast<int>(k), c);
                 out.at(x, y, c) = static_cast<float>(acc);
             }
     return out;
@@ -82,7 +89,10 @@ ImageF quantised(ImageF img)
     return img;
 }
 
-int wrap(int i, int n) { return ((i % n) + n) % n; }
+int wrap(int i, int n)
+{
+    return ((i % n) + n) % n;
+}
 
 // One bilinear sample of a level at normalised (s, t), repeat addressing.
 std::array<float, 4> bilinear(const ImageF& level, float s, float t)

@@ -39,8 +39,8 @@ GpuTexture::GpuTexture(gpu::Recorder& recorder, const MipChain& chain)
         bytes += level.plane_size() * 4;
     }
     // Written straight into a host-visible staging buffer (one copy to the image, not two).
-    const gpu::Buffer& staging = recorder.transient<gpu::Buffer>(recorder.context(), bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                                                gpu::MemoryUsage::upload);
+    const gpu::Buffer& staging = recorder.transient<gpu::Buffer>(
+        recorder.context(), bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUsage::upload);
     std::byte* out = staging.mapped();
     for (std::size_t k = 0; k < chain.levels.size(); ++k) {
         const ImageF& level = chain.levels[k];
@@ -74,10 +74,11 @@ void sample_texture_gpu(gpu::Recorder& rec, GpuTexture& texture, const gpu::GpuI
     push.max_lod = static_cast<float>(texture.level_count() - 1);
     const auto groups = gpu::groups_for(k::texture_sample, static_cast<std::uint32_t>(r.width),
                                         static_cast<std::uint32_t>(r.height), 1, {k::kTextureSampleBlock, 1, 1});
-    rec.dispatch(k::texture_sample,
-                 {Binding::sampled_image(texture.image(), texture.sampler()), Binding::buffer(coords.buffer(), Access::read),
-                  Binding::buffer(labels, Access::read), Binding::buffer(rgba_out.buffer(), Access::write)},
-                 push, groups, "texture_sample");
+    rec.dispatch(
+        k::texture_sample,
+        {Binding::sampled_image(texture.image(), texture.sampler()), Binding::buffer(coords.buffer(), Access::read),
+         Binding::buffer(labels, Access::read), Binding::buffer(rgba_out.buffer(), Access::write)},
+        push, groups, "texture_sample");
 }
 
 ImageF sample_texture(const MipChain& texture, const ImageF& coords, const ImageI32& labels, int label,
