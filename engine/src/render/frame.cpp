@@ -202,7 +202,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         for (std::size_t l = 0; l < labels_.size(); ++l)
             if (labels_[l].kind == LabelKind::texture)
                 ops::sample_texture_cpu(assets_.textures[l], out.uv, labels, static_cast<int>(l),
-                                        ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), base);
+                                        ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), base,
+                                        ops::label_bounds(labels, static_cast<int>(l)));
         CompositeResult c = composite_cpu(ink, labels, styles, base, out.depth, out.normals, cp);
         out.base = std::move(c.base);
         out.shading = std::move(c.shading);
@@ -245,7 +246,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
                 if (g.textures[l])
                     ops::sample_texture_gpu(rec, *g.textures[l], *g.uv, *g.labels, static_cast<int>(l),
                                             ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset),
-                                            *g.base);
+                                            *g.base, ops::label_bounds(labels, static_cast<int>(l)));
         }
         const std::vector<float> table = label_table(styles);
         composite_gpu(rec, *g.ink, *g.labels, rec.constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
