@@ -157,7 +157,10 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         st.rounding_reused = true;
         st.rounding.converged = true;
     } else {
-        params.initial = same_frame && last_uv_.width() == w ? &last_uv_ : nullptr;
+        // Cold: start from the flat coordinates (the solution at strength 0), which the rounded ones stay
+        // close to; warm: from the last ones.
+        const ImageF flat = identity_coords(w, h);
+        params.initial = same_frame && last_uv_.width() == w ? &last_uv_ : &flat;
         ops::LaplaceResult r = ops::solve_laplace(rp, params, exec);
         out.uv = std::move(r.solution);
         st.rounding = r.report;
