@@ -2,7 +2,9 @@
 // GPU submit of texturing and compositing.
 #include "celkit/render/frame.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <numeric>
 
@@ -75,6 +77,39 @@ ImageF expand_to_rgb(const ImageF& ink)
     return rgb;
 }
 
+// uv(x) = coords at the rounded position r(x), bilinear over the pixels of x's label (weights
+// renormalised; the nearest pixel's value when none of the four has it).
+ImageF compose_coords(const ImageF& rounded, const ImageF& coords, const ImageI32& labels, const std::vector<Label>& scene_labels)
+{
+    const int w = labels.width(), h = labels.height();
+    ImageF out = rounded;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int l = labels.at(x, y);
+            if (scene_labels[static_cast<std::size_t>(l)].kind != LabelKind::texture) {
+                out.at(x, y, 0) = coords.at(x, y, 0), out.at(x, y, 1) = coords.at(x, y, 1);
+                continue;
+            }
+            const float fx = rounded.at(x, y, 0) - 0.5f, fy = rounded.at(x, y, 1) - 0.5f;
+            const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+            const float ax = fx - static_cast<float>(x0), ay = fy - static_cast<float>(y0);
+            float sum = 0.0f, u = 0.0f, v = 0.0f;
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx) {
+                    const int qx = std::clamp(x0 + dx, 0, w - 1), qy = std::clamp(y0 + dy, 0, h - 1);
+                    if (labels.at(qx, qy) != l) continue;
+                    const float wt = (dx ? ax : 1.0f - ax) * (dy ? ay : 1.0f - ay);
+                    sum += wt, u += wt * coords.at(qx, qy, 0), v += wt * coords.at(qx, qy, 1);
+                }
+            if (sum > 1e-6f) {
+                out.at(x, y, 0) = u / sum, out.at(x, y, 1) = v / sum;
+            } else {
+                out.at(x, y, 0) = coords.at(x, y, 0), out.at(x, y, 1) = coords.at(x, y, 1);
+            }
+        }
+    return out;
+}
+
 }  // namespace
 
 SceneAssets load_scene_assets(const Scene& scene)
@@ -100,8 +135,11 @@ FrameRenderer::FrameRenderer(std::vector<Label> labels, SceneAssets assets, cons
 
 FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const ImageI32& labels,
                                   const std::vector<DepthConstraint>& depth, const RenderSettings& settings,
-                                  FrameStats* stats, const std::function<void(std::string_view)>& progress)
+                                  FrameStats* stats, const std::function<void(std::string_view)>& progress,
+                                  const ImageF* coords)
 {
+    if (coords && (coords->width() != labels.width() || coords->height() != labels.height() || coords->channels() != 2))
+        throw InvalidArgument("render: the coordinate map must have 2 channels and the frame's size");
     const int w = labels.width(), h = labels.height();
     if (lineart.width() != w || lineart.height() != h) throw InvalidArgument("render: the label pass must match the frame's size");
     FrameStats local;
@@ -119,7 +157,10 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         times.clear();
     };
     const bool same_frame = frame_key == key_ && last_labels_.width() == w && last_labels_.height() == h;
-    const bool same_surface = same_frame && last_depth_ == depth &&
+    const bool same_coords = coords ? std::equal(coords->data().begin(), coords->data().end(), last_coords_.data().begin(),
+                                                 last_coords_.data().end())
+                                    : last_coords_.empty();
+    const bool same_surface = same_frame && last_depth_ == depth && same_coords &&
                               std::equal(labels.data().begin(), labels.data().end(), last_labels_.data().begin());
 
     FramePasses out;
@@ -170,6 +211,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
             if (rp.kind.data()[i] == static_cast<std::uint8_t>(ops::PixelKind::outside))
                 for (int c = 0; c < 2; ++c) out.uv.data()[c * rp.kind.plane_size() + i] = id.data()[c * rp.kind.plane_size() + i];
     }
+    ImageF rounded = out.uv;
+    if (coords) out.uv = compose_coords(rounded, *coords, labels, labels_);
     finish("rounding", t0);
 
     // Colour gradients: the base colours of their labels (a third solve, only when a label has stops).
@@ -271,9 +314,10 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     last_labels_ = labels;
     last_depth_ = depth;
     last_nxy_ = std::move(nxy);
-    last_uv_ = rp.width() == 0 ? ImageF() : out.uv;
+    last_uv_ = rp.width() == 0 ? ImageF() : std::move(rounded);
     last_strength_ = strength;
     last_gradient_ = gp.width() != 0 ? base_in : ImageF();
+    last_coords_ = coords ? *coords : ImageF();
     return out;
 }
 

@@ -75,10 +75,14 @@ public:
     // frame_key identifies the frame for warm starts (e.g. its index). lineart: 1-4 channels in [0, 1]
     // (RGBA composited on white by the caller); labels: the label pass, lineart's size; depth: the
     // frame's depth constraints (InvalidArgument on contradictions). progress (optional) is told each
-    // stage's name before it runs.
+    // stage's name before it runs. coords (optional, 2 channels): per pixel of a textured region the
+    // frame-1 pixel coordinates its texture comes from (the animation's carried coordinates); the
+    // rounded coordinates are looked up in it (bilinear among pixels of the same label). Absent: the
+    // identity (frame 1).
     FramePasses render(int frame_key, const ImageF& lineart, const ImageI32& labels,
                        const std::vector<DepthConstraint>& depth, const RenderSettings& settings,
-                       FrameStats* stats = nullptr, const std::function<void(std::string_view)>& progress = {});
+                       FrameStats* stats = nullptr, const std::function<void(std::string_view)>& progress = {},
+                       const ImageF* coords = nullptr);
 
 private:
     std::vector<Label> labels_;
@@ -88,7 +92,7 @@ private:
     int key_ = -1;
     ImageI32 last_labels_;
     std::vector<DepthConstraint> last_depth_;
-    ImageF last_nxy_, last_uv_, last_gradient_;
+    ImageF last_nxy_, last_uv_, last_gradient_, last_coords_;
     float last_strength_ = -1.0f;
     struct GpuResident;
     std::unique_ptr<GpuResident> gpu_;
