@@ -47,6 +47,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/composite_cpu.cpp
   src/render/composite_gpu.cpp
   src/render/frame.cpp
+  src/track/transfer.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

@@ -11,6 +11,7 @@ add_executable(celkit_tests
   test_depth.cpp
   test_render_surface.cpp
   test_render_frame.cpp
+  test_transfer.cpp
   test_gpu_core.cpp
   test_filter_kernels.cpp
   test_filters_cpu.cpp
