@@ -186,6 +186,10 @@ TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)
         EXPECT_TRUE(relit.rounding_reused);
         render::FrameRenderer fresh(s.labels, assets_for(s.labels), exec);
         EXPECT_LT(max_abs_diff(p.color, fresh.render(1, s.lineart, s.label_image, s.depth, st).color), 1e-6f);
+        st.occlusion.radius = 4.0f;  // the resident depth blur must be redone
+        const render::FramePasses q = r.render(1, s.lineart, s.label_image, s.depth, st);
+        render::FrameRenderer fresh2(s.labels, assets_for(s.labels), exec);
+        EXPECT_LT(max_abs_diff(q.ao, fresh2.render(1, s.lineart, s.label_image, s.depth, st).ao), 1e-6f);
         st.rounding.strength = 0.9f;  // a new rounding solve, warm-started from the last coordinates
         (void)r.render(1, s.lineart, s.label_image, s.depth, st, &rerounded);
         EXPECT_TRUE(rerounded.normals_reused);

@@ -27,7 +27,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 // Bilinear resampling with pixel centres aligned (u = (X + 0.5) * src / dst - 0.5), clamped at the edges.
 ImageF resize_bilinear(const ImageF& src, int w, int h)
@@ -37,11 +40,13 @@ ImageF resize_bilinear(const ImageF& src, int w, int h)
     const float sx = static_cast<float>(src.width()) / static_cast<float>(w);
     const float sy = static_cast<float>(src.height()) / static_cast<float>(h);
     for (int y = 0; y < h; ++y) {
-        const float v = std::clamp((static_cast<float>(y) + 0.5f) * sy - 0.5f, 0.0f, static_cast<float>(src.height() - 1));
+        const float v =
+            std::clamp((static_cast<float>(y) + 0.5f) * sy - 0.5f, 0.0f, static_cast<float>(src.height() - 1));
         const int y0 = static_cast<int>(v), y1 = std::min(y0 + 1, src.height() - 1);
         const float fy = v - static_cast<float>(y0);
         for (int x = 0; x < w; ++x) {
-            const float u = std::clamp((static_cast<float>(x) + 0.5f) * sx - 0.5f, 0.0f, static_cast<float>(src.width() - 1));
+            const float u =
+                std::clamp((static_cast<float>(x) + 0.5f) * sx - 0.5f, 0.0f, static_cast<float>(src.width() - 1));
             const int x0 = static_cast<int>(u), x1 = std::min(x0 + 1, src.width() - 1);
             const float fx = u - static_cast<float>(x0);
             for (int c = 0; c < src.channels(); ++c) {
@@ -104,7 +109,6 @@ std::vector<DepthConstraint> consistent_depth(const ImageI32& labels, const Scen
     return kept;
 }
 
-constexpr std::array<const char*, 4> kStages{"depth", "normals", "rounding", "composite"};
 constexpr std::array<const char*, 3> kPhases{"cold", "new light", "new strength"};
 
 // One phase (cold, new light, new strength) of one backend over the runs.
@@ -168,7 +172,8 @@ double median_of(const std::map<std::string, std::vector<double>>& m, const std:
 int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
 {
     const std::filesystem::path scene_file = CELKIT_SAMPLE_SCENE;
-    if (!std::filesystem::exists(scene_file)) throw IoError(std::string("the bundled sample ") + CELKIT_SAMPLE_SCENE + " is missing");
+    if (!std::filesystem::exists(scene_file))
+        throw IoError(std::string("the bundled sample ") + CELKIT_SAMPLE_SCENE + " is missing");
     const Scene scene = load_scene(scene_file);
     const io::LoadedImage frame = io::read_image(scene.frames.front());
     const render::SceneAssets assets = render::load_scene_assets(scene);
@@ -178,11 +183,13 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
     BackendChoice choice;
     const ops::Exec gpu_exec = choice.resolve(context);
     const bool have_gpu = gpu_exec.backend == ops::Backend::gpu;
-    std::printf("bundled sample (%dx%d, %zu labels): CPU reference (direct solves) vs GPU (%s); labels painted once per "
-                "size (LazyBrush, CPU, not in the times); medians of %d run(s)\n",
-                src_w, src_h, scene.labels.size(), have_gpu ? context->caps().name.c_str() : "none found", repeat);
-    std::printf("iter: solver iterations (multigrid cycles; ! = not converged), direct = the CPU's LDLT, reused = the last "
-                "frame's solution; GPU ts = sum of the stage's GPU timestamps\n");
+    std::printf(
+        "bundled sample (%dx%d, %zu labels): CPU reference (direct solves) vs GPU (%s); labels painted once per "
+        "size (LazyBrush, CPU, not in the times); medians of %d run(s)\n",
+        src_w, src_h, scene.labels.size(), have_gpu ? context->caps().name.c_str() : "none found", repeat);
+    std::printf(
+        "iter: solver iterations (multigrid cycles; ! = not converged), direct = the CPU's LDLT, reused = the last "
+        "frame's solution; GPU ts = sum of the stage's GPU timestamps\n");
 
     bool warmed_up = false;
     for (auto [w, h] : sizes) {
@@ -210,7 +217,11 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
         std::printf("%-13s %-10s %10s %10s %8s %11s %9s %9s\n", "phase", "stage", "CPU ms", "GPU ms", "GPU/CPU",
                     "GPU ts ms", "CPU iter", "GPU iter");
         for (std::size_t p = 0; p < kPhases.size(); ++p) {
-            std::vector<std::string> rows(kStages.begin(), kStages.end());
+            // The stages in the renderer's order (a "gradients" stage only for labels with stops).
+            std::vector<std::string> rows;
+            for (const PhaseSamples* b : std::array<const PhaseSamples*, 2>{&cpu[p], &gpu[p]})
+                for (const render::StageTime& t : b->last.stages)
+                    if (std::find(rows.begin(), rows.end(), t.stage) == rows.end()) rows.push_back(t.stage);
             rows.emplace_back("total");
             for (std::size_t r = 0; r < rows.size(); ++r) {
                 const std::string& stage = rows[r];
@@ -238,10 +249,21 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
                 std::printf("%s\n", text.c_str());
             }
         }
+        // Solves that stopped short of the tolerance (marked !), with their residuals.
+        for (std::size_t p = 0; p < kPhases.size(); ++p)
+            for (int b = 0; b < (have_gpu ? 2 : 1); ++b) {
+                const render::FrameStats& s = b == 0 ? cpu[p].last : gpu[p].last;
+                for (const ops::LaplaceReport* r : {&s.normals, &s.rounding})
+                    if (r->free_pixels > 0 && !r->converged)
+                        std::printf("  ! %s %s %s: %d iterations, relative residual %.2e > %.0e\n",
+                                    b == 0 ? "CPU" : "GPU", kPhases[p], r == &s.normals ? "normals" : "rounding",
+                                    r->iterations, r->relative_residual, render::RenderSettings::of(sc).tolerance);
+            }
         std::fflush(stdout);
     }
-    std::printf("\ngoals: lavapipe <= 120 ms per 720x576 frame for shading + rounding + AO + compositing with warm start; "
-                "a real GPU well under 4 ms\n");
+    std::printf(
+        "\ngoals: lavapipe <= 120 ms per 720x576 frame for shading + rounding + AO + compositing with warm start; "
+        "a real GPU well under 4 ms\n");
     return 0;
 }
 

@@ -19,7 +19,7 @@ std::vector<float> label_table(const std::vector<LabelStyle>& styles)
 void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buffer& labels, const gpu::Buffer& table,
                    const gpu::GpuImage& base, const gpu::GpuImage& depth, const gpu::GpuImage& normals,
                    ops::GpuTexture& envmap, bool use_envmap, const CompositeParams& params,
-                   const GpuCompositeTargets& out)
+                   const GpuCompositeTargets& out, const gpu::GpuImage& blurred, bool blur_depth)
 {
     namespace k = gpu::kernels;
     using gpu::Access;
@@ -28,8 +28,7 @@ void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buff
     const float len = std::sqrt(params.light[0] * params.light[0] + params.light[1] * params.light[1] +
                                 params.light[2] * params.light[2]);
     if (!(len > 0.0f)) throw InvalidArgument("composite: the light direction must not be zero");
-    const auto& blurred = rec.transient<gpu::GpuImage>(rec.context(), depth.width(), depth.height(), 1);
-    ops::gaussian_blur_gpu(rec, depth, blurred, {0.5f * params.occlusion_radius});
+    if (blur_depth) ops::gaussian_blur_gpu(rec, depth, blurred, {0.5f * params.occlusion_radius});
     k::CompositePush push{depth.width(),
                           depth.height(),
                           use_envmap ? 1 : 0,

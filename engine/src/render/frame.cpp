@@ -24,7 +24,8 @@ namespace celkit::render {
 struct FrameRenderer::GpuResident {
     int width = 0, height = 0;
     bool valid = false;  // holds the last rendered surface
-    std::unique_ptr<gpu::GpuImage> ink, depth, normals, uv, base, color, shade, ao;
+    std::unique_ptr<gpu::GpuImage> ink, depth, blurred, normals, uv, base, color, shade, ao;
+    float blurred_radius = -1.0f;  // the occlusion radius `blurred` holds the depth blur of (-1: none)
     std::unique_ptr<gpu::Buffer> labels;
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
     std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
@@ -189,13 +190,16 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
 
     t0 = stage("rounding");
     const float strength = settings.rounding.strength;
-    const ops::LaplaceProblem rp = rounding_problem(layers, labels_, out.normals, strength);
-    if (rp.width() == 0) {
-        out.uv = identity_coords(w, h);
-        st.rounding.converged = true;
-    } else if (same_surface && strength == last_strength_ && !last_uv_.empty()) {
+    // Reuse before building the problem (its height field needs a distance transform).
+    const bool reuse_rounding = same_surface && strength == last_strength_ && !last_uv_.empty();
+    const ops::LaplaceProblem rp = reuse_rounding ? ops::LaplaceProblem{} : rounding_problem(layers, labels_, out.normals, strength);
+    const bool rounded_any = reuse_rounding || rp.width() != 0;
+    if (reuse_rounding) {
         out.uv = last_uv_;
         st.rounding_reused = true;
+        st.rounding.converged = true;
+    } else if (rp.width() == 0) {
+        out.uv = identity_coords(w, h);
         st.rounding.converged = true;
     } else {
         // Cold: start from the flat coordinates (the solution at strength 0), which the rounded ones stay
@@ -262,7 +266,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
             auto g = std::make_unique<GpuResident>();
             g->width = w, g->height = h;
             auto image = [&](int channels) { return std::make_unique<gpu::GpuImage>(ctx, w, h, channels); };
-            g->ink = image(3), g->depth = image(1), g->normals = image(3), g->uv = image(2), g->base = image(4);
+            g->ink = image(3), g->depth = image(1), g->blurred = image(1), g->normals = image(3), g->uv = image(2), g->base = image(4);
             g->color = image(3), g->shade = image(3), g->ao = image(1);
             g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
                                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -279,7 +283,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         }
         // The surface passes stay resident while the frame's labels, depth, rounding, gradients and line
         // art are unchanged: then only the composite runs (a light or occlusion change).
-        const bool resident = g.valid && same_surface && st.normals_reused && (rp.width() == 0 || st.rounding_reused) &&
+        const bool resident = g.valid && same_surface && st.normals_reused && (!rounded_any || st.rounding_reused) &&
                               std::equal(ink.data().begin(), ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
         if (!resident) {
             gpu::upload(rec, *g.ink, expand_to_rgb(ink));
@@ -295,15 +299,18 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
                                             *g.base, ops::label_bounds(labels, static_cast<int>(l)));
         }
         const std::vector<float> table = label_table(styles);
+        const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
         composite_gpu(rec, *g.ink, *g.labels, rec.constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
-                      cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao});
+                      cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao}, *g.blurred, blur);
         gpu::download(rec, *g.color, out.color);
         if (!resident) gpu::download(rec, *g.base, g.base_host);
         gpu::download(rec, *g.shade, out.shading);
         gpu::download(rec, *g.ao, out.ao);
         g.valid = false;  // until the submit succeeds
+        g.blurred_radius = -1.0f;
         times = rec.submit();
         g.valid = true;
+        g.blurred_radius = cp.occlusion_radius;
         if (!resident) g.ink_host = ink;
         out.base = g.base_host;
         if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times.begin(), times.end());
@@ -314,7 +321,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     last_labels_ = labels;
     last_depth_ = depth;
     last_nxy_ = std::move(nxy);
-    last_uv_ = rp.width() == 0 ? ImageF() : std::move(rounded);
+    last_uv_ = rounded_any ? std::move(rounded) : ImageF();
     last_strength_ = strength;
     last_gradient_ = gp.width() != 0 ? base_in : ImageF();
     last_coords_ = coords ? *coords : ImageF();

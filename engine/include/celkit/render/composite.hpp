@@ -52,7 +52,8 @@ CompositeResult composite_cpu(const ImageF& ink, const ImageI32& labels, const s
                               const ImageF& base, const ImageF& depth, const ImageF& normals,
                               const CompositeParams& params);
 
-// GPU form on resident images: blurs depth (Gaussian operator) and records the composite dispatch.
+// GPU form on resident images: blurs depth into `blurred` (Gaussian operator; skipped when blur_depth
+// is false and `blurred` already holds it) and records the composite dispatch.
 // labels: int32 per pixel; table: rec.constants() of label_table(); base is read and completed in
 // place (colours and paper written); outputs as CompositeResult, resident.
 struct GpuCompositeTargets {
@@ -64,7 +65,7 @@ std::vector<float> label_table(const std::vector<LabelStyle>& styles);
 void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buffer& labels, const gpu::Buffer& table,
                    const gpu::GpuImage& base, const gpu::GpuImage& depth, const gpu::GpuImage& normals,
                    ops::GpuTexture& envmap, bool use_envmap, const CompositeParams& params,
-                   const GpuCompositeTargets& out);
+                   const GpuCompositeTargets& out, const gpu::GpuImage& blurred, bool blur_depth);
 
 // 1x1 white chain: the envmap bound when there is none.
 ops::MipChain white_texture();
