@@ -47,7 +47,11 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/composite_cpu.cpp
   src/render/composite_gpu.cpp
   src/render/frame.cpp
+  src/track/lattice.cpp
+  src/track/registration_cpu.cpp
   src/track/transfer.cpp
+  src/track/sequence.cpp
+  src/track/cache.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

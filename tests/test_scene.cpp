@@ -171,7 +171,7 @@ TEST(Scene, RoundTripsThroughTheWriter)
             "labels": [{"name": "paper", "transparent": true}, {"name": "skin", "color": "#F2C9A0"},
                        {"name": "sky", "color": "#000000", "gradient": [{"point": [1, 2], "color": "#ff0000"}, {"point": [3.5, 4], "color": "#0000ff"}]},
                        {"name": "cloth", "texture": "t/cloth.png", "scale": 0.3, "rotation": -12.5, "offset": [1.25, -3]}],
-            "scribbles": [{"label": "cloth", "points": [[0.1, 0.2]], "width": 1.5, "hard": true},
+            "scribbles": [{"label": "cloth", "points": [[0.1, 0.2]], "width": 1.5, "hard": true, "frame": 3},
                           {"label": "paper", "points": [[5, 6], [7, 8], [9, 10]]}],
             "depth": [{"equal": [[1, 2], [3, 4], [5, 6]]}, {"front": [0.7, 0.9], "back": [2, 3]}],
             "shading": {"light": [-0.1, 0.2, 0.3], "ambient": 1, "envmap": "env/matcap.png"},
@@ -237,6 +237,9 @@ TEST(Scene, RejectsMalformedScenes)
     expect_rejected(head + R"({"color": "#000000"}]})", "labels[1]: missing \"name\"");
     expect_rejected(head + R"({"name": 5, "color": "#000000"}]})", "labels[1].name: expected a string, got number");
     expect_rejected(head + R"({"name": "x"}]})", "labels[1]: needs one of");
+    expect_rejected(R"({"frames": ["a.png", "b.png"], "labels": [{"name": "t", "transparent": true}],
+                        "scribbles": [{"label": "t", "points": [[1, 2]], "frame": 3}]})",
+                    "scribbles[0].frame: must be in 1..2 (got 3)");
     expect_rejected(head + R"({"name": "x", "texture": "t.png", "gradient": []}]})",
                     "labels[1].gradient: only allowed with \"color\"");
     expect_rejected(head + R"({"name": "x", "color": "#000000", "gradient": []}]})", "labels[1].gradient: must not be empty");

@@ -3,7 +3,9 @@
 // --passes writes every intermediate pass for compositing elsewhere.
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -12,8 +14,9 @@
 
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/scene.hpp"
-#include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/frame.hpp"
+#include "celkit/track/cache.hpp"
+#include "celkit/track/sequence.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -23,8 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-    std::string scene, output = "celkit-render.png", passes;
-    int frame = 1;
+    std::string scene, output = "celkit-render.png", passes, cache, frames, extrapolation = "harmonic";
+    int frame = 0;
     bool stats = false;
     BackendChoice backend;
 };
@@ -50,8 +53,60 @@ ImageF channels_of(const ImageF& image, int count)
     return out;
 }
 
+// "A-B" or "K" within 1..n.
+std::pair<int, int> parse_range(const std::string& option, const std::string& text, int n)
+{
+    int a = 0, b = 0;
+    char dash = 0, extra = 0;
+    const int got = std::sscanf(text.c_str(), "%d%c%d%c", &a, &dash, &b, &extra);
+    if (got == 1) b = a;
+    else if (got != 3 || dash != '-') throw InvalidArgument(option + " " + text + ": expected A-B or K (frame numbers from 1)");
+    if (a < 1 || b < a || b > n) throw InvalidArgument(option + " " + text + ": the scene has frames 1-" + std::to_string(n));
+    return {a, b};
+}
+
+// out/frame_%03d.png -> out/frame_007.png; a name without a pattern is used as it is.
+std::string frame_name(const std::string& pattern, int frame)
+{
+    if (pattern.find('%') == std::string::npos) return pattern;
+    char buf[4096];
+    std::snprintf(buf, sizeof buf, pattern.c_str(), frame);
+    return buf;
+}
+
+void check_pattern(const std::string& pattern)
+{
+    // One integer conversion (%d, %03d, ...) and nothing else that printf would read.
+    std::size_t conversions = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') continue;
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            ++i;
+            continue;
+        }
+        std::size_t j = i + 1;
+        while (j < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[j])) || pattern[j] == '0')) ++j;
+        if (j >= pattern.size() || pattern[j] != 'd') throw InvalidArgument(pattern + ": only %d-style frame numbers (e.g. %03d) are allowed");
+        ++conversions;
+    }
+    if (conversions > 1) throw InvalidArgument(pattern + ": one frame number (%03d) at most");
+}
+
+void write_passes(const fs::path& dir, const render::FramePasses& p)
+{
+    fs::create_directories(dir);
+    io::write_png(dir / "labels.png", label_pass(p.labels), 16);
+    io::write_exr(dir / "depth.exr", p.depth);
+    io::write_exr(dir / "normals.exr", p.normals);
+    io::write_exr(dir / "uv.exr", p.uv);
+    io::write_exr(dir / "shading.exr", p.shading);
+    io::write_exr(dir / "ao.exr", p.ao);
+    io::write_png(dir / "color.png", channels_of(p.base, 3));
+}
+
 int run_render(RenderOptions o)
 {
+    using Clock = std::chrono::steady_clock;
     const bool sample = o.scene.empty();
     if (sample) {
         o.scene = CELKIT_SAMPLE_SCENE;
@@ -59,23 +114,31 @@ int run_render(RenderOptions o)
             throw IoError(std::string("no scene given and the bundled sample ") + CELKIT_SAMPLE_SCENE +
                           " is missing: pass a scene file (see celkit render --help)");
     }
+    check_pattern(o.output);
     const io::FileFormat out_format = io::format_from_path(o.output);  // refuse before any work
     if (out_format != io::FileFormat::png && out_format != io::FileFormat::exr)
         throw IoError(o.output + ": the frame is written as .png (8-bit RGBA) or .exr");
     if (!o.passes.empty() && fs::exists(o.passes) && !fs::is_directory(o.passes))
         throw IoError(o.passes + ": --passes needs a directory");
-    const fs::path out_dir = fs::absolute(o.output).parent_path();
+    if (!o.cache.empty() && fs::exists(o.cache) && !fs::is_directory(o.cache))
+        throw IoError(o.cache + ": --cache needs a directory");
+    const fs::path out_dir = fs::absolute(frame_name(o.output, 1)).parent_path();
     if (!fs::is_directory(out_dir)) throw IoError(o.output + ": directory " + out_dir.string() + " does not exist");
+    if (!o.frames.empty() && o.frame != 0) throw InvalidArgument("--frame and --frames: give one of them");
 
     const Scene scene = load_scene(o.scene);
-    if (o.frame < 1 || o.frame > static_cast<int>(scene.frames.size()))
-        throw InvalidArgument("--frame " + std::to_string(o.frame) + ": the scene has " + std::to_string(scene.frames.size()) +
-                              " frame(s)");
-    if (o.frame != 1)
-        throw InvalidArgument("--frame " + std::to_string(o.frame) +
-                              ": only frame 1 is painted from the scene's scribbles so far (animation is not implemented yet)");
-    const io::LoadedImage frame = io::read_image(scene.frames[static_cast<std::size_t>(o.frame - 1)]);
-    const int w = frame.pixels.width(), h = frame.pixels.height();
+    const int n = static_cast<int>(scene.frames.size());
+    std::pair<int, int> range{1, 1};
+    if (!o.frames.empty()) range = parse_range("--frames", o.frames, n);
+    else if (o.frame != 0) range = parse_range("--frame", std::to_string(o.frame), n);
+    else if (o.output.find('%') != std::string::npos) range = {1, n};
+    const auto [first, last] = range;
+    const bool sequence = last > first;
+    if (sequence && o.output.find('%') == std::string::npos)
+        throw InvalidArgument("-o " + o.output + ": several frames need a pattern like out/frame_%03d.png");
+
+    const io::LoadedImage frame1 = io::read_image(scene.frames.front());
+    const int w = frame1.pixels.width(), h = frame1.pixels.height();
     try {
         check_points_inside(scene, w, h);
     } catch (const InvalidArgument& e) {
@@ -93,66 +156,93 @@ int run_render(RenderOptions o)
 
     std::unique_ptr<gpu::Context> context;
     const ops::Exec exec = o.backend.resolve(context);
+    track::SequenceParams sp;
+    sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
+    const std::vector<std::uint64_t> keys = o.cache.empty() ? std::vector<std::uint64_t>{} : track::chain_keys(o.scene, scene.frames, last);
     const bool tty = ::isatty(STDERR_FILENO) != 0;
-    auto progress = [&](std::string_view stage) {
-        if (tty) std::fprintf(stderr, "celkit render: %.*s...\n", static_cast<int>(stage.size()), stage.data());
-    };
-    const auto start = std::chrono::steady_clock::now();
-    progress("paint");
-    const ImageF grey = io::to_luminance(frame.pixels);
-    const ImageI32 labels =
-        paint::lazybrush(grey, scene.scribbles, static_cast<int>(scene.labels.size()), paint::LazyBrushParams{}, exec);
-    const double paint_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    render::FrameRenderer renderer(scene.labels, std::move(assets), exec);
-    render::FrameStats stats;
-    const ImageF lineart = frame.pixels.channels() == 2 || frame.pixels.channels() == 4 ? grey : frame.pixels;
-    render::FramePasses p;
-    try {
-        p = renderer.render(o.frame, lineart, labels, scene.depth, render::RenderSettings::of(scene), &stats, progress);
-    } catch (const InvalidArgument& e) {
-        throw InvalidArgument(o.scene + ": " + e.what());
-    }
-    const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-
-    // Everything is computed: now write (each file atomically), the passes first.
-    if (!o.passes.empty()) {
-        const fs::path dir(o.passes);
-        fs::create_directories(dir);
-        io::write_png(dir / "labels.png", label_pass(p.labels), 16);
-        io::write_exr(dir / "depth.exr", p.depth);
-        io::write_exr(dir / "normals.exr", p.normals);
-        io::write_exr(dir / "uv.exr", p.uv);
-        io::write_exr(dir / "shading.exr", p.shading);
-        io::write_exr(dir / "ao.exr", p.ao);
-        io::write_png(dir / "color.png", channels_of(p.base, 3));
-    }
-    if (out_format == io::FileFormat::png)
-        io::write_png(o.output, with_alpha(p.color));
-    else
-        io::write_exr(o.output, with_alpha(p.color));
-
     const char* device = exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu";
-    std::printf("%s: frame %d of %s (%dx%d, %zu labels) rendered on %s in %.0f ms%s%s%s\n", o.output.c_str(), o.frame,
-                sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device, total_ms,
-                o.passes.empty() ? "" : "; passes in ", o.passes.c_str(), o.passes.empty() ? "" : "/");
-    if (o.stats) {
-        std::printf("%-10s %10s %10s  %s\n", "stage", "wall ms", "gpu ms", "");
-        std::printf("%-10s %10.1f %10s  %s\n", "paint", paint_ms, "-", "LazyBrush (prefilter on the backend, cuts on the CPU)");
-        for (const render::StageTime& s : stats.stages) {
-            std::string note;
-            const ops::LaplaceReport* r = s.stage == "normals" ? &stats.normals : s.stage == "rounding" ? &stats.rounding : nullptr;
-            if (r && r->free_pixels > 0) {
-                char buf[160];
-                std::snprintf(buf, sizeof buf, "%s, %d iterations, relative residual %.2e (2-norm), %d free pixels",
-                              ops::laplace_method_name(r->method), r->iterations, r->relative_residual, r->free_pixels);
-                note = buf;
+    const auto start = Clock::now();
+    int frame_now = 1, rendered = 0;
+    auto progress = [&](std::string_view stage) {
+        if (!tty) return;
+        const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+        const int done = frame_now - 1, total = last;
+        char eta[32] = "";
+        if (done > 0) std::snprintf(eta, sizeof eta, ", ETA %.0f s", elapsed / done * (total - done));
+        std::fprintf(stderr, "\rcelkit render: frame %d/%d %-12.*s%s   ", frame_now, total, static_cast<int>(stage.size()),
+                     stage.data(), eta);
+        std::fflush(stderr);
+    };
+
+    render::FrameRenderer renderer(scene.labels, std::move(assets), exec);
+    const render::RenderSettings settings = render::RenderSettings::of(scene);
+    track::FrameState state;
+    double chain_ms = 0.0;
+    render::FrameStats stats;
+    for (int k = 1; k <= last; ++k) {
+        frame_now = k;
+        const auto t0 = Clock::now();
+        const io::LoadedImage image = k == 1 ? frame1 : io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]);
+        const ImageF grey = io::to_luminance(image.pixels);
+        std::optional<track::FrameState> cached;
+        if (!o.cache.empty()) cached = track::load_state(o.cache, k, keys[static_cast<std::size_t>(k - 1)], static_cast<int>(scene.labels.size()));
+        if (cached && cached->labels.width() == grey.width() && cached->labels.height() == grey.height()) {
+            state = std::move(*cached);
+            state.grey = grey;
+        } else {
+            progress(k == 1 ? "paint" : "registration");
+            try {
+                state = k == 1 ? track::first_frame(scene, grey, sp, exec) : track::next_frame(scene, state, grey, sp, exec);
+            } catch (const InvalidArgument& e) {
+                throw InvalidArgument(o.scene + ": " + e.what());
             }
-            char gpu_ms[32] = "-";
-            if (s.gpu_ms >= 0.0) std::snprintf(gpu_ms, sizeof gpu_ms, "%.1f", s.gpu_ms);
-            std::printf("%-10s %10.1f %10s  %s\n", s.stage.c_str(), s.wall_ms, gpu_ms, note.c_str());
+            if (!o.cache.empty()) track::save_state(o.cache, state, keys[static_cast<std::size_t>(k - 1)]);
         }
-        std::printf("%-10s %10.1f\n", "total", total_ms);
+        chain_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        if (k < first) continue;
+        const ImageF lineart = image.pixels.channels() == 2 || image.pixels.channels() == 4 ? grey : image.pixels;
+        render::FramePasses p;
+        try {
+            p = renderer.render(k, lineart, state.labels, state.depth, settings, &stats, progress, &state.coords);
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(o.scene + ": frame " + std::to_string(k) + ": " + e.what());
+        }
+        // Everything of this frame is computed: now write it (each file atomically), the passes first.
+        if (!o.passes.empty()) {
+            char sub[16];
+            std::snprintf(sub, sizeof sub, "%03d", k);
+            write_passes(sequence ? fs::path(o.passes) / sub : fs::path(o.passes), p);
+        }
+        const std::string out = frame_name(o.output, k);
+        if (out_format == io::FileFormat::png) io::write_png(out, with_alpha(p.color));
+        else io::write_exr(out, with_alpha(p.color));
+        ++rendered;
+        const double frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        if (tty) std::fprintf(stderr, "\r%*s\r", 60, "");
+        std::printf("%s: frame %d of %s (%dx%d, %zu labels) rendered on %s in %.0f ms (%s %.0f ms)%s%s%s\n", out.c_str(), k,
+                    sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device, frame_ms,
+                    k == 1 ? "paint" : cached ? "cached chain" : "registration + transfer + paint", chain_ms,
+                    o.passes.empty() ? "" : "; passes in ", o.passes.c_str(), o.passes.empty() ? "" : "/");
+        std::fflush(stdout);
+        if (o.stats) {
+            std::printf("  %-10s %10s %10s  %s\n", "stage", "wall ms", "gpu ms", "");
+            for (const render::StageTime& st : stats.stages) {
+                std::string note;
+                const ops::LaplaceReport* r = st.stage == "normals" ? &stats.normals : st.stage == "rounding" ? &stats.rounding : nullptr;
+                if (r && r->free_pixels > 0) {
+                    char buf[160];
+                    std::snprintf(buf, sizeof buf, "%s, %d iterations, relative residual %.2e (2-norm), %d free pixels",
+                                  ops::laplace_method_name(r->method), r->iterations, r->relative_residual, r->free_pixels);
+                    note = buf;
+                }
+                char gpu_ms[32] = "-";
+                if (st.gpu_ms >= 0.0) std::snprintf(gpu_ms, sizeof gpu_ms, "%.1f", st.gpu_ms);
+                std::printf("  %-10s %10.1f %10s  %s\n", st.stage.c_str(), st.wall_ms, gpu_ms, note.c_str());
+            }
+        }
     }
+    if (sequence)
+        std::printf("%d frames in %.1f s\n", rendered, std::chrono::duration<double>(Clock::now() - start).count());
     return 0;
 }
 
@@ -163,8 +253,14 @@ Command add_render_command(CLI::App& app)
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand("render", "Render a frame: paint, depth, shading, texture rounding, occlusion, textures");
     cmd->add_option("scene", o->scene, "scene file (.json, see the README); default: the bundled sample");
-    cmd->add_option("-o,--output", o->output, "the frame: .png (8-bit RGBA) or .exr")->capture_default_str();
-    cmd->add_option("--frame", o->frame, "frame number, from 1")->capture_default_str();
+    cmd->add_option("-o,--output", o->output, "the frame: .png (8-bit RGBA) or .exr; a pattern like out/frame_%03d.png for several")
+        ->capture_default_str();
+    cmd->add_option("--frame", o->frame, "one frame, from 1 (default 1)");
+    cmd->add_option("--frames", o->frames, "frames A-B (or K); with a %03d pattern in -o the default is all");
+    cmd->add_option("--cache", o->cache, "keep the animation chain (registration, carried scribbles and coordinates) here");
+    cmd->add_option("--extrapolation", o->extrapolation, "texture coordinates where nothing was carried: harmonic or thin-plate")
+        ->check(CLI::IsMember({"harmonic", "thin-plate"}))
+        ->capture_default_str();
     cmd->add_option("--passes", o->passes,
                     "also write labels.png, depth.exr, normals.exr, uv.exr, shading.exr, ao.exr, color.png here");
     cmd->add_flag("--stats", o->stats, "print per-stage times and solver reports");
@@ -173,7 +269,10 @@ Command add_render_command(CLI::App& app)
         "Paints the frame from the scene's scribbles (as `celkit paint`), orders the regions by the scene's\n"
         "depth arrows, solves Lumo normals and texture rounding (Laplace), samples the textures, and\n"
         "multiplies colour, shading (scene light + ambient, or shading.envmap), ambient occlusion and the\n"
-        "line art. Transparent labels stay paper. Nothing is written unless every stage succeeds.");
+        "line art. Transparent labels stay paper. Nothing of a frame is written unless every stage succeeds.\n"
+        "Later frames are registered to the previous one as rigidly as possible and get its scribbles, depth\n"
+        "arrows and texture coordinates carried along (frame 1 is the one the artist paints); passes of a\n"
+        "range go to DIR/NNN/.");
     return {cmd, [o] { return run_render(*o); }};
 }
 

@@ -267,9 +267,9 @@ Label parse_label(const json& j, const std::string& path, const std::filesystem:
     return label;
 }
 
-Scribble parse_scribble(const json& j, const std::string& path, const std::vector<Label>& labels)
+Scribble parse_scribble(const json& j, const std::string& path, const std::vector<Label>& labels, std::size_t frame_count)
 {
-    object_at(j, path, {"label", "points", "width", "hard"});
+    object_at(j, path, {"label", "points", "width", "hard", "frame"});
     Scribble s;
     if (!j.contains("label")) fail(path, "missing \"label\"");
     const std::string& name = string_at(j["label"], key_path(path, "label"));
@@ -281,6 +281,11 @@ Scribble parse_scribble(const json& j, const std::string& path, const std::vecto
     s.points = points_at(j["points"], key_path(path, "points"), 1);
     if (j.contains("width")) s.width = positive_at(j["width"], key_path(path, "width"));
     if (j.contains("hard")) s.hard = bool_at(j["hard"], key_path(path, "hard"));
+    if (j.contains("frame")) {
+        s.frame = integer_at(j["frame"], key_path(path, "frame"));
+        if (s.frame < 1 || static_cast<std::size_t>(s.frame) > frame_count)
+            fail(key_path(path, "frame"), "must be in 1.." + std::to_string(frame_count) + " (got " + std::to_string(s.frame) + ")");
+    }
     return s;
 }
 
@@ -347,7 +352,7 @@ Scene parse_document(const json& root, const std::filesystem::path& base_dir)
     if (root.contains("scribbles")) {
         const json& scribbles = array_at(root["scribbles"], "scribbles", true);
         for (std::size_t i = 0; i < scribbles.size(); ++i)
-            scene.scribbles.push_back(parse_scribble(scribbles[i], index_path("scribbles", i), scene.labels));
+            scene.scribbles.push_back(parse_scribble(scribbles[i], index_path("scribbles", i), scene.labels, scene.frames.size()));
     }
     if (root.contains("depth")) {
         const json& depth = array_at(root["depth"], "depth", true);
@@ -591,6 +596,7 @@ std::string scene_to_json(const Scene& scene)
         o["points"] = std::move(points);
         o["width"] = tidy(s.width);
         o["hard"] = s.hard;
+        o["frame"] = s.frame;
         scribbles.push_back(std::move(o));
     }
     root["scribbles"] = std::move(scribbles);

@@ -56,6 +56,9 @@ struct Scribble {
     std::vector<ScenePoint> points;  // at least one
     float width = 3.0f;              // > 0, pixels; default 3
     bool hard = false;               // default false
+    // The frame it is drawn on (1 .. number of frames; default 1): a correction scribble of a later
+    // frame, in that frame's coordinates, carried forward from there.
+    int frame = 1;
     bool operator==(const Scribble&) const = default;
 };
 

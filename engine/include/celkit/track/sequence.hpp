@@ -1,0 +1,52 @@
+// The animation chain of TexToons (sections 3-3.2): frame 1 is painted from the artist's scribbles;
+// every later frame k+1 is registered to frame k as rigidly as possible (the whole drawing, and each
+// textured region on its own so that an occluded or departing region does not drag its neighbours),
+// and the scribbles, depth constraints, pins and texture coordinates are carried along the
+// deformation; correction scribbles drawn on frame k+1 (`"frame": k+1`) join there; LazyBrush
+// repaints frame k+1 from the carried scribbles; coordinates of pixels nothing reached are
+// extrapolated. Paper (transparent labels) is not registered: it and the scribbles on it stay put.
+#pragma once
+
+#include <vector>
+
+#include "celkit/core/image.hpp"
+#include "celkit/core/scene.hpp"
+#include "celkit/ops/backend.hpp"
+#include "celkit/paint/lazybrush.hpp"
+#include "celkit/track/registration.hpp"
+#include "celkit/track/transfer.hpp"
+
+namespace celkit::track {
+
+struct SequenceParams {
+    RegistrationParams registration;
+    paint::LazyBrushParams lazybrush;
+    Extrapolation extrapolation = Extrapolation::harmonic;
+    bool per_region = true;         // also register every textured region on its own
+    int min_region_line_pixels = 40;  // below: a region follows the whole drawing's registration
+};
+
+// Everything carried from frame to frame, in the coordinates of `frame`.
+struct FrameState {
+    int frame = 1;        // 1-based
+    ImageF grey;          // the line art's luminance in [0, 1]
+    ImageI32 labels;      // LazyBrush labels
+    std::vector<Scribble> scribbles;     // carried ones plus this frame's corrections
+    std::vector<DepthConstraint> depth;  // carried
+    ImageF coords;                       // 2 channels: frame-1 pixel coordinates (identity on frame 1)
+    // Per scene pin: its `from` point (given in frame 1) carried to this frame; NaN once lost.
+    std::vector<ScenePoint> pin_points;
+};
+
+// The scribbles drawn on a given frame.
+std::vector<Scribble> scribbles_of_frame(const Scene& scene, int frame);
+
+// Frame 1: painted from its scribbles, identity coordinates.
+FrameState first_frame(const Scene& scene, const ImageF& grey, const SequenceParams& params, const ops::Exec& exec);
+
+// Frame prev.frame + 1 from prev and its line art (same size as prev's; InvalidArgument otherwise).
+// `deformation` (optional) receives the combined W_{k,k+1}.
+FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& grey, const SequenceParams& params,
+                      const ops::Exec& exec, ImageF* deformation = nullptr);
+
+}  // namespace celkit::track

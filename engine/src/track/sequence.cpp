@@ -1,0 +1,101 @@
+// The animation chain (track/sequence.hpp).
+#include "celkit/track/sequence.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "celkit/render/depth.hpp"
+#include "celkit/render/rounding.hpp"
+
+namespace celkit::track {
+
+std::vector<Scribble> scribbles_of_frame(const Scene& scene, int frame)
+{
+    std::vector<Scribble> out;
+    for (const Scribble& s : scene.scribbles)
+        if (s.frame == frame) out.push_back(s);
+    return out;
+}
+
+FrameState first_frame(const Scene& scene, const ImageF& grey, const SequenceParams& params, const ops::Exec& exec)
+{
+    FrameState f;
+    f.frame = 1;
+    f.grey = grey;
+    f.scribbles = scribbles_of_frame(scene, 1);
+    f.depth = scene.depth;
+    f.labels = paint::lazybrush(grey, f.scribbles, static_cast<int>(scene.labels.size()), params.lazybrush, exec);
+    f.coords = render::identity_coords(grey.width(), grey.height());
+    for (const Pin& p : scene.pins) f.pin_points.push_back(p.from);
+    return f;
+}
+
+FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& grey, const SequenceParams& params,
+                      const ops::Exec& exec, ImageF* deformation)
+{
+    const int w = prev.grey.width(), h = prev.grey.height();
+    if (grey.width() != w || grey.height() != h)
+        throw InvalidArgument("frame " + std::to_string(prev.frame + 1) + " is " + std::to_string(grey.width()) + "x" +
+                              std::to_string(grey.height()) + ", frame " + std::to_string(prev.frame) + " " +
+                              std::to_string(w) + "x" + std::to_string(h) + ": all frames must have one size");
+    const int next = prev.frame + 1;
+    auto shaded = [&](int label) { return scene.labels[static_cast<std::size_t>(label)].kind != LabelKind::transparent; };
+
+    // Pins of this frame pair: the carried `from` to the scene's `to`.
+    std::vector<RegistrationPin> pins;
+    for (std::size_t i = 0; i < scene.pins.size(); ++i)
+        if (scene.pins[i].frame == next && !std::isnan(prev.pin_points[i].x)) pins.push_back({prev.pin_points[i], scene.pins[i].to});
+
+    // The whole drawing, then each textured region on its own.
+    ImageU8 mask(w, h, 1, 0);
+    bool any = false;
+    for (std::size_t i = 0; i < mask.data().size(); ++i) {
+        mask.data()[i] = shaded(prev.labels.data()[i]) ? 1 : 0;
+        any = any || mask.data()[i];
+    }
+    ImageF W(w, h, 2, std::numeric_limits<float>::quiet_NaN());
+    if (any) W = register_frames_cpu(prev.grey, mask, grey, pins, params.registration).deformation;
+    if (params.per_region && any) {
+        const render::DepthLayers layers = render::resolve_depth(prev.labels, scene.labels, {});
+        for (std::size_t r = 0; r < layers.label.size(); ++r) {
+            if (scene.labels[static_cast<std::size_t>(layers.label[r])].kind != LabelKind::texture) continue;
+            ImageU8 region(w, h, 1, 0);
+            int line_pixels = 0;
+            for (std::size_t i = 0; i < region.data().size(); ++i)
+                if (layers.region.data()[i] == static_cast<int>(r)) {
+                    region.data()[i] = 1;
+                    line_pixels += prev.grey.data()[i] < params.registration.line_threshold;
+                }
+            if (line_pixels < params.min_region_line_pixels) continue;
+            const ImageF wr = register_frames_cpu(prev.grey, region, grey, pins, params.registration).deformation;
+            for (std::size_t i = 0; i < region.data().size(); ++i)
+                if (region.data()[i] && !std::isnan(wr.data()[i]))
+                    for (int c = 0; c < 2; ++c) W.data()[i + static_cast<std::size_t>(c) * region.plane_size()] = wr.data()[i + static_cast<std::size_t>(c) * region.plane_size()];
+        }
+    }
+
+    // Paper (transparent labels) is not registered: it stays where it is, with the scribbles on it.
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (!shaded(prev.labels.at(x, y)) && std::isnan(W.at(x, y, 0)))
+                W.at(x, y, 0) = static_cast<float>(x) + 0.5f, W.at(x, y, 1) = static_cast<float>(y) + 0.5f;
+
+    FrameState f;
+    f.frame = next;
+    f.grey = grey;
+    f.scribbles = transfer_scribbles(prev.scribbles, W, w, h);
+    for (const Scribble& s : scribbles_of_frame(scene, next)) f.scribbles.push_back(s);
+    f.depth = transfer_depth(prev.depth, W, w, h);
+    for (const ScenePoint& p : prev.pin_points) {
+        const std::optional<ScenePoint> q = std::isnan(p.x) ? std::nullopt : move_point(W, p);
+        f.pin_points.push_back(q ? *q : ScenePoint{std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::quiet_NaN()});
+    }
+    f.labels = paint::lazybrush(grey, f.scribbles, static_cast<int>(scene.labels.size()), params.lazybrush, exec);
+    const CoordTransfer pushed = push_coords(prev.coords, prev.labels, W, f.labels, scene.labels);
+    f.coords = complete_coords(pushed, f.labels, scene.labels, params.extrapolation, exec);
+    if (deformation) *deformation = std::move(W);
+    return f;
+}
+
+}  // namespace celkit::track

@@ -1,0 +1,309 @@
+// ARAP registration (track/registration.hpp) on synthetic anti-aliased drawings moved by a known motion
+// (translation, rotation about a point, a smooth bend): the mean endpoint error of the deformation
+// against the analytic motion is <= 1 px on line pixels and <= 2 px on all mask pixels; identity gives
+// ~0; pins pull the result; odd sizes, several mask components and regions leaving the frame work.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <iostream>
+
+#include "celkit/track/registration.hpp"
+
+namespace celkit::test {
+namespace {
+
+using track::RegistrationParams;
+using Ink = std::function<float(float, float)>;  // signed distance to the strokes (negative inside)
+using Motion = std::function<ScenePoint(ScenePoint)>;
+
+// White paper with anti-aliased ink, as in test_lazybrush.cpp: coverage falls off over one pixel.
+ImageF draw(int w, int h, const Ink& ink)
+{
+    ImageF img(w, h, 1, 1.0f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float cover = std::clamp(0.5f - ink(x + 0.5f, y + 0.5f), 0.0f, 1.0f);
+            img.at(x, y) = 1.0f - 0.9f * cover;
+        }
+    return img;
+}
+
+float ring(float x, float y, float cx, float cy, float r)
+{
+    return std::abs(std::hypot(x - cx, y - cy) - r) - 1.0f;
+}
+
+float segment(float x, float y, float ax, float ay, float bx, float by)
+{
+    const float vx = bx - ax, vy = by - ay;
+    const float t = std::clamp(((x - ax) * vx + (y - ay) * vy) / (vx * vx + vy * vy), 0.0f, 1.0f);
+    return std::hypot(x - ax - t * vx, y - ay - t * vy) - 1.0f;
+}
+
+// Rectangle [x0, x1] x [y0, y1]: its outline and a diagonal cross-hatch (spacing 9 px) inside.
+float hatched_rect(float x, float y, float x0, float y0, float x1, float y1)
+{
+    const float dx = std::max(x0 - x, x - x1), dy = std::max(y0 - y, y - y1);
+    const float outside = std::hypot(std::max(dx, 0.0f), std::max(dy, 0.0f)) + std::min(std::max(dx, dy), 0.0f);
+    float d = std::abs(outside) - 1.0f;
+    if (outside < 0.0f) {
+        const float g = 9.0f, u = (x + y) / std::sqrt(2.0f), v = (x - y) / std::sqrt(2.0f);
+        d = std::min(d, std::min(std::abs(u - g * std::round(u / g)), std::abs(v - g * std::round(v / g))) - 1.0f);
+    }
+    return d;
+}
+
+// The 200x160 test drawing: a ring with a cross, a double ring, a hatched rectangle (3 mask components).
+float scene_ink(float x, float y)
+{
+    float d = ring(x, y, 55, 60, 32);
+    d = std::min(d, std::min(segment(x, y, 35, 60, 75, 60), segment(x, y, 55, 40, 55, 80)));
+    d = std::min(d, std::min(ring(x, y, 145, 45, 22), ring(x, y, 145, 45, 10)));
+    d = std::min(d, hatched_rect(x, y, 110, 92, 175, 140));
+    return d;
+}
+
+ImageU8 scene_mask(int w, int h)
+{
+    ImageU8 m(w, h, 1, 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float px = x + 0.5f, py = y + 0.5f;
+            const bool in = std::hypot(px - 55, py - 60) < 38 || std::hypot(px - 145, py - 45) < 28 ||
+                            (px > 105 && px < 180 && py > 87 && py < 145);
+            m.at(x, y) = in ? 1 : 0;
+        }
+    return m;
+}
+
+struct Errors {
+    double line = 0, all = 0, max_line = 0;
+    std::size_t line_n = 0, all_n = 0;
+};
+
+// Mean endpoint errors of the deformation against `motion` over mask pixels (optionally only those whose
+// true position satisfies `count`); line pixels: source < 0.5.
+Errors endpoint_errors(const track::Registration& reg, const ImageF& source, const ImageU8& mask, const Motion& motion,
+                       const std::function<bool(ScenePoint)>& count = nullptr)
+{
+    Errors e;
+    for (int y = 0; y < mask.height(); ++y)
+        for (int x = 0; x < mask.width(); ++x) {
+            if (!mask.at(x, y)) continue;
+            const ScenePoint t = motion({x + 0.5f, y + 0.5f});
+            if (count && !count(t)) continue;
+            const double err = std::hypot(reg.deformation.at(x, y, 0) - t.x, reg.deformation.at(x, y, 1) - t.y);
+            e.all += err, ++e.all_n;
+            if (source.at(x, y) < 0.5f) e.line += err, ++e.line_n, e.max_line = std::max(e.max_line, err);
+        }
+    if (e.all_n) e.all /= double(e.all_n);
+    if (e.line_n) e.line /= double(e.line_n);
+    return e;
+}
+
+struct Case {
+    ImageF source, target;
+    ImageU8 mask;
+};
+
+// Target = the source drawing carried by the motion (drawn through its inverse).
+Case make_case(int w, int h, const Ink& ink, const Motion& inverse, ImageU8 mask)
+{
+    return {draw(w, h, ink),
+            draw(w, h,
+                 [&](float x, float y) {
+                     const ScenePoint p = inverse({x, y});
+                     return ink(p.x, p.y);
+                 }),
+            std::move(mask)};
+}
+
+track::Registration run(const Case& c, const std::vector<track::RegistrationPin>& pins = {},
+                        const RegistrationParams& params = {})
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    track::Registration reg = track::register_frames_cpu(c.source, c.mask, c.target, pins, params);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "  registration " << c.source.width() << "x" << c.source.height() << ", cell " << params.cell << ": "
+              << reg.iterations << " iterations, " << reg.lattice.rest.size() << " corners, mean line distance "
+              << reg.mean_line_distance() << " px, " << ms << " ms\n";
+    return reg;
+}
+
+void expect_accurate(const track::Registration& reg, const Case& c, const Motion& motion, double line_limit = 1.0,
+                     double all_limit = 2.0)
+{
+    const Errors e = endpoint_errors(reg, c.source, c.mask, motion);
+    std::cout << "  endpoint error: line " << e.line << " px (max " << e.max_line << "), all " << e.all << " px\n";
+    ASSERT_GT(e.line_n, 100u);
+    EXPECT_LE(e.line, line_limit);
+    EXPECT_LE(e.all, all_limit);
+}
+
+Motion rotation(float degrees, float cx, float cy)
+{
+    const float a = degrees * 3.14159265f / 180.0f, co = std::cos(a), si = std::sin(a);
+    return [=](ScenePoint p) {
+        return ScenePoint{cx + co * (p.x - cx) - si * (p.y - cy), cy + si * (p.x - cx) + co * (p.y - cy)};
+    };
+}
+
+TEST(Registration, IdentityGivesZeroDisplacement)
+{
+    const Motion id = [](ScenePoint p) { return p; };
+    const Case c = make_case(200, 160, scene_ink, id, scene_mask(200, 160));
+    const track::Registration reg = run(c);
+    const Errors e = endpoint_errors(reg, c.source, c.mask, id);
+    EXPECT_LT(e.all, 0.05);
+    EXPECT_LT(e.line, 0.05);
+    // NaN exactly outside the mask.
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 200; ++x) ASSERT_EQ(std::isnan(reg.deformation.at(x, y, 0)), c.mask.at(x, y) == 0);
+}
+
+TEST(Registration, Translation)
+{
+    const Case c = make_case(
+        200, 160, scene_ink,
+        [](ScenePoint p) {
+            return ScenePoint{p.x - 7, p.y + 4};
+        },
+        scene_mask(200, 160));
+    expect_accurate(run(c), c, [](ScenePoint p) { return ScenePoint{p.x + 7, p.y - 4}; });
+}
+
+TEST(Registration, RotationAboutAPoint)
+{
+    const Case c = make_case(200, 160, scene_ink, rotation(-5, 100, 80), scene_mask(200, 160));
+    expect_accurate(run(c), c, rotation(5, 100, 80));
+}
+
+TEST(Registration, SmoothBend)
+{
+    const Case c = make_case(
+        200, 160, scene_ink,
+        [](ScenePoint p) {
+            return ScenePoint{p.x - 3 * std::sin(p.y / 40), p.y};
+        },
+        scene_mask(200, 160));
+    expect_accurate(run(c), c, [](ScenePoint p) { return ScenePoint{p.x + 3 * std::sin(p.y / 40), p.y}; });
+}
+
+TEST(Registration, SizesNotMultiplesOfTheCell)
+{
+    for (int cell : {12, 16, 20}) {
+        SCOPED_TRACE("cell " + std::to_string(cell));
+        const Case c = make_case(
+            203, 157, scene_ink,
+            [](ScenePoint p) {
+                return ScenePoint{p.x - 5, p.y - 3};
+            },
+            scene_mask(203, 157));
+        RegistrationParams params;
+        params.cell = cell;
+        params.initial_radius = float(cell);
+        const track::Registration reg = run(c, {}, params);
+        EXPECT_EQ(reg.deformation.width(), 203);
+        EXPECT_EQ(reg.deformation.height(), 157);
+        EXPECT_EQ(reg.deformation.channels(), 2);
+        expect_accurate(reg, c, [](ScenePoint p) { return ScenePoint{p.x + 5, p.y + 3}; });
+    }
+}
+
+TEST(Registration, PinPullsTowardItsTarget)
+{
+    const Motion id = [](ScenePoint p) { return p; };
+    const Case c = make_case(200, 160, scene_ink, id, scene_mask(200, 160));
+    const ScenePoint from{60, 66}, to{66, 70};
+    const track::Registration free = run(c);
+    const track::Registration pinned = run(c, {{from, to}});
+    const ScenePoint a = free.lattice.map(from), b = pinned.lattice.map(from);
+    const double before = std::hypot(a.x - to.x, a.y - to.y), after = std::hypot(b.x - to.x, b.y - to.y);
+    std::cout << "  pin: distance to `to` " << before << " px without, " << after << " px with the pin\n";
+    EXPECT_LT(after, 0.25 * before);
+    // A pin outside the lattice is ignored.
+    const track::Registration outside = run(c, {{{2, 150}, {20, 150}}});
+    EXPECT_LT(endpoint_errors(outside, c.source, c.mask, id).all, 0.05);
+}
+
+TEST(Registration, RegionLeavingTheFrame)
+{
+    // One ring with a cross near the right border moves 14 px right: its right part leaves the frame.
+    const auto ink = [](float x, float y) {
+        return std::min(ring(x, y, 172, 80, 18),
+                        std::min(segment(x, y, 160, 80, 184, 80), segment(x, y, 172, 68, 172, 92)));
+    };
+    ImageU8 mask(200, 160, 1, 0);
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 200; ++x) mask.at(x, y) = std::hypot(x + 0.5f - 172, y + 0.5f - 80) < 22 ? 1 : 0;
+    const Case c = make_case(
+        200, 160, ink,
+        [](ScenePoint p) {
+            return ScenePoint{p.x - 14, p.y - 3};
+        },
+        mask);
+    const Motion motion = [](ScenePoint p) { return ScenePoint{p.x + 14, p.y + 3}; };
+    const track::Registration reg = run(c);
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 200; ++x)
+            if (mask.at(x, y)) {
+                ASSERT_TRUE(std::isfinite(reg.deformation.at(x, y, 0)));
+            }
+    double max_x = 0;
+    for (const ScenePoint& p : reg.lattice.position) max_x = std::max(max_x, double(p.x));
+    EXPECT_GT(max_x, 200.0);  // corners outside the target are allowed
+    const Errors e = endpoint_errors(reg, c.source, mask, motion, [](ScenePoint t) { return t.x < 198; });
+    std::cout << "  in-frame endpoint error: line " << e.line << " px, all " << e.all << " px\n";
+    EXPECT_LE(e.line, 1.0);
+    EXPECT_LE(e.all, 2.0);
+}
+
+TEST(Registration, RejectsBadInput)
+{
+    const ImageF img(40, 30, 1, 1.0f);
+    const ImageU8 mask(40, 30, 1, 1);
+    EXPECT_THROW(track::register_frames_cpu(img, ImageU8(40, 30, 1, 0), img, {}, {}), InvalidArgument);
+    EXPECT_THROW(track::register_frames_cpu(img, ImageU8(41, 30, 1, 1), img, {}, {}), InvalidArgument);
+    EXPECT_THROW(track::register_frames_cpu(ImageF(40, 30, 3, 1.0f), mask, img, {}, {}), InvalidArgument);
+    RegistrationParams bad;
+    bad.cell = 1;
+    EXPECT_THROW(track::register_frames_cpu(img, mask, img, {}, bad), InvalidArgument);
+    // No lines at all: identity, no crash.
+    const track::Registration reg = track::register_frames_cpu(img, mask, img, {}, {});
+    EXPECT_FLOAT_EQ(reg.deformation.at(10, 10, 0), 10.5f);
+    EXPECT_FLOAT_EQ(reg.deformation.at(10, 10, 1), 10.5f);
+}
+
+// 720x576 (PAL) with a grid of rings and crosses, bent; whole frame as the mask. Prints the time.
+TEST(Registration, FullFrameBend)
+{
+    const auto ink = [](float x, float y) {
+        const float cx = 60 + 120 * std::clamp(std::round((x - 60) / 120), 0.0f, 5.0f);
+        const float cy = 58 + 115 * std::clamp(std::round((y - 58) / 115), 0.0f, 4.0f);
+        const float r = 30 + 0.05f * cx + 0.04f * cy;
+        return std::min(ring(x, y, cx, cy, r), std::min(segment(x, y, cx - 20, cy - 5, cx + 15, cy + 10),
+                                                        segment(x, y, cx + 3, cy - 22, cx - 4, cy + 18)));
+    };
+    const Case c = make_case(
+        720, 576, ink,
+        [](ScenePoint p) {
+            return ScenePoint{p.x - 3 * std::sin(p.y / 40), p.y};
+        },
+        ImageU8(720, 576, 1, 1));
+    const auto t0 = std::chrono::steady_clock::now();
+    const track::Registration reg = run(c);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const Errors e = endpoint_errors(reg, c.source, c.mask, [](ScenePoint p) {
+        return ScenePoint{p.x + 3 * std::sin(p.y / 40), p.y};
+    });
+    std::cout << "  720x576 endpoint error: line " << e.line << " px, all " << e.all << " px, " << s << " s\n";
+    EXPECT_LE(e.line, 1.0);
+    EXPECT_LE(e.all, 2.0);
+    EXPECT_LT(s, 20.0);  // a sanity bound for slow (sanitizer) builds; release: well under a second
+}
+
+}  // namespace
+}  // namespace celkit::test
