@@ -12,6 +12,7 @@ add_executable(celkit_tests
   test_render_surface.cpp
   test_render_frame.cpp
   test_transfer.cpp
+  test_animation.cpp
   test_gpu_core.cpp
   test_filter_kernels.cpp
   test_filters_cpu.cpp
@@ -30,9 +31,10 @@ celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
 target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen)
 # End-to-end tests run the command line.
-add_dependencies(celkit_tests celkit_cli)
+add_dependencies(celkit_tests celkit_cli celkit_make_sample)
 target_compile_definitions(celkit_tests PRIVATE CELKIT_CLI_PATH="$<TARGET_FILE:celkit_cli>"
-                                               CELKIT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+                                               CELKIT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+                                               CELKIT_MAKE_SAMPLE_PATH="$<TARGET_FILE:celkit_make_sample>")
 # Test code mixes integer pixel coordinates into float formulas on purpose.
 target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
 gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")

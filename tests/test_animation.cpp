@@ -1,0 +1,133 @@
+// The animation chain (track/sequence.hpp) on the generated sample animation with its ground truth
+// (tools/make_sample.cpp --truth, run here into a fresh directory): the registration of frame 1 to 2
+// against the true motion, the labels of every later frame against the true parts, and the drift of
+// the carried texture coordinates against the true frame-1 positions.
+//
+// The bounds are the accuracy reached so far (measured: 1.53 px mean endpoint error on line pixels,
+// 0.70 px on all part pixels, 6.1 px mean drift at frame 12); the goals (1 px on lines, 2 px
+// inside) are met inside the parts but not yet on the lines between parts that move differently.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "celkit/core/image_io.hpp"
+#include "celkit/track/sequence.hpp"
+
+namespace celkit::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string two(int k)
+{
+    char b[8];
+    std::snprintf(b, sizeof b, "%02d", k);
+    return b;
+}
+
+ImageI32 label_image(const ImageF& pass)
+{
+    ImageI32 l(pass.width(), pass.height(), 1);
+    for (std::size_t i = 0; i < l.data().size(); ++i) l.data()[i] = static_cast<int>(std::lround(pass.data()[i] * 65535.0f));
+    return l;
+}
+
+// Pixels at least 3 px from any change of the true label (the strokes between parts are ambiguous).
+bool interior(const ImageI32& truth, int x, int y)
+{
+    const int l = truth.at(x, y);
+    for (int dy = -3; dy <= 3; ++dy)
+        for (int dx = -3; dx <= 3; ++dx) {
+            const int qx = std::clamp(x + dx, 0, truth.width() - 1), qy = std::clamp(y + dy, 0, truth.height() - 1);
+            if (truth.at(qx, qy) != l) return false;
+        }
+    return true;
+}
+
+class Animation : public ::testing::Test {
+protected:
+    static void SetUpTestSuite()
+    {
+        dir_ = fs::path(::testing::TempDir()) / ("celkit_animation_" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        const std::string cmd = std::string(CELKIT_MAKE_SAMPLE_PATH) + " " + (dir_ / "sample").string() + " --truth " +
+                                (dir_ / "truth").string() + " > " + (dir_ / "log.txt").string() + " 2>&1";
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    }
+    static void TearDownTestSuite() { fs::remove_all(dir_); }
+    static fs::path dir_;
+};
+fs::path Animation::dir_;
+
+TEST_F(Animation, ChainFollowsTheTrueMotion)
+{
+    const Scene scene = load_scene(dir_ / "sample" / "scene.json");
+    const int frames = static_cast<int>(scene.frames.size());
+    ASSERT_GE(frames, 8);
+    const ops::Exec exec = ops::Exec::cpu();
+    const track::SequenceParams params;
+    auto grey = [&](int k) { return io::to_luminance(io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]).pixels); };
+    track::FrameState state = track::first_frame(scene, grey(1), params, exec);
+    for (int k = 2; k <= frames; ++k) {
+        SCOPED_TRACE("frame " + std::to_string(k));
+        ImageF w;
+        const ImageF g = grey(k);
+        track::FrameState next = track::next_frame(scene, state, g, params, exec, &w);
+        if (k == 2) {
+            // Registration 1 -> 2: endpoint error on line pixels and on all part pixels the truth moves.
+            const ImageF flow = io::read_image(dir_ / "truth" / "flow01_02.exr").pixels;
+            double line_err = 0.0, all_err = 0.0;
+            int lines = 0, all = 0;
+            for (int y = 0; y < flow.height(); ++y)
+                for (int x = 0; x < flow.width(); ++x) {
+                    if (std::isnan(flow.at(x, y, 0)) || std::isnan(w.at(x, y, 0))) continue;
+                    const double e = std::hypot(w.at(x, y, 0) - flow.at(x, y, 0), w.at(x, y, 1) - flow.at(x, y, 1));
+                    all_err += e, ++all;
+                    if (state.grey.at(x, y) < 0.5f) line_err += e, ++lines;
+                }
+            ASSERT_GT(lines, 1000);
+            std::printf("registration 1->2: mean endpoint error %.3f px on %d line pixels, %.3f px on %d part pixels\n",
+                        line_err / lines, lines, all_err / all, all);
+            EXPECT_LE(line_err / lines, 1.8);
+            EXPECT_LE(all_err / all, 1.0);
+        }
+        // Labels: IoU per true label over interior pixels.
+        const ImageI32 truth = label_image(io::read_image(dir_ / "truth" / ("truth" + two(k) + ".png")).pixels);
+        for (std::size_t l = 0; l < scene.labels.size(); ++l) {
+            std::size_t both = 0, either = 0;
+            for (int y = 0; y < truth.height(); ++y)
+                for (int x = 0; x < truth.width(); ++x) {
+                    if (!interior(truth, x, y)) continue;
+                    const bool a = next.labels.at(x, y) == static_cast<int>(l), b = truth.at(x, y) == static_cast<int>(l);
+                    both += a && b, either += a || b;
+                }
+            if (either == 0) continue;
+            EXPECT_GE(double(both) / double(either), 0.95) << "label " << scene.labels[l].name;
+        }
+        state = std::move(next);
+    }
+    // Drift of the carried coordinates at the last frame: on textured pixels whose material point was
+    // visible in frame 1, |coords - true frame-1 position|.
+    const ImageF origin = io::read_image(dir_ / "truth" / ("origin" + two(frames) + ".exr")).pixels;
+    const ImageI32 truth = label_image(io::read_image(dir_ / "truth" / ("truth" + two(frames) + ".png")).pixels);
+    double drift = 0.0;
+    int count = 0;
+    for (int y = 0; y < origin.height(); ++y)
+        for (int x = 0; x < origin.width(); ++x) {
+            if (std::isnan(origin.at(x, y, 0)) || origin.at(x, y, 2) < 0.5f || !interior(truth, x, y)) continue;
+            if (scene.labels[static_cast<std::size_t>(state.labels.at(x, y))].kind != LabelKind::texture) continue;
+            drift += std::hypot(state.coords.at(x, y, 0) - origin.at(x, y, 0), state.coords.at(x, y, 1) - origin.at(x, y, 1));
+            ++count;
+        }
+    ASSERT_GT(count, 1000);
+    std::printf("texture-coordinate drift at frame %d: mean %.3f px over %d textured pixels\n", frames, drift / count, count);
+    EXPECT_LE(drift / count, 7.0);
+}
+
+}  // namespace
+}  // namespace celkit::test
