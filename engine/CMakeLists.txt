@@ -49,6 +49,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/frame.cpp
   src/track/lattice.cpp
   src/track/registration_cpu.cpp
+  src/track/registration_gpu.cpp
   src/track/transfer.cpp
   src/track/sequence.cpp
   src/track/cache.cpp

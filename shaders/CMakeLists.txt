@@ -31,4 +31,10 @@ celkit_add_shaders(celkit_shaders
   laplace_scalars.comp
   texture_sample.comp
   composite.comp
+  registration_match.comp
+  registration_fill.comp
+  registration_fit.comp
+  registration_corners.comp
+  registration_movement.comp
+  registration_deform.comp
 )

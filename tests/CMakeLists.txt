@@ -23,6 +23,7 @@ add_executable(celkit_tests
   test_distance_conformance.cpp
   test_texture_sample.cpp
   test_registration.cpp
+  test_registration_conformance.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)

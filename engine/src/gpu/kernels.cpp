@@ -34,6 +34,13 @@
 #include "celkit/shaders/texture_sample.spv.h"
 #include "celkit/shaders/composite.spv.h"
 
+#include "celkit/shaders/registration_corners.spv.h"
+#include "celkit/shaders/registration_deform.spv.h"
+#include "celkit/shaders/registration_fill.spv.h"
+#include "celkit/shaders/registration_fit.spv.h"
+#include "celkit/shaders/registration_match.spv.h"
+#include "celkit/shaders/registration_movement.spv.h"
+
 namespace celkit::gpu::kernels {
 
 namespace {
@@ -96,5 +103,21 @@ const KernelDecl texture_sample{"texture_sample", celkit_spirv_texture_sample,
 // Compositing: one lane per pixel, 8 x 8.
 const KernelDecl composite{"composite", celkit_spirv_composite, {BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B},
                            sizeof(CompositePush), {8, 8, 1}};
+
+// Registration: block matching one workgroup of 64 lanes per cell (LANES in registration_match.comp),
+// the empty-cell fill and the movement sum one workgroup of 256 (LANES in registration_movement.comp),
+// per-cell and per-corner passes 64 lanes along x, the dense deformation 8 x 8 pixels.
+const KernelDecl registration_match{"registration_match", celkit_spirv_registration_match, {B, B, B, B, B, B},
+                                    sizeof(RegistrationPush), {64, 1, 1}};
+const KernelDecl registration_fill{"registration_fill", celkit_spirv_registration_fill, {B, B, B, B, B},
+                                   sizeof(RegistrationPush), {256, 1, 1}};
+const KernelDecl registration_fit{"registration_fit", celkit_spirv_registration_fit, {B, B, B, B, B},
+                                  sizeof(RegistrationPush), {64, 1, 1}};
+const KernelDecl registration_corners{"registration_corners", celkit_spirv_registration_corners,
+                                      {B, B, B, B, B, B, B, B, B}, sizeof(RegistrationPush), {64, 1, 1}};
+const KernelDecl registration_movement{"registration_movement", celkit_spirv_registration_movement, {B, B},
+                                       sizeof(RegistrationPush), {256, 1, 1}};
+const KernelDecl registration_deform{"registration_deform", celkit_spirv_registration_deform, {B, B, B, B, B},
+                                     sizeof(RegistrationPush), {8, 8, 1}};
 
 }  // namespace celkit::gpu::kernels

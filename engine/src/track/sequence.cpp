@@ -55,7 +55,7 @@ FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& 
         any = any || mask.data()[i];
     }
     ImageF W(w, h, 2, std::numeric_limits<float>::quiet_NaN());
-    if (any) W = register_frames_cpu(prev.grey, mask, grey, pins, params.registration).deformation;
+    if (any) W = register_frames(prev.grey, mask, grey, pins, params.registration, exec).deformation;
     if (params.per_region && any) {
         const render::DepthLayers layers = render::resolve_depth(prev.labels, scene.labels, {});
         for (std::size_t r = 0; r < layers.label.size(); ++r) {
@@ -68,7 +68,7 @@ FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& 
                     line_pixels += prev.grey.data()[i] < params.registration.line_threshold;
                 }
             if (line_pixels < params.min_region_line_pixels) continue;
-            const ImageF wr = register_frames_cpu(prev.grey, region, grey, pins, params.registration).deformation;
+            const ImageF wr = register_frames(prev.grey, region, grey, pins, params.registration, exec).deformation;
             for (std::size_t i = 0; i < region.data().size(); ++i)
                 if (region.data()[i] && !std::isnan(wr.data()[i]))
                     for (int c = 0; c < 2; ++c) W.data()[i + static_cast<std::size_t>(c) * region.plane_size()] = wr.data()[i + static_cast<std::size_t>(c) * region.plane_size()];

@@ -43,6 +43,7 @@
 
 #include "celkit/core/image.hpp"
 #include "celkit/core/scene.hpp"
+#include "celkit/ops/backend.hpp"
 
 namespace celkit::track {
 
@@ -115,7 +116,29 @@ using RegistrationPin = std::pair<ScenePoint, ScenePoint>;  // (from in the sour
 Registration register_frames_cpu(const ImageF& source, const ImageU8& mask, const ImageF& target,
                                  const std::vector<RegistrationPin>& pins, const RegistrationParams& params);
 
-// Shared by the CPU and (later) GPU paths.
+// The same algorithm on the GPU (track/registration_gpu.cpp, shaders/registration_*.comp): block matching
+// (one workgroup per cell), empty-cell fill, Procrustes fits, corner averaging, the movement reduction
+// and the dense deformation run as compute shaders on buffers resident for the whole registration, one
+// submit per iteration (the radius schedule reads the 4-byte movement sum on the host). The target's
+// distance field is the GPU exact EDT; the lattice, the per-cell line pixel lists and final_energy are
+// computed on the host. Matches the CPU reference up to float rounding (the block-matching energies are
+// bit-identical; the sub-pixel sums run in another order, sqrt and division are the device's): corners
+// within 1e-4 px on the 200x160 test scenes, max 0.16 px / mean 0.003 px on the 720x576 bend (a
+// sub-pixel step decided the other way in one region), tested against 0.25 / 0.05 px.
+// Limits of the GPU path: floor(initial_radius) <= kRegistrationGpuMaxRadius and at most
+// kRegistrationGpuMaxCellPixels line pixels per cell (so cell <= 32 always works); InvalidArgument
+// otherwise, as for the CPU path's input checks.
+inline constexpr int kRegistrationGpuMaxRadius = 24;
+inline constexpr int kRegistrationGpuMaxCellPixels = 1024;
+Registration register_frames_gpu(const ImageF& source, const ImageU8& mask, const ImageF& target,
+                                 const std::vector<RegistrationPin>& pins, const RegistrationParams& params,
+                                 gpu::Context& context, std::vector<gpu::PassTime>* pass_times = nullptr);
+// register_frames_cpu or register_frames_gpu by exec.backend (GPU pass times go to exec.pass_times).
+Registration register_frames(const ImageF& source, const ImageU8& mask, const ImageF& target,
+                             const std::vector<RegistrationPin>& pins, const RegistrationParams& params,
+                             const ops::Exec& exec);
+
+// Shared by the CPU and GPU paths.
 // The rest lattice of the support (mask dilated by params.line_margin): positions = rest.
 Lattice build_lattice(const ImageU8& mask, const RegistrationParams& params);
 // The dense deformation of the mask pixels from the lattice's positions (NaN outside the mask).
