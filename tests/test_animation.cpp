@@ -129,5 +129,31 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
     EXPECT_LE(drift / count, 7.0);
 }
 
+// A pin of frame 2 pulls the registration there: the pinned point lands near `to`, and the pin's
+// carried point is reported in frame 2.
+TEST_F(Animation, PinsPullTheRegistration)
+{
+    Scene scene = load_scene(dir_ / "sample" / "scene.json");
+    auto grey = [&](int k) { return io::to_luminance(io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]).pixels); };
+    const ScenePoint from{345.5f, 270.5f};  // on the shirt
+    const track::SequenceParams params;
+    const ops::Exec exec = ops::Exec::cpu();
+    const track::FrameState f1 = track::first_frame(scene, grey(1), params, exec);
+    ImageF free_w;
+    (void)track::next_frame(scene, f1, grey(2), params, exec, &free_w);
+    const ScenePoint natural = *track::move_point(free_w, from);
+    const ScenePoint to{natural.x + 6.0f, natural.y - 4.0f};
+    scene.pins.push_back({2, from, to});
+    const track::FrameState p1 = track::first_frame(scene, grey(1), params, exec);
+    ImageF pinned_w;
+    const track::FrameState p2 = track::next_frame(scene, p1, grey(2), params, exec, &pinned_w);
+    const ScenePoint got = *track::move_point(pinned_w, from);
+    const double before = std::hypot(natural.x - to.x, natural.y - to.y), after = std::hypot(got.x - to.x, got.y - to.y);
+    std::printf("pin: %.2f px from its target without the pin, %.2f px with it\n", before, after);
+    EXPECT_LT(after, 0.25 * before);
+    ASSERT_EQ(p2.pin_points.size(), 1u);
+    EXPECT_NEAR(p2.pin_points[0].x, got.x, 1e-3f);
+}
+
 }  // namespace
 }  // namespace celkit::test

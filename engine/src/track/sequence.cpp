@@ -92,6 +92,18 @@ FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& 
         f.pin_points.push_back(q ? *q : ScenePoint{std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::quiet_NaN()});
     }
     f.labels = paint::lazybrush(grey, f.scribbles, static_cast<int>(scene.labels.size()), params.lazybrush, exec);
+    // A carried constraint can land where it no longer makes sense (both ends in one region, a front on
+    // paper, a cycle with the others): keep each one only if it is consistent with those kept before.
+    std::vector<DepthConstraint> kept;
+    for (const DepthConstraint& c : f.depth) {
+        kept.push_back(c);
+        try {
+            (void)render::resolve_depth(f.labels, scene.labels, kept);
+        } catch (const InvalidArgument&) {
+            kept.pop_back();
+        }
+    }
+    f.depth = std::move(kept);
     const CoordTransfer pushed = push_coords(prev.coords, prev.labels, W, f.labels, scene.labels);
     f.coords = complete_coords(pushed, f.labels, scene.labels, params.extrapolation, exec);
     if (deformation) *deformation = std::move(W);

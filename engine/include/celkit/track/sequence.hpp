@@ -32,7 +32,7 @@ struct FrameState {
     ImageF grey;          // the line art's luminance in [0, 1]
     ImageI32 labels;      // LazyBrush labels
     std::vector<Scribble> scribbles;     // carried ones plus this frame's corrections
-    std::vector<DepthConstraint> depth;  // carried
+    std::vector<DepthConstraint> depth;  // carried; those that became inconsistent are dropped
     ImageF coords;                       // 2 channels: frame-1 pixel coordinates (identity on frame 1)
     // Per scene pin: its `from` point (given in frame 1) carried to this frame; NaN once lost.
     std::vector<ScenePoint> pin_points;
