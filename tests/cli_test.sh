@@ -36,6 +36,7 @@ check "bench help" "$celkit" bench --help >/dev/null
 check "bench laplace runs" "$celkit" bench laplace --sizes 33x21 --repeat 1 --methods multigrid,direct,cg >/dev/null
 check "bench paint runs" "$celkit" bench paint --sizes 64x48 --repeat 1 >/dev/null
 check "bench render runs" "$celkit" bench render --sizes 96x80 --repeat 1 >/dev/null
+check "bench animation runs" "$celkit" bench animation --frames 3 --repeat 1 >/dev/null
 
 # celkit paint on the bundled scene, and bad scenes.
 scene="$assets/samples/crawfish_scene.json"

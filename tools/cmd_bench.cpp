@@ -30,6 +30,7 @@ struct BenchOptions {
     int repeat = 5;
     float sigma = 2.0f;
     std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
+    int frames = 0;  // animation: frames 1..N of the sample; 0 = all
     BackendChoice backend;
 };
 
@@ -69,6 +70,7 @@ std::pair<int, int> parse_size(const std::string& s)
 
 int run_bench(const BenchOptions& o)
 {
+    if (o.what == "animation") return run_bench_animation(o.frames, o.repeat);
     if (o.what != "filters") {
         std::vector<std::pair<int, int>> sizes;
         for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
@@ -133,9 +135,9 @@ Command add_bench_command(CLI::App& app)
 {
     auto o = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
-    cmd->add_option("what", o->what, "filters | laplace | distance | paint | render")
+    cmd->add_option("what", o->what, "filters | laplace | distance | paint | render | animation")
         ->required()
-        ->check(CLI::IsMember({"filters", "laplace", "distance", "paint", "render"}));
+        ->check(CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))
@@ -145,6 +147,8 @@ Command add_bench_command(CLI::App& app)
         ->delimiter(',')
         ->check(CLI::IsMember({"direct", "cg", "jacobi", "multigrid"}))
         ->capture_default_str();
+    cmd->add_option("--frames", o->frames, "animation: frames 1..N of the bundled sample, N >= 2 (default: all)")
+        ->check(CLI::Range(2, 100000));
     o->backend.name = "gpu";
     return {cmd, [o] { return run_bench(*o); }};
 }

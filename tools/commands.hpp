@@ -39,6 +39,8 @@ int run_bench_distance(const std::vector<std::pair<int, int>>& sizes, int repeat
 int run_bench_paint(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench render` (bench_render.cpp).
 int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat);
+// `celkit bench animation` (bench_animation.cpp): frames 1..frames (>= 2) of the bundled sample (0: all).
+int run_bench_animation(int frames, int repeat);
 
 // Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a
 // note on stderr), "cpu" or "gpu". CELKIT_VALIDATION=1 turns the validation layer on.
