@@ -3,8 +3,8 @@
 // against the true motion, the labels of every later frame against the true parts, and the drift of
 // the carried texture coordinates against the true frame-1 positions.
 //
-// The bounds are the accuracy reached so far (measured: 1.53 px mean endpoint error on line pixels,
-// 0.70 px on all part pixels, 6.1 px mean drift at frame 12); the goals (1 px on lines, 2 px
+// The bounds are the accuracy reached so far (measured: 1.46 px mean endpoint error on line pixels,
+// 0.57 px on all part pixels, 4.1 px mean drift at frame 12); the goals (1 px on lines, 2 px
 // inside) are met inside the parts but not yet on the lines between parts that move differently.
 #include <gtest/gtest.h>
 
@@ -93,8 +93,8 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
             ASSERT_GT(lines, 1000);
             std::printf("registration 1->2: mean endpoint error %.3f px on %d line pixels, %.3f px on %d part pixels\n",
                         line_err / lines, lines, all_err / all, all);
-            EXPECT_LE(line_err / lines, 1.8);
-            EXPECT_LE(all_err / all, 1.0);
+            EXPECT_LE(line_err / lines, 1.7);
+            EXPECT_LE(all_err / all, 0.8);
         }
         // Labels: IoU per true label over interior pixels.
         const ImageI32 truth = label_image(io::read_image(dir_ / "truth" / ("truth" + two(k) + ".png")).pixels);
@@ -126,7 +126,7 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
         }
     ASSERT_GT(count, 1000);
     std::printf("texture-coordinate drift at frame %d: mean %.3f px over %d textured pixels\n", frames, drift / count, count);
-    EXPECT_LE(drift / count, 7.0);
+    EXPECT_LE(drift / count, 5.0);
 }
 
 // A pin of frame 2 pulls the registration there: the pinned point lands near `to`, and the pin's

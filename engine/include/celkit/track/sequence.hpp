@@ -18,8 +18,17 @@
 
 namespace celkit::track {
 
+// Lattice cells of 24 px for the chain: on the 12-frame sample 16-px cells drift 6.2 px by frame 12 and
+// 24-px ones 4.3 px (mean endpoint error 1->2: 0.70 vs 0.57 px; 32 px: 4.1 px, 0.48 px, 20% slower).
+inline RegistrationParams sequence_registration()
+{
+    RegistrationParams p;
+    p.cell = 24;
+    return p;
+}
+
 struct SequenceParams {
-    RegistrationParams registration;
+    RegistrationParams registration = sequence_registration();
     paint::LazyBrushParams lazybrush;
     Extrapolation extrapolation = Extrapolation::harmonic;
     bool per_region = true;         // also register every textured region on its own
