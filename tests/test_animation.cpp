@@ -16,6 +16,7 @@
 
 #include "celkit/core/image_io.hpp"
 #include "celkit/track/sequence.hpp"
+#include "gpu_test.hpp"
 
 namespace celkit::test {
 namespace {
@@ -153,6 +154,32 @@ TEST_F(Animation, PinsPullTheRegistration)
     EXPECT_LT(after, 0.25 * before);
     ASSERT_EQ(p2.pin_points.size(), 1u);
     EXPECT_NEAR(p2.pin_points[0].x, got.x, 1e-3f);
+}
+
+// The chain's first step on the GPU (registration, extrapolation and the LoG prefilter there) against
+// the CPU: labels and carried coordinates of frame 2.
+class AnimationGpu : public GpuTest {};
+
+TEST_F(AnimationGpu, FirstStepMatchesTheCpu)
+{
+    const Scene scene = load_scene(std::filesystem::path(CELKIT_ASSETS_DIR) / "samples/character/scene.json");
+    auto grey = [&](int k) { return io::to_luminance(io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]).pixels); };
+    const track::SequenceParams params;
+    const ops::Exec cpu = ops::Exec::cpu(), gpu = ops::Exec::gpu(context());
+    const track::FrameState c2 = track::next_frame(scene, track::first_frame(scene, grey(1), params, cpu), grey(2), params, cpu);
+    const track::FrameState g2 = track::next_frame(scene, track::first_frame(scene, grey(1), params, gpu), grey(2), params, gpu);
+    std::size_t differ = 0;
+    double coord_diff = 0.0;
+    for (std::size_t i = 0; i < c2.labels.data().size(); ++i) {
+        differ += c2.labels.data()[i] != g2.labels.data()[i];
+        for (int c = 0; c < 2; ++c)
+            coord_diff = std::max(coord_diff, double(std::abs(c2.coords.data()[i + c * c2.labels.plane_size()] -
+                                                              g2.coords.data()[i + c * c2.labels.plane_size()])));
+    }
+    std::printf("frame 2, CPU vs GPU chain: %zu labels differ, coordinates max %.3f px\n", differ, coord_diff);
+    EXPECT_LE(differ, c2.labels.data().size() / 1000);  // 0.1%
+    EXPECT_LT(coord_diff, 1.0);
+    EXPECT_EQ(c2.scribbles.size(), g2.scribbles.size());
 }
 
 }  // namespace
