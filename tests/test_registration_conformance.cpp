@@ -14,75 +14,21 @@
 #include <map>
 
 #include "celkit/track/registration.hpp"
+#include "registration_scenes.hpp"
 #include "gpu_test.hpp"
 
 namespace celkit::test {
 namespace {
 
+using namespace registration_scenes;
+
 using track::RegistrationParams;
-using Ink = std::function<float(float, float)>;  // signed distance to the strokes (negative inside)
 using Motion = std::function<ScenePoint(ScenePoint)>;
 
 // Corner tolerances GPU vs CPU, px (measured on lavapipe: see the report printed by each test).
 constexpr double kMaxCornerError = 0.25;
 constexpr double kMeanCornerError = 0.05;
 
-ImageF draw(int w, int h, const Ink& ink)
-{
-    ImageF img(w, h, 1, 1.0f);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float cover = std::clamp(0.5f - ink(x + 0.5f, y + 0.5f), 0.0f, 1.0f);
-            img.at(x, y) = 1.0f - 0.9f * cover;
-        }
-    return img;
-}
-
-float ring(float x, float y, float cx, float cy, float r)
-{
-    return std::abs(std::hypot(x - cx, y - cy) - r) - 1.0f;
-}
-
-float segment(float x, float y, float ax, float ay, float bx, float by)
-{
-    const float vx = bx - ax, vy = by - ay;
-    const float t = std::clamp(((x - ax) * vx + (y - ay) * vy) / (vx * vx + vy * vy), 0.0f, 1.0f);
-    return std::hypot(x - ax - t * vx, y - ay - t * vy) - 1.0f;
-}
-
-float hatched_rect(float x, float y, float x0, float y0, float x1, float y1)
-{
-    const float dx = std::max(x0 - x, x - x1), dy = std::max(y0 - y, y - y1);
-    const float outside = std::hypot(std::max(dx, 0.0f), std::max(dy, 0.0f)) + std::min(std::max(dx, dy), 0.0f);
-    float d = std::abs(outside) - 1.0f;
-    if (outside < 0.0f) {
-        const float g = 9.0f, u = (x + y) / std::sqrt(2.0f), v = (x - y) / std::sqrt(2.0f);
-        d = std::min(d, std::min(std::abs(u - g * std::round(u / g)), std::abs(v - g * std::round(v / g))) - 1.0f);
-    }
-    return d;
-}
-
-float scene_ink(float x, float y)
-{
-    float d = ring(x, y, 55, 60, 32);
-    d = std::min(d, std::min(segment(x, y, 35, 60, 75, 60), segment(x, y, 55, 40, 55, 80)));
-    d = std::min(d, std::min(ring(x, y, 145, 45, 22), ring(x, y, 145, 45, 10)));
-    d = std::min(d, hatched_rect(x, y, 110, 92, 175, 140));
-    return d;
-}
-
-ImageU8 scene_mask(int w, int h)
-{
-    ImageU8 m(w, h, 1, 0);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float px = x + 0.5f, py = y + 0.5f;
-            const bool in = std::hypot(px - 55, py - 60) < 38 || std::hypot(px - 145, py - 45) < 28 ||
-                            (px > 105 && px < 180 && py > 87 && py < 145);
-            m.at(x, y) = in ? 1 : 0;
-        }
-    return m;
-}
 
 struct Case {
     ImageF source, target;

@@ -65,32 +65,6 @@ Vec2 bilinear(const std::array<Vec2, 4>& q, float u, float v)
             wa * q[0].y + wb * q[1].y + wc * q[2].y + wd * q[3].y};
 }
 
-void check(const ImageF& source, const ImageU8& mask, const ImageF& target, const RegistrationParams& p)
-{
-    if (source.empty() || source.channels() != 1)
-        throw InvalidArgument("registration: source must be a 1-channel image");
-    if (target.empty() || target.channels() != 1)
-        throw InvalidArgument("registration: target must be a 1-channel image");
-    if (mask.empty() || mask.channels() != 1) throw InvalidArgument("registration: mask must be a 1-channel image");
-    if (mask.width() != source.width() || mask.height() != source.height())
-        throw InvalidArgument("registration: mask (" + std::to_string(mask.width()) + "x" +
-                              std::to_string(mask.height()) + ") and source (" + std::to_string(source.width()) + "x" +
-                              std::to_string(source.height()) + ") differ in size");
-    if (p.max_iterations < 1) throw InvalidArgument("registration: max_iterations must be >= 1");
-    if (p.iterations_per_radius < 1) throw InvalidArgument("registration: iterations_per_radius must be >= 1");
-    if (!(p.initial_radius >= 0.0f && p.initial_radius <= 1024.0f))
-        throw InvalidArgument("registration: initial_radius must be in [0, 1024]");
-    if (!(p.convergence > 0.0f)) throw InvalidArgument("registration: convergence must be > 0");
-    if (!(p.line_threshold > 0.0f && p.line_threshold <= 1.0f))
-        throw InvalidArgument("registration: line_threshold must be in (0, 1]");
-    if (!(p.empty_weight > 0.0f && p.empty_weight <= 1.0f))
-        throw InvalidArgument("registration: empty_weight must be in (0, 1]");
-    if (!(p.pin_weight > 0.0f)) throw InvalidArgument("registration: pin_weight must be > 0");
-    if (!(p.distinct_gap > 0.0f)) throw InvalidArgument("registration: distinct_gap must be > 0");
-    if (!(p.displacement_prior >= 0.0f)) throw InvalidArgument("registration: displacement_prior must be >= 0");
-    if (!(p.outside_distance >= 0.0f)) throw InvalidArgument("registration: outside_distance must be >= 0");
-    if (std::isnan(p.max_distance)) throw InvalidArgument("registration: max_distance is NaN");
-}
 
 DistanceField target_distance(const ImageF& target, float threshold, float max_distance, float outside)
 {
@@ -113,7 +87,7 @@ DistanceField target_distance(const ImageF& target, float threshold, float max_d
 Registration register_frames_cpu(const ImageF& source, const ImageU8& mask, const ImageF& target,
                                  const std::vector<RegistrationPin>& pins, const RegistrationParams& params)
 {
-    check(source, mask, target, params);
+    check_registration_inputs(source, mask, target, params);
     Registration out;
     out.lattice = build_lattice(mask, params);
     Lattice& lat = out.lattice;

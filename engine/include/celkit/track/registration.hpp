@@ -140,6 +140,8 @@ Registration register_frames(const ImageF& source, const ImageU8& mask, const Im
 
 // Shared by the CPU and GPU paths.
 // The rest lattice of the support (mask dilated by params.line_margin): positions = rest.
+// InvalidArgument naming the input or parameter that is out of range.
+void check_registration_inputs(const ImageF& source, const ImageU8& mask, const ImageF& target, const RegistrationParams& params);
 Lattice build_lattice(const ImageU8& mask, const RegistrationParams& params);
 // The dense deformation of the mask pixels from the lattice's positions (NaN outside the mask).
 ImageF dense_deformation(const Lattice& lattice, const ImageU8& mask);
