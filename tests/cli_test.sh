@@ -75,7 +75,6 @@ expect_fail "render bad output format" "$work/c4.jpg" "png.*exr" render "$char/s
 expect_fail "render frame out of range" "$work/c5.png" "frame 99" render "$char/scene.json" -o "$work/c5.png" --frame 99
 # Animation: a range with a pattern, the cache (a second run reuses it and gives identical frames),
 # and bad ranges.
-mkdir -p "$work/seq" "$work/seq2"
 check "render frames 1-3" "$celkit" render "$char/scene.json" --frames 1-3 -o "$work/seq/f_%03d.png" --cache "$work/cache" --backend cpu --passes "$work/seqpasses"
 check "render frame 3 written" test -s "$work/seq/f_003.png"
 check "render passes per frame" test -s "$work/seqpasses/002/uv.exr"
@@ -83,6 +82,7 @@ check "render passes per frame" test -s "$work/seqpasses/002/uv.exr"
 check "render from the cache says so" grep -q "cached chain" "$work/cached.log"
 check "render from the cache is identical" cmp -s "$work/seq/f_003.png" "$work/seq2/f_003.png"
 check "render only the range" test ! -e "$work/seq2/f_001.png"
+check "render created the output directory" test -d "$work/seq"
 expect_fail "render frames out of range" "$work/r1_001.png" "frames 1-" render "$char/scene.json" --frames 2-99 -o "$work/r1_%03d.png"
 expect_fail "render range without a pattern" "$work/r2.png" "pattern" render "$char/scene.json" --frames 1-2 -o "$work/r2.png"
 expect_fail "render bad pattern" "$work/r3.png" "%d-style" render "$char/scene.json" --frames 1-2 -o "$work/r3_%s.png"

@@ -122,8 +122,9 @@ int run_render(RenderOptions o)
         throw IoError(o.passes + ": --passes needs a directory");
     if (!o.cache.empty() && fs::exists(o.cache) && !fs::is_directory(o.cache))
         throw IoError(o.cache + ": --cache needs a directory");
+    // The output's directory is created (like out/ in `-o out/frame_%03d.png`) when the first frame is written.
     const fs::path out_dir = fs::absolute(frame_name(o.output, 1)).parent_path();
-    if (!fs::is_directory(out_dir)) throw IoError(o.output + ": directory " + out_dir.string() + " does not exist");
+    if (fs::exists(out_dir) && !fs::is_directory(out_dir)) throw IoError(o.output + ": " + out_dir.string() + " is not a directory");
     if (!o.frames.empty() && o.frame != 0) throw InvalidArgument("--frame and --frames: give one of them");
 
     const Scene scene = load_scene(o.scene);
@@ -214,6 +215,7 @@ int run_render(RenderOptions o)
             write_passes(sequence ? fs::path(o.passes) / sub : fs::path(o.passes), p);
         }
         const std::string out = frame_name(o.output, k);
+        fs::create_directories(fs::absolute(out).parent_path());
         if (out_format == io::FileFormat::png) io::write_png(out, with_alpha(p.color));
         else io::write_exr(out, with_alpha(p.color));
         ++rendered;
