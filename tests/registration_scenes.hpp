@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "celkit/core/image.hpp"
+#include "celkit/core/scene.hpp"
 
 namespace celkit::test::registration_scenes {
 
 using Ink = std::function<float(float, float)>;  // signed distance to the strokes (negative inside)
+using Motion = std::function<ScenePoint(ScenePoint)>;
 
 inline ImageF draw(int w, int h, const Ink& ink)
 {
@@ -69,6 +72,23 @@ inline ImageU8 scene_mask(int w, int h)
             m.at(x, y) = in ? 1 : 0;
         }
     return m;
+}
+
+struct Case {
+    ImageF source, target;
+    ImageU8 mask;
+};
+
+// Target = the source drawing carried by the motion (drawn through its inverse).
+inline Case make_case(int w, int h, const Ink& ink, const Motion& inverse, ImageU8 mask)
+{
+    return {draw(w, h, ink),
+            draw(w, h,
+                 [&](float x, float y) {
+                     const ScenePoint p = inverse({x, y});
+                     return ink(p.x, p.y);
+                 }),
+            std::move(mask)};
 }
 
 }  // namespace celkit::test::registration_scenes

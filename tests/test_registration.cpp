@@ -19,7 +19,6 @@ namespace {
 using namespace registration_scenes;
 
 using track::RegistrationParams;
-using Motion = std::function<ScenePoint(ScenePoint)>;
 
 // White paper with anti-aliased ink, as in test_lazybrush.cpp: coverage falls off over one pixel.
 
@@ -46,23 +45,6 @@ Errors endpoint_errors(const track::Registration& reg, const ImageF& source, con
     if (e.all_n) e.all /= double(e.all_n);
     if (e.line_n) e.line /= double(e.line_n);
     return e;
-}
-
-struct Case {
-    ImageF source, target;
-    ImageU8 mask;
-};
-
-// Target = the source drawing carried by the motion (drawn through its inverse).
-Case make_case(int w, int h, const Ink& ink, const Motion& inverse, ImageU8 mask)
-{
-    return {draw(w, h, ink),
-            draw(w, h,
-                 [&](float x, float y) {
-                     const ScenePoint p = inverse({x, y});
-                     return ink(p.x, p.y);
-                 }),
-            std::move(mask)};
 }
 
 track::Registration run(const Case& c, const std::vector<track::RegistrationPin>& pins = {},

@@ -23,28 +23,10 @@ namespace {
 using namespace registration_scenes;
 
 using track::RegistrationParams;
-using Motion = std::function<ScenePoint(ScenePoint)>;
 
 // Corner tolerances GPU vs CPU, px (measured on lavapipe: see the report printed by each test).
 constexpr double kMaxCornerError = 0.25;
 constexpr double kMeanCornerError = 0.05;
-
-
-struct Case {
-    ImageF source, target;
-    ImageU8 mask;
-};
-
-Case make_case(int w, int h, const Ink& ink, const Motion& inverse, ImageU8 mask)
-{
-    return {draw(w, h, ink),
-            draw(w, h,
-                 [&](float x, float y) {
-                     const ScenePoint p = inverse({x, y});
-                     return ink(p.x, p.y);
-                 }),
-            std::move(mask)};
-}
 
 struct Errors {
     double line = 0, all = 0;

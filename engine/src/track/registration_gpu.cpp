@@ -24,10 +24,13 @@
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/distance.hpp"
 #include "celkit/track/registration.hpp"
+#include "distance_field.hpp"
 
 namespace celkit::track {
 
 namespace {
+
+using detail::DistanceField;
 
 namespace k = gpu::kernels;
 using gpu::Access;
@@ -43,29 +46,8 @@ void check(const ImageF& source, const ImageU8& mask, const ImageF& target, cons
                               std::to_string(kRegistrationGpuMaxRadius + 1));
 }
 
-// The clamped target distance field (the GPU exact EDT); reads as DistanceField of the CPU reference.
-struct Field {
-    int w = 0, h = 0;
-    float outside = 0.0f;
-    std::vector<float> d;
 
-    float nearest(int x, int y) const
-    {
-        if (x < 0 || y < 0 || x >= w || y >= h) return outside;
-        return d[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
-    }
-    float bilinear(float px, float py) const
-    {
-        const float sx = px - 0.5f, sy = py - 0.5f;
-        const float fx = std::floor(sx), fy = std::floor(sy);
-        const int x = static_cast<int>(fx), y = static_cast<int>(fy);
-        const float u = sx - fx, v = sy - fy;
-        const float a = nearest(x, y), b = nearest(x + 1, y), c = nearest(x, y + 1), e = nearest(x + 1, y + 1);
-        return (1 - v) * ((1 - u) * a + u * b) + v * ((1 - u) * c + u * e);
-    }
-};
-
-Field target_field(const ImageF& target, const RegistrationParams& params, float max_distance, gpu::Context& context,
+DistanceField target_field(const ImageF& target, const RegistrationParams& params, float max_distance, gpu::Context& context,
                    std::vector<gpu::PassTime>* pass_times)
 {
     ops::DistanceParams dp;
@@ -74,7 +56,7 @@ Field target_field(const ImageF& target, const RegistrationParams& params, float
     dp.allow_empty = true;  // a target without lines: every displacement costs the same
     const ops::DistanceResult r =
         ops::distance_transform_gpu(ops::features_below(target, params.line_threshold), dp, context, pass_times);
-    Field f;
+    DistanceField f;
     f.w = target.width();
     f.h = target.height();
     f.outside = std::min(params.outside_distance, max_distance);
@@ -253,7 +235,7 @@ Registration register_frames_gpu(const ImageF& source, const ImageU8& mask, cons
         throw InvalidArgument("registration: too many lattice corners for one GPU dispatch (use a larger cell)");
     out.line_pixels = static_cast<int>(s.uv.size() / 2);
 
-    const Field field = target_field(target, params, max_distance, context, pass_times);
+    const DistanceField field = target_field(target, params, max_distance, context, pass_times);
 
     k::RegistrationPush push{};
     push.cells = static_cast<std::int32_t>(n_cells);
