@@ -46,6 +46,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/gradient.cpp
   src/render/composite_cpu.cpp
   src/render/composite_gpu.cpp
+  src/render/surface_gpu.cpp
   src/render/frame.cpp
   src/track/lattice.cpp
   src/track/registration_cpu.cpp

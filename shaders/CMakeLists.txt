@@ -12,6 +12,7 @@ celkit_add_shaders(celkit_shaders
   distance_jfa.comp
   distance_signed.comp
   laplace_setup.comp
+  laplace_unpad.comp
   laplace_aggregate.comp
   laplace_attach.comp
   laplace_coarsen.comp
@@ -31,6 +32,9 @@ celkit_add_shaders(celkit_shaders
   laplace_scalars.comp
   texture_sample.comp
   composite.comp
+  normals_complete.comp
+  rounding_weights.comp
+  compose_coords.comp
   registration_match.comp
   registration_fill.comp
   registration_fit.comp

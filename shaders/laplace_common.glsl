@@ -16,12 +16,21 @@
 #include "common.glsl"
 #include "laplace_state.glsl"
 
+// The level kernels' push constants (LaplacePush); the kernels that read or write full-frame images
+// through a window declare LAPLACE_WINDOW_PUSH first and get LaplaceWindowPush instead.
+#ifdef LAPLACE_WINDOW_PUSH
+layout(push_constant) uniform Push {
+    int width, height, channels, mode;
+    int in_x0, in_y0, in_width, in_height;  // the level-0 box inside the full-frame images
+} pc;
+#else
 layout(push_constant) uniform Push {
     int width, height, channels, mode;
     int coarse_width, coarse_height;
     float omega;
     int parity;
 } pc;
+#endif
 
 const uint KIND_OUTSIDE = 0u, KIND_FREE = 1u, KIND_DIRICHLET = 2u;
 const int LEFT = 0, RIGHT = 1, UP = 2, DOWN = 3, SINK = 4;  // coefficient planes

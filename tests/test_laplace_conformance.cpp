@@ -9,6 +9,8 @@
 #include <random>
 
 #include "celkit/gpu/context.hpp"
+#include "celkit/gpu/gpu_image.hpp"
+#include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/laplace.hpp"
 #include "gpu_test.hpp"
 
@@ -251,6 +253,83 @@ TEST_F(LaplaceGpu, DegenerateGrids)
     LaplaceProblem p = ops::make_laplace_problem(5, 3, 1);
     std::fill(p.kind.data().begin(), p.kind.data().end(), kOutside);
     EXPECT_TRUE(ops::solve_laplace_gpu(p, {}, context()).report.converged);
+}
+
+// The device-resident solve (the render's GPU path) against the host solve of the same problem: a
+// domain inside a bigger frame (box offset, sizes off the workgroup multiples), weights from a device
+// image while the host problem only marks the edges, outside pixels of the solution image left as
+// they were, a 3-channel solve into a 4-channel image, a warm start from a device image, and a
+// Dirichlet-only problem.
+TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
+{
+    const int w = 173, h = 131;
+    const LaplaceProblem inner = cartoon_problem(101, 77, 3, 5);
+    LaplaceProblem p = ops::make_laplace_problem(w, h, 3);
+    std::fill(p.kind.data().begin(), p.kind.data().end(), kOutside);
+    p.weights = ImageF(w, h, 2, 0.0f);
+    p.rhs = ImageF(w, h, 3, 0.0f);
+    const int ox = 37, oy = 29;
+    for (int y = 0; y < inner.height(); ++y)
+        for (int x = 0; x < inner.width(); ++x) {
+            p.kind.at(ox + x, oy + y) = inner.kind.at(x, y);
+            for (int c = 0; c < 2; ++c)
+                p.weights.at(ox + x, oy + y, c) = (c == 0 ? x + 1 < inner.width() : y + 1 < inner.height()) ? inner.weights.at(x, y, c) : 0.0f;
+            for (int c = 0; c < 3; ++c) {
+                p.values.at(ox + x, oy + y, c) = inner.values.at(x, y, c);
+                p.rhs.at(ox + x, oy + y, c) = inner.rhs.at(x, y, c);
+            }
+        }
+    const auto host = ops::solve_laplace(p, {}, ops::Exec::gpu(context()));
+    ASSERT_TRUE(host.report.converged);
+
+    LaplaceProblem pattern = p;  // the host side only knows which edges exist
+    for (float& v : pattern.weights.data()) v = v > 0.0f ? 1.0f : 0.0f;
+    gpu::GpuImage weights(context(), w, h, 2), solution(context(), w, h, 4);
+    ImageF sentinel(w, h, 4, -7.0f);
+    auto rec = std::make_unique<gpu::Recorder>(context());
+    gpu::upload(*rec, weights, p.weights);
+    gpu::upload(*rec, solution, sentinel);
+    const ops::LaplaceReport report = ops::solve_laplace_gpu(pattern, {}, rec, {&weights, nullptr, &solution});
+    ImageF got;
+    gpu::download(*rec, solution, got);
+    rec->submit();
+    EXPECT_TRUE(report.converged);
+    EXPECT_EQ(report.gauge_components, host.report.gauge_components);
+    EXPECT_LE(range_error(p, got, host.solution), 1e-4);
+    for (std::size_t i = 0; i < p.kind.plane_size(); ++i) {
+        if (p.kind.data()[i] == kOutside)
+            for (int c = 0; c < 4; ++c) ASSERT_EQ(got.plane(c)[i], -7.0f) << "outside pixel " << i;
+        ASSERT_EQ(got.plane(3)[i], -7.0f) << "channel 3 is not the problem's";
+    }
+
+    // Warm start from the device image of the solution: converged at once, same answer.
+    gpu::GpuImage initial(context(), w, h, 3);
+    rec = std::make_unique<gpu::Recorder>(context());
+    gpu::upload(*rec, initial, host.solution);
+    const ops::LaplaceReport warm = ops::solve_laplace_gpu(pattern, {}, rec, {&weights, &initial, &solution});
+    gpu::download(*rec, solution, got);
+    rec->submit();
+    EXPECT_LE(warm.iterations, 1);
+    EXPECT_LE(range_error(p, got, host.solution), 1e-4);
+
+    // Dirichlet pixels only: their values land, nothing else changes.
+    LaplaceProblem only = ops::make_laplace_problem(w, h, 1);
+    std::fill(only.kind.data().begin(), only.kind.data().end(), kOutside);
+    only.kind.at(50, 60) = kDirichlet;
+    only.values.at(50, 60) = 4.5f;
+    gpu::GpuImage one(context(), w, h, 1);
+    rec = std::make_unique<gpu::Recorder>(context());
+    gpu::upload(*rec, one, ImageF(w, h, 1, 1.0f));
+    EXPECT_TRUE(ops::solve_laplace_gpu(only, {}, rec, {nullptr, nullptr, &one}).converged);
+    gpu::download(*rec, one, got);
+    rec->submit();
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) ASSERT_EQ(got.at(x, y), x == 50 && y == 60 ? 4.5f : 1.0f);
+    // Refused: a solution image of the wrong size, weights with one channel.
+    gpu::GpuImage small(context(), w - 1, h, 4);
+    rec = std::make_unique<gpu::Recorder>(context());
+    EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, rec, {&weights, nullptr, &small}), InvalidArgument);
+    EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, rec, {&one, nullptr, &solution}), InvalidArgument);
 }
 
 TEST_F(LaplaceGpu, TightToleranceWithoutFloat64IsRefusedOrMet)

@@ -155,6 +155,17 @@ TEST_F(RenderFrame, CpuAndGpuAgreePerPass)
     expect_passes_match(c, g);
     // Textured body pixels are not flat: rounding moved their coordinates.
     EXPECT_GT(std::abs(c.uv.at(15, 40, 0) - 15.5f), 0.05f);
+    // Carried coordinates (a later frame of an animation): a smooth warp of the identity.
+    ImageF coords(s.label_image.width(), s.label_image.height(), 2);
+    for (int y = 0; y < coords.height(); ++y)
+        for (int x = 0; x < coords.width(); ++x) {
+            coords.at(x, y, 0) = 0.9f * x + 3.0f + 2.0f * std::sin(0.05f * y);
+            coords.at(x, y, 1) = 1.1f * y - 2.0f + 0.02f * x;
+        }
+    const render::FramePasses cc = cpu.render(2, s.lineart, s.label_image, s.depth, st, nullptr, {}, &coords);
+    const render::FramePasses gc = gpu_r.render(2, s.lineart, s.label_image, s.depth, st, nullptr, {}, &coords);
+    expect_passes_match(cc, gc);
+    EXPECT_GT(max_abs_diff(cc.uv, c.uv), 1.0f);  // the carried coordinates did change the uv pass
 }
 
 TEST_F(RenderFrame, BundledSampleCpuAndGpuAgree)

@@ -2,13 +2,17 @@
 // a disc in front of the paper gets the hemisphere (n = ((x, y) / R, sqrt(1 - r^2 / R^2))), a disc
 // partly covered by a nearer rectangle keeps smooth normals under the occluder's border (no false
 // rim), and rounding pulls coordinates toward the centre and compresses them at the rim, leaving the
-// identity at strength 0. Each on the CPU (direct solve) and the GPU (multigrid), and CPU vs GPU.
+// identity at strength 0. Each on the CPU (direct solve) and the GPU (multigrid), and CPU vs GPU; the
+// GPU surface passes between the solves (render/surface_gpu.hpp) against their CPU references.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "celkit/render/normals.hpp"
 #include "celkit/render/rounding.hpp"
+#include "celkit/render/surface_gpu.hpp"
+#include "celkit/gpu/recorder.hpp"
 #include "gpu_test.hpp"
 
 namespace celkit::test {
@@ -149,6 +153,77 @@ TEST_F(RenderSurface, RoundingCompressesTowardTheSilhouette)
         EXPECT_LT(centre_step, 0.9f);  // magnified in the middle ...
         EXPECT_GT(rim_step, 1.5f);     // ... compressed at the rim
     }
+}
+
+// The three surface kernels on a 93 x 71 frame (not a multiple of the 8 x 8 workgroup) against their
+// CPU references, on the same inputs: normals from a random (nx, ny) (some outside the unit disc), the
+// rounding weights from those normals, and the uv pass from random rounded positions and carried
+// coordinates, with and without each. Tolerance 1e-5 (fp32 rounding of sqrt and the bilinear sums).
+TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
+{
+    const int w = 93, h = 71;
+    const ImageI32 labels = disc_image(w, h, 40.0f, 35.0f, 30.0f, 60);
+    const std::vector<Label> scene_labels = disc_labels();
+    const render::DepthLayers layers = render::resolve_depth(labels, scene_labels, {});
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> unit(-0.8f, 0.8f), jitter(-3.0f, 3.0f);
+    ImageF nxy(w, h, 2);
+    for (float& v : nxy.data()) v = unit(rng);
+    ImageF rounded = render::identity_coords(w, h), coords = render::identity_coords(w, h);
+    for (float& v : rounded.data()) v += jitter(rng);
+    for (float& v : coords.data()) v = 0.5f * v + jitter(rng);
+    const render::RoundingDomain domain = render::rounding_domain(layers, scene_labels, 0.7f);
+    ASSERT_GT(domain.problem.width(), 0);
+
+    const ImageF normals = render::complete_normals(nxy, render::shaded_mask(layers, scene_labels));
+    const ImageF weights = render::rounding_weights(domain, normals);
+    gpu::Context& ctx = context();
+    gpu::GpuImage g_nxy(ctx, w, h, 2), g_normals(ctx, w, h, 3), g_scale(ctx, w, h, 1), g_weights(ctx, w, h, 2);
+    gpu::GpuImage g_rounded(ctx, w, h, 2), g_coords(ctx, w, h, 2), g_uv(ctx, w, h, 2);
+    gpu::Recorder rec(ctx);
+    gpu::Buffer label_bits(ctx, labels.plane_size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           gpu::MemoryUsage::device_local);
+    rec.upload(label_bits, std::as_bytes(labels.data()));
+    const gpu::Buffer& flags = rec.constants(render::surface_flags(scene_labels));
+    gpu::upload(rec, g_nxy, nxy);
+    gpu::upload(rec, g_scale, domain.scale);
+    gpu::upload(rec, g_rounded, rounded);
+    gpu::upload(rec, g_coords, coords);
+    render::complete_normals_gpu(rec, label_bits, flags, g_nxy, g_normals);
+    render::rounding_weights_gpu(rec, label_bits, flags, g_scale, g_normals, g_weights);
+    ImageF got_normals, got_weights, got_uv[4];
+    gpu::download(rec, g_normals, got_normals);
+    gpu::download(rec, g_weights, got_weights);
+    rec.submit();
+    // The uv pass in its four modes, each in its own recording (one output image).
+    for (int mode = 0; mode < 4; ++mode) {
+        gpu::Recorder r(ctx);
+        const gpu::Buffer& f = r.constants(render::surface_flags(scene_labels));
+        render::compose_coords_gpu(r, label_bits, f, mode & 1 ? &g_rounded : nullptr, mode & 2 ? &g_coords : nullptr, g_uv);
+        gpu::download(r, g_uv, got_uv[mode]);
+        r.submit();
+    }
+    auto max_diff = [](const ImageF& a, const ImageF& b) {
+        double m = 0.0;
+        for (std::size_t i = 0; i < a.data().size(); ++i) m = std::max(m, double(std::abs(a.data()[i] - b.data()[i])));
+        return m;
+    };
+    EXPECT_LE(max_diff(got_normals, normals), 1e-5);
+    EXPECT_LE(max_diff(got_weights, weights), 1e-5);
+    // CPU references of the four modes: the identity stands for a missing input.
+    const ImageF id = render::identity_coords(w, h);
+    auto cpu_uv = [&](const ImageF& r, const ImageF* c) {
+        if (c) return render::compose_coords(r, *c, labels, scene_labels);
+        ImageF out = id;  // no carried coordinates: r in texture labels, the identity elsewhere
+        for (std::size_t i = 0; i < labels.plane_size(); ++i)
+            if (scene_labels[static_cast<std::size_t>(labels.data()[i])].kind == LabelKind::texture)
+                for (int ch = 0; ch < 2; ++ch) out.plane(ch)[i] = r.plane(ch)[i];
+        return out;
+    };
+    EXPECT_LE(max_diff(got_uv[0], cpu_uv(id, nullptr)), 1e-5);
+    EXPECT_LE(max_diff(got_uv[1], cpu_uv(rounded, nullptr)), 1e-5);
+    EXPECT_LE(max_diff(got_uv[2], cpu_uv(id, &coords)), 1e-5);
+    EXPECT_LE(max_diff(got_uv[3], cpu_uv(rounded, &coords)), 1e-5);
 }
 
 }  // namespace

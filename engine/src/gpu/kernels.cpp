@@ -25,6 +25,7 @@
 #include "celkit/shaders/laplace_restrict.spv.h"
 #include "celkit/shaders/laplace_scalars.spv.h"
 #include "celkit/shaders/laplace_setup.spv.h"
+#include "celkit/shaders/laplace_unpad.spv.h"
 #include "celkit/shaders/laplace_update.spv.h"
 #include "celkit/shaders/log_cols.spv.h"
 #include "celkit/shaders/log_negative_mask.spv.h"
@@ -33,6 +34,9 @@
 
 #include "celkit/shaders/texture_sample.spv.h"
 #include "celkit/shaders/composite.spv.h"
+#include "celkit/shaders/normals_complete.spv.h"
+#include "celkit/shaders/rounding_weights.spv.h"
+#include "celkit/shaders/compose_coords.spv.h"
 
 #include "celkit/shaders/registration_corners.spv.h"
 #include "celkit/shaders/registration_deform.spv.h"
@@ -76,6 +80,7 @@ constexpr std::array<std::uint32_t, 3> kRow{64, 1, 1};
 constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
 }  // namespace
 const KernelDecl laplace_setup{"laplace_setup", celkit_spirv_laplace_setup, {B, B, B, B, B, B, B, B}, kLaplacePush, kRow};
+const KernelDecl laplace_unpad{"laplace_unpad", celkit_spirv_laplace_unpad, {B, B, B}, kLaplacePush, kRow};
 const KernelDecl laplace_aggregate{"laplace_aggregate", celkit_spirv_laplace_aggregate, {B, B}, kLaplacePush, kRow};
 const KernelDecl laplace_attach{"laplace_attach", celkit_spirv_laplace_attach, {B, B, B}, kLaplacePush, kRow};
 const KernelDecl laplace_coarsen{"laplace_coarsen", celkit_spirv_laplace_coarsen, {B, B, B}, kLaplacePush, kRow};
@@ -103,6 +108,9 @@ const KernelDecl texture_sample{"texture_sample", celkit_spirv_texture_sample,
 // Compositing: one lane per pixel, 8 x 8.
 const KernelDecl composite{"composite", celkit_spirv_composite, {BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B},
                            sizeof(CompositePush), {8, 8, 1}};
+const KernelDecl normals_complete{"normals_complete", celkit_spirv_normals_complete, {B, B, B, B}, sizeof(SurfacePush), {8, 8, 1}};
+const KernelDecl rounding_weights{"rounding_weights", celkit_spirv_rounding_weights, {B, B, B, B, B}, sizeof(SurfacePush), {8, 8, 1}};
+const KernelDecl compose_coords{"compose_coords", celkit_spirv_compose_coords, {B, B, B, B, B}, sizeof(SurfacePush), {8, 8, 1}};
 
 // Registration: block matching one workgroup of 64 lanes per cell (LANES in registration_match.comp),
 // the empty-cell fill and the movement sum one workgroup of 256 (LANES in registration_movement.comp),

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "celkit/gpu/context.hpp"
+#include "celkit/gpu/gpu_image.hpp"
 #include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
@@ -63,16 +64,28 @@ struct Level {
     VkDeviceSize plane_quads() const { return VkDeviceSize{static_cast<std::uint32_t>(quads_per_row() * height)}; }
 };
 
+// The level-0 box inside the problem's images: the whole problem unless the solve is device-resident.
+struct Box {
+    int x0 = 0, y0 = 0, width = 0, height = 0;
+};
+
 class GpuSolver {
 public:
+    // Host mode (`external` null): the problem is the box, the solution is read back. Device mode: the
+    // problem and `io` are full-frame, the level is `box`, the solution is written into io.solution in a
+    // recording left in *external (which also holds the caller's earlier work for the first submit).
     GpuSolver(gpu::Context& context, const LaplaceProblem& problem, const LaplaceParams& params,
-              std::vector<gpu::PassTime>* times)
+              std::vector<gpu::PassTime>* times, Box box = {}, const LaplaceDeviceIo* io = nullptr,
+              std::unique_ptr<gpu::Recorder>* external = nullptr)
         : context_(context),
           problem_(problem),
           params_(params),
           times_(times),
-          width_(problem.width()),
-          height_(problem.height()),
+          box_(external ? box : Box{0, 0, problem.width(), problem.height()}),
+          io_(io),
+          external_(external),
+          width_(box_.width),
+          height_(box_.height),
           channels_(problem.channels())
     {
         const auto& caps = context.caps();
@@ -99,8 +112,18 @@ public:
             run_jacobi(result);
         else
             run_multigrid(result);
-        result.solution = unpad();
+        if (!external_) result.solution = unpad();
         return result;
+    }
+
+    // Device mode without free pixels: the Dirichlet values into io.solution (recorded, not submitted).
+    void write_dirichlet()
+    {
+        auto rec = first_recorder();
+        record_level0(*rec);
+        for (Buffer* b : {&levels_[0].coef, &c_, &dummy_}) (void)rec->transient<Buffer>(std::move(*b));
+        rec_unpad(*rec);
+        *external_ = std::move(rec);
     }
 
 private:
@@ -205,6 +228,39 @@ private:
     {
         return std::make_unique<gpu::Recorder>(context_, times_ ? 4096u : 0u);
     }
+    // The first recording: the caller's in device mode (its earlier work rides along).
+    std::unique_ptr<gpu::Recorder> first_recorder() const { return external_ ? std::move(*external_) : recorder(); }
+
+    k::LaplaceWindowPush window_push(int mode) const
+    {
+        return {width_, height_, channels_, mode, box_.x0, box_.y0, problem_.width(), problem_.height()};
+    }
+
+    // The end of a solve: host mode reads the solution back in `rec`; device mode leaves a fresh
+    // recording with the solution's copy into io.solution for the caller.
+    void finish_solution(gpu::Recorder& rec)
+    {
+        if (!external_) {
+            download_solution(rec);
+            return;
+        }
+        *external_ = recorder();
+        rec_unpad(**external_);
+    }
+
+    // The copy into io.solution. The recording outlives the solver: it takes over the buffers it reads.
+    void rec_unpad(gpu::Recorder& rec)
+    {
+        const Buffer& kind = rec.transient<Buffer>(std::move(kind_));
+        const Buffer& x = rec.transient<Buffer>(std::move(x_));
+        rec.dispatch(k::laplace_unpad,
+                     {Binding::buffer(kind, Access::read), Binding::buffer(x, Access::read),
+                      Binding::buffer(io_->solution->buffer(), Access::read_write)},
+                     window_push(0),
+                     gpu::groups_for(k::laplace_unpad, static_cast<std::uint32_t>(width_),
+                                     static_cast<std::uint32_t>(height_)),
+                     "laplace_unpad");
+    }
 
     void submit(gpu::Recorder& rec)
     {
@@ -233,17 +289,21 @@ private:
 
     // ---- recording ----
 
-    void record_setup(gpu::Recorder& rec)
+    // Level 0 from the problem's images (full-frame in device mode), read through the box.
+    void record_level0(gpu::Recorder& rec)
     {
-        const std::size_t count = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-        const Buffer& kind = rec.transient<Buffer>(make_buffer(context_, (count + 3) / 4 * 4));
-        rec.upload(kind, std::as_bytes(problem_.kind.data()));
-        const Buffer& weights = rec.transient<Buffer>(make_buffer(context_, count * 2 * sizeof(float)));
-        if (problem_.weights.empty()) {
-            const std::vector<float> ones(count * 2, 1.0f);
-            rec.upload(weights, std::as_bytes(std::span<const float>(ones)));
-        } else {
-            rec.upload(weights, std::as_bytes(problem_.weights.data()));
+        const std::size_t count = problem_.kind.plane_size();
+        kind_ = make_buffer(context_, (count + 3) / 4 * 4);  // kept: laplace_unpad reads it
+        rec.upload(kind_, std::as_bytes(problem_.kind.data()));
+        const Buffer* weights = io_ && io_->weights ? &io_->weights->buffer() : nullptr;
+        if (!weights) {
+            weights = &rec.transient<Buffer>(make_buffer(context_, count * 2 * sizeof(float)));
+            if (problem_.weights.empty()) {
+                const std::vector<float> ones(count * 2, 1.0f);
+                rec.upload(*weights, std::as_bytes(std::span<const float>(ones)));
+            } else {
+                rec.upload(*weights, std::as_bytes(problem_.weights.data()));
+            }
         }
         const VkDeviceSize input_bytes = count * static_cast<std::size_t>(channels_) * sizeof(float);
         const Buffer& values = rec.transient<Buffer>(make_buffer(context_, input_bytes));
@@ -256,18 +316,26 @@ private:
             flags |= 1;
         }
         const Buffer* initial = &dummy_;
-        if (params_.initial) {
+        if (io_ && io_->initial) {
+            initial = &io_->initial->buffer();
+            flags |= 2;
+        } else if (params_.initial) {
             initial = &rec.transient<Buffer>(make_buffer(context_, input_bytes));
             rec.upload(*initial, std::as_bytes(params_.initial->data()));
             flags |= 2;
         }
         Level& l0 = levels_[0];
         rec.dispatch(k::laplace_setup,
-                     {Binding::buffer(kind, Access::read), Binding::buffer(weights, Access::read),
+                     {Binding::buffer(kind_, Access::read), Binding::buffer(*weights, Access::read),
                       Binding::buffer(values, Access::read), Binding::buffer(*rhs, Access::read),
                       Binding::buffer(*initial, Access::read), Binding::buffer(l0.coef, Access::write),
                       Binding::buffer(c_, Access::write), Binding::buffer(x_, Access::write)},
-                     push(l0, flags), cell_groups(l0, true), "laplace_setup");
+                     window_push(flags), cell_groups(l0, true), "laplace_setup");
+    }
+
+    void record_setup(gpu::Recorder& rec)
+    {
+        record_level0(rec);
         for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
             const Level& fine = levels_[l];
             const Level& coarse = levels_[l + 1];
@@ -498,7 +566,7 @@ private:
         const double inner_tol = kInnerMargin * params_.tolerance;
         int total = 0;
         double previous = INFINITY;
-        auto rec = recorder();
+        auto rec = first_recorder();
         record_setup(*rec);
         record_residual(*rec, mixed_);
         for (int outer = 0;; ++outer) {
@@ -532,13 +600,15 @@ private:
                 record_residual(*rec, false);
             }
             download_state(*rec, state_, state_host_);
-            download_solution(*rec);
+            if (!external_) download_solution(*rec);
             submit(*rec);
             const double rel = relative(state_host_);
             result.report.relative_residual = rel;
             result.report.iterations = total;
-            if (rel <= params_.tolerance || outer + 1 >= kMaxOuter || total >= max_total || !(rel < 0.5 * previous))
+            if (rel <= params_.tolerance || outer + 1 >= kMaxOuter || total >= max_total || !(rel < 0.5 * previous)) {
+                if (external_) finish_solution(*rec);
                 break;
+            }
             previous = rel;
             rec = recorder();  // next refinement step from the residual just computed into r
         }
@@ -550,7 +620,7 @@ private:
         const int max_total = params_.max_iterations > 0 ? params_.max_iterations : 20000;
         const int chunk = std::max(2, (params_.check_every > 0 ? params_.check_every : 100) / 2 * 2);  // even
         const Level& l0 = levels_[0];
-        auto rec = recorder();
+        auto rec = first_recorder();
         record_setup(*rec);
         int total = 0;
         const Buffer* cur = &x_;
@@ -578,9 +648,13 @@ private:
             if (rel <= params_.tolerance || total >= max_total || !std::isfinite(rel)) break;
             rec = recorder();
         }
-        rec = recorder();
-        download_solution(*rec);
-        submit(*rec);
+        if (external_) {
+            finish_solution(*rec);
+        } else {
+            rec = recorder();
+            download_solution(*rec);
+            submit(*rec);
+        }
         result.report.converged = result.report.relative_residual <= params_.tolerance;
     }
 
@@ -588,16 +662,75 @@ private:
     const LaplaceProblem& problem_;
     const LaplaceParams& params_;
     std::vector<gpu::PassTime>* times_;
+    Box box_;
+    const LaplaceDeviceIo* io_;
+    std::unique_ptr<gpu::Recorder>* external_;
     int width_, height_, channels_;
     bool mixed_ = false;
     std::vector<Level> levels_;
-    Buffer c_, x_, e_, r_, z_, z_alt_, p_, q_, x64_, state_, dummy_, partials_;
+    Buffer c_, x_, e_, r_, z_, z_alt_, p_, q_, x64_, state_, dummy_, partials_, kind_;
     std::vector<float> padded_;  // the level-0 solution as read back
     std::uint32_t groups0_ = 0;
     k::LaplaceState state_host_{};
 };
 
 }  // namespace
+
+LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params,
+                                std::unique_ptr<gpu::Recorder>& rec, const LaplaceDeviceIo& io,
+                                std::vector<gpu::PassTime>* pass_times)
+{
+    validate(problem);
+    if (params.method != LaplaceMethod::multigrid && params.method != LaplaceMethod::jacobi)
+        throw InvalidArgument(std::string("laplace: method ") + laplace_method_name(params.method) +
+                              " runs on the CPU backend (GPU: multigrid or jacobi)");
+    if (!(params.tolerance > 0.0)) throw InvalidArgument("laplace: tolerance must be positive");
+    if (!rec) throw InvalidArgument("laplace: the device-resident solve needs a recording to continue");
+    const int w = problem.width(), h = problem.height(), channels = problem.channels();
+    auto fits = [&](const gpu::GpuImage* g, int min_channels, int max_channels, const char* what) {
+        if (g && (g->width() != w || g->height() != h || g->channels() < min_channels || g->channels() > max_channels))
+            throw InvalidArgument(std::string("laplace: the device ") + what + " image must be " + std::to_string(w) + "x" +
+                                  std::to_string(h) + " with " + std::to_string(min_channels) +
+                                  (min_channels == max_channels ? "" : "+") + " channels");
+    };
+    if (!io.solution) throw InvalidArgument("laplace: the device-resident solve needs a solution image");
+    fits(io.weights, 2, 2, "weights");
+    fits(io.initial, channels, channels, "initial");
+    fits(io.solution, channels, 4, "solution");
+    const ImageF* host_initial = io.initial ? nullptr : params.initial;
+    if (host_initial && (host_initial->width() != w || host_initial->height() != h || host_initial->channels() != channels))
+        throw InvalidArgument("laplace: initial guess must match the problem's size and channels");
+    LaplaceParams p = params;
+    p.initial = host_initial;
+    const GaugedProblem gauged = apply_gauge(problem, host_initial);
+    LaplaceReport report;
+    report.method = params.method;
+    report.free_pixels = gauged.free_pixels;
+    report.gauge_components = gauged.gauge_components;
+    // The level is the bounding box of the non-outside pixels (the character, not the frame).
+    Box box{w, h, 0, 0};
+    int x1 = -1, y1 = -1;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (problem.kind.at(x, y) != static_cast<std::uint8_t>(PixelKind::outside))
+                box.x0 = std::min(box.x0, x), x1 = std::max(x1, x), box.y0 = std::min(box.y0, y), y1 = std::max(y1, y);
+    if (x1 < 0) {  // nothing to write
+        report.converged = true;
+        return report;
+    }
+    box.width = x1 - box.x0 + 1;
+    box.height = y1 - box.y0 + 1;
+    GpuSolver solver(rec->context(), gauged.problem, p, pass_times, box, &io, &rec);
+    if (gauged.free_pixels == 0) {
+        solver.write_dirichlet();
+        report.converged = true;
+        return report;
+    }
+    LaplaceReport solved = solver.run().report;
+    solved.free_pixels = gauged.free_pixels;
+    solved.gauge_components = gauged.gauge_components;
+    return solved;
+}
 
 LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Context& context,
                                 std::vector<gpu::PassTime>* pass_times)

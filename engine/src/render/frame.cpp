@@ -1,5 +1,8 @@
-// FrameRenderer (render/frame.hpp): the stages of one frame, their reuse and warm starts, and the one
-// GPU submit of texturing and compositing.
+// FrameRenderer (render/frame.hpp): the stages of one frame, their reuse and warm starts. On the GPU the
+// frame stays on the device from the upload of its labels to the readback of its passes: the solves
+// write their solutions into resident images, the surface passes (render/surface_gpu.hpp) read them
+// there, and the recording continues through the solvers' submits (which they need for their residual
+// checks) to one final submit of texturing, compositing and the readbacks.
 #include "celkit/render/frame.hpp"
 
 #include <algorithm>
@@ -17,19 +20,23 @@
 #include "celkit/render/gradient.hpp"
 #include "celkit/render/normals.hpp"
 #include "celkit/render/rounding.hpp"
+#include "celkit/render/surface_gpu.hpp"
 
 namespace celkit::render {
 
-// The GPU backend's resident passes and textures (render() keeps them between calls).
+// The GPU backend's resident frame (render() keeps it between calls). The *_valid flags say an image
+// holds the solution for the last rendered frame (labels, depth, coordinates and rounding strength).
 struct FrameRenderer::GpuResident {
     int width = 0, height = 0;
-    bool valid = false;  // holds the last rendered surface
-    std::unique_ptr<gpu::GpuImage> ink, depth, blurred, normals, uv, base, color, shade, ao;
+    bool valid = false;  // the composite's inputs hold the last rendered surface
+    bool nxy_valid = false, rounded_valid = false, gradient_valid = false;
+    std::unique_ptr<gpu::GpuImage> ink, depth, blurred, nxy, normals, scale, weights, rounded, coords, uv, gradient, base;
+    std::unique_ptr<gpu::GpuImage> color, shade, ao;
     float blurred_radius = -1.0f;  // the occlusion radius `blurred` holds the depth blur of (-1: none)
-    std::unique_ptr<gpu::Buffer> labels;
+    std::unique_ptr<gpu::Buffer> labels, flags;  // flags: surface_flags() of the renderer's labels
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
     std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
-    ImageF ink_host, base_host;
+    ImageF ink_host, base_host, normals_host, uv_host;       // what the device holds, as last read back
 };
 
 FrameRenderer::~FrameRenderer() = default;
@@ -78,39 +85,6 @@ ImageF expand_to_rgb(const ImageF& ink)
     return rgb;
 }
 
-// uv(x) = coords at the rounded position r(x), bilinear over the pixels of x's label (weights
-// renormalised; the nearest pixel's value when none of the four has it).
-ImageF compose_coords(const ImageF& rounded, const ImageF& coords, const ImageI32& labels, const std::vector<Label>& scene_labels)
-{
-    const int w = labels.width(), h = labels.height();
-    ImageF out = rounded;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const int l = labels.at(x, y);
-            if (scene_labels[static_cast<std::size_t>(l)].kind != LabelKind::texture) {
-                out.at(x, y, 0) = coords.at(x, y, 0), out.at(x, y, 1) = coords.at(x, y, 1);
-                continue;
-            }
-            const float fx = rounded.at(x, y, 0) - 0.5f, fy = rounded.at(x, y, 1) - 0.5f;
-            const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-            const float ax = fx - static_cast<float>(x0), ay = fy - static_cast<float>(y0);
-            float sum = 0.0f, u = 0.0f, v = 0.0f;
-            for (int dy = 0; dy < 2; ++dy)
-                for (int dx = 0; dx < 2; ++dx) {
-                    const int qx = std::clamp(x0 + dx, 0, w - 1), qy = std::clamp(y0 + dy, 0, h - 1);
-                    if (labels.at(qx, qy) != l) continue;
-                    const float wt = (dx ? ax : 1.0f - ax) * (dy ? ay : 1.0f - ay);
-                    sum += wt, u += wt * coords.at(qx, qy, 0), v += wt * coords.at(qx, qy, 1);
-                }
-            if (sum > 1e-6f) {
-                out.at(x, y, 0) = u / sum, out.at(x, y, 1) = v / sum;
-            } else {
-                out.at(x, y, 0) = coords.at(x, y, 0), out.at(x, y, 1) = coords.at(x, y, 1);
-            }
-        }
-    return out;
-}
-
 }  // namespace
 
 SceneAssets load_scene_assets(const Scene& scene)
@@ -153,8 +127,10 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     std::vector<gpu::PassTime> times;
     ops::Exec exec = exec_;
     exec.pass_times = &times;
+    // On the GPU a stage's time includes the passes recorded before it that ran in its submits.
     auto finish = [&](const char* name, Clock::time_point t0) {
         st.stages.push_back({name, ms_since(t0), exec.backend == ops::Backend::gpu ? gpu_sum(times) : -1.0});
+        if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times.begin(), times.end());
         times.clear();
     };
     const bool same_frame = frame_key == key_ && last_labels_.width() == w && last_labels_.height() == h;
@@ -163,82 +139,23 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
                                     : last_coords_.empty();
     const bool same_surface = same_frame && last_depth_ == depth && same_coords &&
                               std::equal(labels.data().begin(), labels.data().end(), last_labels_.data().begin());
+    const float strength = settings.rounding.strength;
 
     FramePasses out;
     out.labels = labels;
     auto t0 = stage("depth");
     const DepthLayers layers = resolve_depth(labels, labels_, depth);
     out.depth = depth_map(layers);
+    // The gradient problem checks its stops: build it before any work so a bad stop leaves nothing done.
+    const ops::LaplaceProblem gp = gradient_problem(layers, labels_);
     finish("depth", t0);
 
-    t0 = stage("normals");
     ops::LaplaceParams params;
     params.tolerance = settings.tolerance;
-    ImageF nxy;
-    if (same_surface && !last_nxy_.empty()) {
-        nxy = last_nxy_;
-        st.normals_reused = true;
-        st.normals.converged = true;
-    } else {
-        params.initial = same_frame && !last_nxy_.empty() ? &last_nxy_ : nullptr;
-        ops::LaplaceResult r = ops::solve_laplace(normal_problem(layers, labels_), params, exec);
-        nxy = std::move(r.solution);
-        st.normals = r.report;
-    }
-    out.normals = complete_normals(nxy, shaded_mask(layers, labels_));
-    finish("normals", t0);
-
-    t0 = stage("rounding");
-    const float strength = settings.rounding.strength;
-    // Reuse before building the problem (its height field needs a distance transform).
-    const bool reuse_rounding = same_surface && strength == last_strength_ && !last_uv_.empty();
-    const ops::LaplaceProblem rp = reuse_rounding ? ops::LaplaceProblem{} : rounding_problem(layers, labels_, out.normals, strength);
-    const bool rounded_any = reuse_rounding || rp.width() != 0;
-    if (reuse_rounding) {
-        out.uv = last_uv_;
-        st.rounding_reused = true;
-        st.rounding.converged = true;
-    } else if (rp.width() == 0) {
-        out.uv = identity_coords(w, h);
-        st.rounding.converged = true;
-    } else {
-        // Cold: start from the flat coordinates (the solution at strength 0), which the rounded ones stay
-        // close to; warm: from the last ones.
-        const ImageF flat = identity_coords(w, h);
-        params.initial = same_frame && last_uv_.width() == w ? &last_uv_ : &flat;
-        ops::LaplaceResult r = ops::solve_laplace(rp, params, exec);
-        out.uv = std::move(r.solution);
-        st.rounding = r.report;
-        // Outside the textured regions the solution is 0: the identity there.
-        const ImageF id = identity_coords(w, h);
-        for (std::size_t i = 0; i < rp.kind.data().size(); ++i)
-            if (rp.kind.data()[i] == static_cast<std::uint8_t>(ops::PixelKind::outside))
-                for (int c = 0; c < 2; ++c) out.uv.data()[c * rp.kind.plane_size() + i] = id.data()[c * rp.kind.plane_size() + i];
-    }
-    ImageF rounded = out.uv;
-    if (coords) out.uv = compose_coords(rounded, *coords, labels, labels_);
-    finish("rounding", t0);
-
-    // Colour gradients: the base colours of their labels (a third solve, only when a label has stops).
-    ImageF base_in;
-    const ops::LaplaceProblem gp = gradient_problem(layers, labels_);
-    if (gp.width() != 0) {
-        t0 = stage("gradients");
-        if (same_surface && !last_gradient_.empty()) {
-            base_in = last_gradient_;
-        } else {
-            // Stops are single pixels, so the system is ill-conditioned (a small residual can still leave a
-            // visible colour error): this solve runs 100x tighter than the others (mixed precision on the GPU).
-            ops::LaplaceParams gparams = params;
-            gparams.initial = nullptr;
-            gparams.tolerance = settings.tolerance * 0.01;
-            base_in = gradient_base(layers, labels_, gp, ops::solve_laplace(gp, gparams, exec).solution);
-        }
-        finish("gradients", t0);
-    }
-    if (base_in.empty()) base_in = ImageF(w, h, 4, 0.0f);
-
-    t0 = stage("composite");
+    // Stops are single pixels, so the gradient system is ill-conditioned (a small residual can still
+    // leave a visible colour error): its solve runs 100x tighter than the others (mixed precision on the GPU).
+    ops::LaplaceParams gparams = params;
+    gparams.tolerance = settings.tolerance * 0.01;
     const std::vector<LabelStyle> styles = label_styles(labels_);
     CompositeParams cp;
     cp.light = settings.shading.light;
@@ -247,8 +164,65 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     cp.occlusion_strength = settings.occlusion.strength;
     cp.envmap = assets_.envmap ? &*assets_.envmap : nullptr;
     const ImageF ink = ink_of(lineart);
+
     if (exec.backend == ops::Backend::cpu) {
-        ImageF base = base_in;
+        t0 = stage("normals");
+        ImageF nxy;
+        if (same_surface && !last_nxy_.empty()) {
+            nxy = last_nxy_;
+            st.normals_reused = true;
+            st.normals.converged = true;
+        } else {
+            params.initial = same_frame && !last_nxy_.empty() ? &last_nxy_ : nullptr;
+            ops::LaplaceResult r = ops::solve_laplace(normal_problem(layers, labels_), params, exec);
+            nxy = std::move(r.solution);
+            st.normals = r.report;
+        }
+        out.normals = complete_normals(nxy, shaded_mask(layers, labels_));
+        finish("normals", t0);
+
+        t0 = stage("rounding");
+        // Reuse before building the problem (its height scale needs a distance transform).
+        const bool reuse_rounding = same_surface && strength == last_strength_ && !last_uv_.empty();
+        RoundingDomain domain = reuse_rounding ? RoundingDomain{} : rounding_domain(layers, labels_, strength);
+        const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
+        ImageF rounded = identity_coords(w, h);
+        if (reuse_rounding) {
+            rounded = last_uv_;
+            st.rounding_reused = true;
+            st.rounding.converged = true;
+        } else if (!rounded_any) {
+            st.rounding.converged = true;
+        } else {
+            domain.problem.weights = rounding_weights(domain, out.normals);
+            // Cold: start from the flat coordinates (the solution at strength 0), which the rounded ones
+            // stay close to; warm: from the last ones.
+            const ImageF flat = identity_coords(w, h);
+            params.initial = same_frame && last_uv_.width() == w ? &last_uv_ : &flat;
+            ops::LaplaceResult r = ops::solve_laplace(domain.problem, params, exec);
+            st.rounding = r.report;
+            // Outside the textured regions the solution is 0: the identity stays there.
+            for (int c = 0; c < 2; ++c)
+                for (std::size_t i = 0; i < domain.problem.kind.plane_size(); ++i)
+                    if (domain.problem.kind.data()[i] != static_cast<std::uint8_t>(ops::PixelKind::outside))
+                        rounded.plane(c)[i] = r.solution.plane(c)[i];
+        }
+        out.uv = coords ? compose_coords(rounded, *coords, labels, labels_) : rounded;
+        finish("rounding", t0);
+
+        ImageF base = ImageF(w, h, 4, 0.0f);
+        if (gp.width() != 0) {
+            t0 = stage("gradients");
+            if (same_surface && !last_gradient_.empty()) {
+                base = last_gradient_;
+            } else {
+                base = gradient_base(layers, labels_, gp, ops::solve_laplace(gp, gparams, exec).solution);
+            }
+            finish("gradients", t0);
+        }
+        last_gradient_ = gp.width() != 0 ? base : ImageF();
+
+        t0 = stage("composite");
         for (std::size_t l = 0; l < labels_.size(); ++l)
             if (labels_[l].kind == LabelKind::texture)
                 ops::sample_texture_cpu(assets_.textures[l], out.uv, labels, static_cast<int>(l),
@@ -259,71 +233,138 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         out.shading = std::move(c.shading);
         out.ao = std::move(c.ao);
         out.color = std::move(c.color);
+        finish("composite", t0);
+        last_nxy_ = std::move(nxy);
+        last_uv_ = rounded_any ? std::move(rounded) : ImageF();
     } else {
         gpu::Context& ctx = *exec.context;
-        gpu::Recorder rec(ctx);
         if (!gpu_ || gpu_->width != w || gpu_->height != h) {
             auto g = std::make_unique<GpuResident>();
             g->width = w, g->height = h;
             auto image = [&](int channels) { return std::make_unique<gpu::GpuImage>(ctx, w, h, channels); };
-            g->ink = image(3), g->depth = image(1), g->blurred = image(1), g->normals = image(3), g->uv = image(2), g->base = image(4);
-            g->color = image(3), g->shade = image(3), g->ao = image(1);
+            g->ink = image(3), g->depth = image(1), g->blurred = image(1), g->nxy = image(2), g->normals = image(3);
+            g->scale = image(1), g->weights = image(2), g->rounded = image(2), g->coords = image(2), g->uv = image(2);
+            g->gradient = image(4), g->base = image(4), g->color = image(3), g->shade = image(3), g->ao = image(1);
             g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
                                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                                       gpu::MemoryUsage::device_local);
-            if (gpu_) g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap);
+            if (gpu_) g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap), g->flags = std::move(gpu_->flags);
             gpu_ = std::move(g);
         }
         GpuResident& g = *gpu_;
-        if (g.textures.empty()) {  // once per renderer: every texture and the matcap, recorded here
+        auto rec = std::make_unique<gpu::Recorder>(ctx, 4096u);
+        if (g.textures.empty()) {  // once per renderer: every texture, the matcap and the label flags
+            const std::vector<float> f = surface_flags(labels_);
+            g.flags = std::make_unique<gpu::Buffer>(ctx, f.size() * sizeof(float),
+                                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                    gpu::MemoryUsage::device_local);
+            rec->upload(*g.flags, std::as_bytes(std::span<const float>(f)));
             g.textures.resize(labels_.size());
             for (std::size_t l = 0; l < labels_.size(); ++l)
-                if (labels_[l].kind == LabelKind::texture) g.textures[l] = std::make_unique<ops::GpuTexture>(rec, assets_.textures[l]);
-            g.envmap = std::make_unique<ops::GpuTexture>(rec, cp.envmap ? *cp.envmap : white_texture());
+                if (labels_[l].kind == LabelKind::texture) g.textures[l] = std::make_unique<ops::GpuTexture>(*rec, assets_.textures[l]);
+            g.envmap = std::make_unique<ops::GpuTexture>(*rec, cp.envmap ? *cp.envmap : white_texture());
         }
-        // The surface passes stay resident while the frame's labels, depth, rounding, gradients and line
-        // art are unchanged: then only the composite runs (a light or occlusion change).
-        const bool resident = g.valid && same_surface && st.normals_reused && (!rounded_any || st.rounding_reused) &&
-                              std::equal(ink.data().begin(), ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
+        const bool reuse_normals = same_surface && g.nxy_valid;
+        const bool reuse_rounding = same_surface && strength == last_strength_ && g.rounded_valid;
+        const bool reuse_gradient = same_surface && g.gradient_valid;
+        RoundingDomain domain = reuse_rounding ? RoundingDomain{} : rounding_domain(layers, labels_, strength);
+        const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
+        const bool same_ink = std::equal(ink.data().begin(), ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
+        // Everything but the composite resident (a light, ambient or occlusion change)?
+        const bool resident = g.valid && same_surface && reuse_normals && (!rounded_any || reuse_rounding) && same_ink;
+        st.normals_reused = reuse_normals;
+        st.rounding_reused = reuse_rounding && rounded_any;
+        if (reuse_normals) st.normals.converged = true;
+        if (reuse_rounding || !rounded_any) st.rounding.converged = true;
+        const gpu::Buffer& flags = *g.flags;
         if (!resident) {
-            gpu::upload(rec, *g.ink, expand_to_rgb(ink));
-            gpu::upload(rec, *g.depth, out.depth);
-            gpu::upload(rec, *g.normals, out.normals);
-            gpu::upload(rec, *g.uv, out.uv);
-            rec.upload(*g.labels, std::as_bytes(labels.data()));
-            gpu::upload(rec, *g.base, base_in);
+            // Until the final submit succeeds nothing resident is trusted.
+            const bool warm_nxy = same_frame && g.nxy_valid, warm_rounded = same_frame && g.rounded_valid;
+            g.valid = g.nxy_valid = g.rounded_valid = g.gradient_valid = false;
+            if (!same_ink) gpu::upload(*rec, *g.ink, expand_to_rgb(ink));
+            gpu::upload(*rec, *g.depth, out.depth);
+            rec->upload(*g.labels, std::as_bytes(labels.data()));
+
+            t0 = stage("normals");
+            if (!reuse_normals) {
+                ops::LaplaceParams np = params;
+                np.initial = nullptr;
+                st.normals = ops::solve_laplace_gpu(normal_problem(layers, labels_), np, rec,
+                                                    {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get()}, &times);
+            }
+            complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
+            finish("normals", t0);
+
+            t0 = stage("rounding");
+            if (!reuse_rounding && rounded_any) {
+                gpu::upload(*rec, *g.scale, domain.scale);
+                rounding_weights_gpu(*rec, *g.labels, flags, *g.scale, *g.normals, *g.weights);
+                // Cold: from the flat coordinates (the solution at strength 0); warm: from the last ones.
+                const ImageF flat = identity_coords(w, h);
+                ops::LaplaceParams rp = params;
+                rp.initial = warm_rounded ? nullptr : &flat;
+                st.rounding = ops::solve_laplace_gpu(domain.problem, rp, rec,
+                                                     {g.weights.get(), warm_rounded ? g.rounded.get() : nullptr, g.rounded.get()},
+                                                     &times);
+            }
+            if (coords) gpu::upload(*rec, *g.coords, *coords);
+            compose_coords_gpu(*rec, *g.labels, flags, rounded_any ? g.rounded.get() : nullptr, coords ? g.coords.get() : nullptr,
+                               *g.uv);
+            finish("rounding", t0);
+
+            if (gp.width() != 0) {
+                t0 = stage("gradients");
+                if (!reuse_gradient) {
+                    // The labels' own colours where no stop reaches, then the solve on top.
+                    gpu::upload(*rec, *g.gradient, gradient_base(layers, labels_, gp, ImageF(w, h, 3, 0.0f)));
+                    (void)ops::solve_laplace_gpu(gp, gparams, rec, {nullptr, nullptr, g.gradient.get()}, &times);
+                }
+                rec->copy(g.gradient->buffer(), 0, g.base->buffer(), 0, g.base->buffer().size());
+                finish("gradients", t0);
+            } else {
+                rec->fill(g.base->buffer(), 0);
+            }
+        }
+
+        t0 = stage("composite");
+        if (!resident)
             for (std::size_t l = 0; l < labels_.size(); ++l)
                 if (g.textures[l])
-                    ops::sample_texture_gpu(rec, *g.textures[l], *g.uv, *g.labels, static_cast<int>(l),
+                    ops::sample_texture_gpu(*rec, *g.textures[l], *g.uv, *g.labels, static_cast<int>(l),
                                             ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset),
                                             *g.base, ops::label_bounds(labels, static_cast<int>(l)));
-        }
         const std::vector<float> table = label_table(styles);
         const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
-        composite_gpu(rec, *g.ink, *g.labels, rec.constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
+        composite_gpu(*rec, *g.ink, *g.labels, rec->constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
                       cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao}, *g.blurred, blur);
-        gpu::download(rec, *g.color, out.color);
-        if (!resident) gpu::download(rec, *g.base, g.base_host);
-        gpu::download(rec, *g.shade, out.shading);
-        gpu::download(rec, *g.ao, out.ao);
-        g.valid = false;  // until the submit succeeds
+        gpu::download(*rec, *g.color, out.color);
+        gpu::download(*rec, *g.shade, out.shading);
+        gpu::download(*rec, *g.ao, out.ao);
+        if (!resident) {
+            gpu::download(*rec, *g.base, g.base_host);
+            gpu::download(*rec, *g.normals, g.normals_host);
+            gpu::download(*rec, *g.uv, g.uv_host);
+        }
         g.blurred_radius = -1.0f;
-        times = rec.submit();
-        g.valid = true;
+        const std::vector<gpu::PassTime> last = rec->submit();
+        times.insert(times.end(), last.begin(), last.end());
         g.blurred_radius = cp.occlusion_radius;
-        if (!resident) g.ink_host = ink;
+        if (!resident) {
+            g.valid = g.nxy_valid = true;
+            g.rounded_valid = rounded_any;
+            g.gradient_valid = gp.width() != 0;
+            g.ink_host = ink;
+        }
         out.base = g.base_host;
-        if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times.begin(), times.end());
+        out.normals = g.normals_host;
+        out.uv = g.uv_host;
+        finish("composite", t0);
     }
-    finish("composite", t0);
 
     key_ = frame_key;
     last_labels_ = labels;
     last_depth_ = depth;
-    last_nxy_ = std::move(nxy);
-    last_uv_ = rounded_any ? std::move(rounded) : ImageF();
     last_strength_ = strength;
-    last_gradient_ = gp.width() != 0 ? base_in : ImageF();
     last_coords_ = coords ? *coords : ImageF();
     return out;
 }

@@ -69,6 +69,14 @@ struct LaplacePush {
 };
 static_assert(sizeof(LaplacePush) == 32);
 
+// laplace_setup and laplace_unpad: the level-0 box (width x height) at (in_x0, in_y0) in full-frame
+// input/output images of in_width x in_height pixels.
+struct LaplaceWindowPush {
+    std::int32_t width, height, channels, mode;
+    std::int32_t in_x0, in_y0, in_width, in_height;
+};
+static_assert(sizeof(LaplaceWindowPush) == 32);
+
 struct LaplaceScalarsPush {
     std::int32_t mode, groups, channels, max_iterations;
     float tol2, floor2;
@@ -102,6 +110,7 @@ extern const KernelDecl distance_rows;          // near rows, scratch v, z -> di
 extern const KernelDecl distance_jfa;           // features, seeds in -> seeds out | distance, nearest
 extern const KernelDecl distance_signed;        // features, inside distance/nearest -> signed (in place)
 extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> coef, c, x
+extern const KernelDecl laplace_unpad;          // kind, x -> full-frame solution (free and Dirichlet pixels)
 extern const KernelDecl laplace_aggregate;      // coef -> member
 extern const KernelDecl laplace_attach;         // coef, member -> parent
 extern const KernelDecl laplace_coarsen;        // fine coef, parent -> coarse coef
@@ -146,6 +155,17 @@ struct CompositePush {
 static_assert(sizeof(CompositePush) == 48);
 
 extern const KernelDecl composite;  // envmap (sampled), labels, table, depth, blurred, normals, ink, base -> color, shade, ao
+
+// The surface passes between the render's solves (render/normals.hpp, render/rounding.hpp), one lane
+// per pixel; `flags` holds per label (shaded, textured) as a vec2.
+struct SurfacePush {
+    std::int32_t width, height, mode, pad;
+};
+static_assert(sizeof(SurfacePush) == 16);
+
+extern const KernelDecl normals_complete;  // labels, flags, nxy -> normals
+extern const KernelDecl rounding_weights;  // labels, flags, scale, normals -> weights
+extern const KernelDecl compose_coords;    // labels, flags, rounded, coords -> uv (mode: 1 rounded, 2 coords)
 
 
 // ARAP registration (track/registration.hpp, shaders/registration_*.comp). One push block for all of

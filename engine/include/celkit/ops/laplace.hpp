@@ -18,11 +18,16 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "celkit/core/image.hpp"
 #include "celkit/ops/backend.hpp"
+
+namespace celkit::gpu {
+class GpuImage;
+}
 
 namespace celkit::ops {
 
@@ -98,6 +103,26 @@ struct LaplaceResult {
 LaplaceResult solve_laplace(const LaplaceProblem& problem, const LaplaceParams& params, const Exec& exec);
 LaplaceResult solve_laplace_cpu(const LaplaceProblem& problem, const LaplaceParams& params);
 LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Context& context,
+                                std::vector<gpu::PassTime>* pass_times = nullptr);
+
+// The GPU solve on device-resident images, for pipelines that keep a frame on the GPU between passes
+// (the render's GPU path). `problem` (on the host, full-frame) gives the kinds, Dirichlet values and
+// rhs; the edge weights come from `weights` when given (2 channels; problem.weights then only says which
+// edges exist, for the gauge) and the initial guess from `initial` when given (else params.initial, from
+// the host). The solution goes into channels 0 .. C-1 of `solution` (C to 4 channels) at free and
+// Dirichlet pixels; its other pixels keep their contents; nothing per pixel is read back. With a device
+// initial guess the gauge's anchors take 0, the cold-start value. The level is the bounding box of the
+// non-outside pixels, as solve_laplace() crops.
+// Recording: the work already in `rec` goes with the solver's first submit; on return `rec` is a fresh
+// recording holding the copy into `solution`, for the caller to continue and submit. The report's
+// residual is the solver's (see LaplaceReport).
+struct LaplaceDeviceIo {
+    const gpu::GpuImage* weights = nullptr;
+    const gpu::GpuImage* initial = nullptr;
+    const gpu::GpuImage* solution = nullptr;
+};
+LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params,
+                                std::unique_ptr<gpu::Recorder>& rec, const LaplaceDeviceIo& io,
                                 std::vector<gpu::PassTime>* pass_times = nullptr);
 
 // ---- shared by both backends and the tests ----

@@ -2,8 +2,11 @@
 // depth layers from the scene's constraints -> Lumo normals (Laplace solve) -> texture rounding
 // (weighted Laplace solve) -> colour gradients (Laplace solve, only for labels with stops) -> textures
 // sampled -> shading, ambient occlusion and line art composited.
-// The solves run on exec's backend (GPU: multigrid; CPU: the direct reference); on the GPU the texture
-// sampling, depth blur and composite are one submit with every pass resident, read back once.
+// The solves run on exec's backend (GPU: multigrid; CPU: the direct reference). On the GPU the frame
+// stays resident from the upload of its labels, depth and line art to the readback of its passes: the
+// solves write into device images, the passes between them (render/surface_gpu.hpp) read them there,
+// and texturing, depth blur and composite end the frame in one submit (the solves submit between
+// their residual checks, reading back only their scalars).
 //
 // The renderer keeps the last frame's solutions: re-rendering the same frame (same key) with the same
 // labels and depth reuses the normals, and a changed rounding strength warm-starts its solve from the

@@ -26,9 +26,30 @@ ImageF identity_coords(int width, int height);
 // nearest pixel of another region; the image border does not count), at least 1.
 std::vector<float> region_inradius(const DepthLayers& layers);
 
-// The 2-channel (u, v) problem over the regions of texture labels (others outside); normals from
-// complete_normals(). Empty kind image (0x0) when no texture region needs it (strength 0 or no texture).
+// The rounding solve before its weights, from the labels alone: the 2-channel (u, v) problem over the
+// regions of texture labels (others outside; boundary pixels Dirichlet with the flat coordinates), its
+// weights only marking the edges inside a region (1) and across (0), and per pixel the height scale
+// strength * inradius of its region (0 outside texture regions), so h = scale * nz. Empty (0x0) when
+// no texture region needs it (strength 0 or no texture).
+struct RoundingDomain {
+    ops::LaplaceProblem problem;
+    ImageF scale;
+};
+RoundingDomain rounding_domain(const DepthLayers& layers, const std::vector<Label>& scene_labels, float strength);
+
+// The edge weights w_ij = 1 / sqrt(1 + (h_i - h_j)^2) on the domain's edges (0 elsewhere); normals from
+// complete_normals(). The CPU reference of shaders/rounding_weights.comp.
+ImageF rounding_weights(const RoundingDomain& domain, const ImageF& normals);
+
+// rounding_domain() with rounding_weights(): the whole problem.
 ops::LaplaceProblem rounding_problem(const DepthLayers& layers, const std::vector<Label>& scene_labels,
                                      const ImageF& normals, float strength);
+
+// The uv pass: in texture labels the rounded position r(x) looked up in `coords` (bilinear over the
+// pixels around r that carry x's label, weights renormalised; x's own value when none does), elsewhere
+// coords itself. `rounded` holds the rounding solution in texture labels (the identity where nothing
+// was rounded). The CPU reference of shaders/compose_coords.comp.
+ImageF compose_coords(const ImageF& rounded, const ImageF& coords, const ImageI32& labels,
+                      const std::vector<Label>& scene_labels);
 
 }  // namespace celkit::render

@@ -1,0 +1,80 @@
+// The render's surface passes on the GPU (render/surface_gpu.hpp): shaders/normals_complete.comp,
+// rounding_weights.comp and compose_coords.comp.
+#include "celkit/render/surface_gpu.hpp"
+
+#include "celkit/gpu/kernels.hpp"
+
+namespace celkit::render {
+
+namespace {
+
+namespace k = gpu::kernels;
+using gpu::Access;
+using gpu::Binding;
+
+std::array<std::uint32_t, 3> pixel_groups(const gpu::KernelDecl& kernel, const gpu::GpuImage& image)
+{
+    return gpu::groups_for(kernel, static_cast<std::uint32_t>(image.width()), static_cast<std::uint32_t>(image.height()));
+}
+
+void check(const gpu::GpuImage& image, const gpu::GpuImage& like, int channels, const char* what)
+{
+    if (image.width() != like.width() || image.height() != like.height() || image.channels() != channels)
+        throw InvalidArgument(std::string("render: the ") + what + " image must have " + std::to_string(channels) +
+                              " channels and the frame's size");
+}
+
+}  // namespace
+
+std::vector<float> surface_flags(const std::vector<Label>& scene_labels)
+{
+    std::vector<float> f;
+    for (const Label& l : scene_labels)
+        f.insert(f.end(), {l.kind == LabelKind::transparent ? 0.0f : 1.0f, l.kind == LabelKind::texture ? 1.0f : 0.0f});
+    return f;
+}
+
+void complete_normals_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
+                          const gpu::GpuImage& nxy, const gpu::GpuImage& normals)
+{
+    check(nxy, normals, 2, "nxy");
+    check(normals, normals, 3, "normals");
+    rec.dispatch(k::normals_complete,
+                 {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
+                  Binding::buffer(nxy.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::write)},
+                 k::SurfacePush{normals.width(), normals.height(), 0, 0}, pixel_groups(k::normals_complete, normals),
+                 "normals_complete");
+}
+
+void rounding_weights_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
+                          const gpu::GpuImage& scale, const gpu::GpuImage& normals, const gpu::GpuImage& weights)
+{
+    check(scale, weights, 1, "rounding scale");
+    check(normals, weights, 3, "normals");
+    check(weights, weights, 2, "rounding weights");
+    rec.dispatch(k::rounding_weights,
+                 {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
+                  Binding::buffer(scale.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::read),
+                  Binding::buffer(weights.buffer(), Access::write)},
+                 k::SurfacePush{weights.width(), weights.height(), 0, 0}, pixel_groups(k::rounding_weights, weights),
+                 "rounding_weights");
+}
+
+void compose_coords_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
+                        const gpu::GpuImage* rounded, const gpu::GpuImage* coords, const gpu::GpuImage& uv)
+{
+    check(uv, uv, 2, "uv");
+    if (rounded) check(*rounded, uv, 2, "rounded coordinate");
+    if (coords) check(*coords, uv, 2, "carried coordinate");
+    // An absent input binds the flags buffer in its place; the kernel does not read it then.
+    const gpu::Buffer& r = rounded ? rounded->buffer() : flags;
+    const gpu::Buffer& c = coords ? coords->buffer() : flags;
+    rec.dispatch(k::compose_coords,
+                 {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
+                  Binding::buffer(r, Access::read), Binding::buffer(c, Access::read),
+                  Binding::buffer(uv.buffer(), Access::write)},
+                 k::SurfacePush{uv.width(), uv.height(), (rounded ? 1 : 0) | (coords ? 2 : 0), 0},
+                 pixel_groups(k::compose_coords, uv), "compose_coords");
+}
+
+}  // namespace celkit::render
