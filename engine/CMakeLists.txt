@@ -20,6 +20,8 @@ set(CELKIT_GPU_SOURCES
 
 set(CELKIT_OPS_SOURCES
   src/ops/backend.cpp
+  src/ops/pack_rgba8_cpu.cpp
+  src/ops/pack_rgba8_gpu.cpp
   src/ops/filter_kernels.cpp
   src/ops/separable_cpu.cpp
   src/ops/gaussian_blur_cpu.cpp

@@ -35,6 +35,7 @@ celkit_add_shaders(celkit_shaders
   normals_complete.comp
   rounding_weights.comp
   compose_coords.comp
+  pack_rgba8.comp
   registration_match.comp
   registration_fill.comp
   registration_fit.comp

@@ -11,6 +11,7 @@
 #include "celkit/core/image_io.hpp"
 #include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/frame.hpp"
+#include "celkit/gpu/recorder.hpp"
 #include "gpu_test.hpp"
 
 namespace celkit::test {
@@ -180,6 +181,37 @@ TEST_F(RenderFrame, BundledSampleCpuAndGpuAgree)
     const render::FramePasses c = cpu.render(1, grey, labels, scene.depth, st);
     const render::FramePasses g = gpu_r.render(1, grey, labels, scene.depth, st);
     expect_passes_match(c, g);
+}
+
+// Without read-back (the viewer) nothing per pixel comes back, and the resident passes hold the frame a
+// read-back render returns; on the CPU backend there are no resident passes.
+TEST_F(RenderFrame, WithoutReadBackTheFrameStaysOnTheGpu)
+{
+    const Synthetic s = synthetic();
+    const render::RenderSettings st = settings();
+    render::FrameRenderer resident(s.labels, assets_for(s.labels), gpu());
+    resident.set_read_back(false);
+    EXPECT_EQ(resident.gpu_passes().color, nullptr);
+    const render::FramePasses p = resident.render(1, s.lineart, s.label_image, s.depth, st);
+    EXPECT_TRUE(p.color.empty());
+    EXPECT_TRUE(p.normals.empty());
+    const render::GpuFramePasses g = resident.gpu_passes();
+    ASSERT_NE(g.color, nullptr);
+    ImageF color, normals;
+    gpu::Recorder rec(context());
+    gpu::download(rec, *g.color, color);
+    gpu::download(rec, *g.normals, normals);
+    rec.submit();
+    render::FrameRenderer reading(s.labels, assets_for(s.labels), gpu());
+    const render::FramePasses q = reading.render(1, s.lineart, s.label_image, s.depth, st);
+    EXPECT_EQ(max_abs_diff(color, q.color), 0.0f);
+    EXPECT_EQ(max_abs_diff(normals, q.normals), 0.0f);
+    // Asking for the passes again on the resident frame reads them back.
+    resident.set_read_back(true);
+    EXPECT_EQ(max_abs_diff(resident.render(1, s.lineart, s.label_image, s.depth, st).color, q.color), 0.0f);
+    render::FrameRenderer cpu(s.labels, assets_for(s.labels), ops::Exec::cpu());
+    (void)cpu.render(1, s.lineart, s.label_image, s.depth, st);
+    EXPECT_EQ(cpu.gpu_passes().color, nullptr);
 }
 
 TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)

@@ -10,6 +10,7 @@
 #include "celkit/core/scene.hpp"
 #include "celkit/paint/flat.hpp"
 #include "celkit/paint/lazybrush.hpp"
+#include "celkit/render/frame.hpp"
 #include "celkit/track/sequence.hpp"
 #include "commands.hpp"
 
@@ -47,7 +48,7 @@ int run_paint(const PaintOptions& o)
     const ImageF grey = io::to_luminance(frame.pixels);  // RGBA line art composited on white paper
     const ImageI32 labels =
         paint::lazybrush(grey, track::scribbles_of_frame(scene, 1), static_cast<int>(scene.labels.size()), paint::LazyBrushParams{}, exec);
-    const ImageF painted = paint::render_flat(frame.pixels.channels() == 2 || frame.pixels.channels() == 4 ? grey : frame.pixels,
+    const ImageF painted = paint::render_flat(render::lineart_of(frame.pixels),
                                               labels, scene.labels, textures);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 

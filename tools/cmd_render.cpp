@@ -201,7 +201,7 @@ int run_render(RenderOptions o)
         }
         chain_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         if (k < first) continue;
-        const ImageF lineart = image.pixels.channels() == 2 || image.pixels.channels() == 4 ? grey : image.pixels;
+        const ImageF lineart = render::lineart_of(image.pixels);
         render::FramePasses p;
         try {
             p = renderer.render(k, lineart, state.labels, state.depth, settings, &stats, progress, &state.coords);

@@ -76,7 +76,7 @@ std::vector<DeviceInfo> describe(VkInstance instance, std::vector<VkPhysicalDevi
     return infos;
 }
 
-VkInstance make_instance(bool validation, bool debug_utils)
+VkInstance make_instance(bool validation, bool debug_utils, const std::vector<std::string>& extra)
 {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "celkit";
@@ -86,6 +86,7 @@ VkInstance make_instance(bool validation, bool debug_utils)
     std::vector<const char*> extensions;
     if (validation) layers.push_back(kValidationLayer);
     if (debug_utils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    for (const std::string& e : extra) extensions.push_back(e.c_str());
     VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     info.pApplicationInfo = &app;
     info.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
@@ -141,7 +142,7 @@ std::uint32_t choose_device_index(const std::vector<DeviceInfo>& devices, const 
 
 std::vector<DeviceInfo> enumerate_devices()
 {
-    VkInstance instance = make_instance(false, false);
+    VkInstance instance = make_instance(false, false, {});
     std::vector<DeviceInfo> infos;
     try {
         infos = describe(instance, nullptr);
@@ -156,7 +157,11 @@ std::vector<DeviceInfo> enumerate_devices()
 Context::Context(const ContextOptions& options) : validation_(options.validation)
 {
     try {
-        create_instance();
+        create_instance(options.instance_extensions);
+        if (options.create_surface) {
+            surface_ = options.create_surface(instance_);
+            if (!surface_) throw VulkanUnavailable("the window's Vulkan surface could not be created");
+        }
         std::string spec = options.device_override;
         if (spec.empty())
             if (const char* env = std::getenv("CELKIT_DEVICE")) spec = env;
@@ -178,6 +183,7 @@ void Context::destroy()
     kernels_.clear();
     allocator_.reset();
     if (device_) vkDestroyDevice(device_, nullptr);
+    if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
     if (messenger_) {
         auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
@@ -186,15 +192,18 @@ void Context::destroy()
     if (instance_) vkDestroyInstance(instance_, nullptr);
 }
 
-void Context::create_instance()
+void Context::create_instance(const std::vector<std::string>& extensions)
 {
+    for (const std::string& e : extensions)
+        if (!has_instance_extension(e.c_str()))
+            throw VulkanUnavailable("the Vulkan instance extension " + e + " is not available");
     if (validation_ && !has_layer(kValidationLayer))
         throw VulkanUnavailable(std::string(kValidationLayer) +
                                 " requested but not installed (Debian package vulkan-validationlayers)");
     const bool debug_utils = validation_ && has_instance_extension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     if (validation_ && !debug_utils)
         throw VulkanUnavailable("validation requested but VK_EXT_debug_utils is missing");
-    instance_ = make_instance(validation_, debug_utils);
+    instance_ = make_instance(validation_, debug_utils, extensions);
     if (!debug_utils) return;
     VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
@@ -269,11 +278,22 @@ void Context::read_caps()
     vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &nq, nullptr);
     std::vector<VkQueueFamilyProperties> families(nq);
     vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &nq, families.data());
-    // Prefer a compute-only family (async compute on discrete GPUs), else any with compute.
+    // Prefer a compute-only family (async compute on discrete GPUs), else any with compute; when
+    // presenting, one that computes, draws and presents to the surface.
     std::uint32_t chosen = nq;
-    for (std::uint32_t i = 0; i < nq; ++i) {
+    if (surface_) {
+        for (std::uint32_t i = 0; i < nq && chosen == nq; ++i) {
+            VkBool32 present = VK_FALSE;
+            CELKIT_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(physical_device_, i, surface_, &present));
+            const VkQueueFlags f = families[i].queueFlags;
+            if (present && (f & VK_QUEUE_COMPUTE_BIT) && (f & VK_QUEUE_GRAPHICS_BIT)) chosen = i;
+        }
+        if (chosen == nq)
+            throw VulkanUnavailable(caps_.name + " has no queue family that computes, draws and presents to the window");
+    }
+    for (std::uint32_t i = 0; i < nq && chosen == nq; ++i) {
         const VkQueueFlags f = families[i].queueFlags;
-        if ((f & VK_QUEUE_COMPUTE_BIT) && !(f & VK_QUEUE_GRAPHICS_BIT)) { chosen = i; break; }
+        if ((f & VK_QUEUE_COMPUTE_BIT) && !(f & VK_QUEUE_GRAPHICS_BIT)) chosen = i;
     }
     for (std::uint32_t i = 0; i < nq && chosen == nq; ++i)
         if (families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) chosen = i;
@@ -317,6 +337,11 @@ void Context::create_device()
     info.pNext = &features;
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queue;
+    const char* swapchain = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+    if (surface_) {
+        info.enabledExtensionCount = 1;
+        info.ppEnabledExtensionNames = &swapchain;
+    }
     CELKIT_VK_CHECK(vkCreateDevice(physical_device_, &info, nullptr, &device_));
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
 }

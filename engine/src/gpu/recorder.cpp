@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <mutex>
 
 #include "celkit/gpu/context.hpp"
 #include "celkit/gpu/kernel.hpp"
@@ -336,7 +337,10 @@ std::vector<PassTime> Recorder::submit()
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd_;
-    CELKIT_VK_CHECK(vkQueueSubmit(context_.queue(), 1, &submit, fence_));
+    {
+        std::lock_guard lock(context_.queue_mutex());
+        CELKIT_VK_CHECK(vkQueueSubmit(context_.queue(), 1, &submit, fence_));
+    }
     CELKIT_VK_CHECK(vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
 
     for (const Readback& r : readbacks_) {

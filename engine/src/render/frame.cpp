@@ -69,13 +69,6 @@ double gpu_sum(const std::vector<gpu::PassTime>& times)
     return times.empty() ? -1.0 : sum;
 }
 
-// Line art as the composite multiplies it: grey or RGB; alpha composited on white paper.
-ImageF ink_of(const ImageF& lineart)
-{
-    if (lineart.channels() == 1 || lineart.channels() == 3) return lineart;
-    return io::to_luminance(lineart);
-}
-
 ImageF expand_to_rgb(const ImageF& ink)
 {
     if (ink.channels() == 3) return ink;
@@ -86,6 +79,19 @@ ImageF expand_to_rgb(const ImageF& ink)
 }
 
 }  // namespace
+
+ImageF lineart_of(const ImageF& pixels)
+{
+    if (pixels.channels() == 1 || pixels.channels() == 3) return pixels;
+    return io::to_luminance(pixels);
+}
+
+GpuFramePasses FrameRenderer::gpu_passes() const
+{
+    if (!gpu_ || !gpu_->valid) return {};
+    const GpuResident& g = *gpu_;
+    return {g.color.get(), g.shade.get(), g.ao.get(), g.depth.get(), g.normals.get(), g.uv.get(), g.base.get()};
+}
 
 SceneAssets load_scene_assets(const Scene& scene)
 {
@@ -163,7 +169,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     cp.occlusion_radius = settings.occlusion.radius;
     cp.occlusion_strength = settings.occlusion.strength;
     cp.envmap = assets_.envmap ? &*assets_.envmap : nullptr;
-    const ImageF ink = ink_of(lineart);
+    const ImageF ink = lineart_of(lineart);
 
     if (exec.backend == ops::Backend::cpu) {
         t0 = stage("normals");
@@ -271,7 +277,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
         const bool same_ink = std::equal(ink.data().begin(), ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
         // Everything but the composite resident (a light, ambient or occlusion change)?
-        const bool resident = g.valid && same_surface && reuse_normals && (!rounded_any || reuse_rounding) && same_ink;
+        const bool resident = g.valid && same_surface && reuse_normals && (!rounded_any || reuse_rounding) && same_ink &&
+                              (!read_back_ || !g.base_host.empty());  // the host copies exist when asked for
         st.normals_reused = reuse_normals;
         st.rounding_reused = reuse_rounding && rounded_any;
         if (reuse_normals) st.normals.converged = true;
@@ -337,27 +344,34 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
         composite_gpu(*rec, *g.ink, *g.labels, rec->constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
                       cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao}, *g.blurred, blur);
-        gpu::download(*rec, *g.color, out.color);
-        gpu::download(*rec, *g.shade, out.shading);
-        gpu::download(*rec, *g.ao, out.ao);
-        if (!resident) {
+        if (read_back_) {
+            gpu::download(*rec, *g.color, out.color);
+            gpu::download(*rec, *g.shade, out.shading);
+            gpu::download(*rec, *g.ao, out.ao);
+        }
+        if (!resident && read_back_) {
             gpu::download(*rec, *g.base, g.base_host);
             gpu::download(*rec, *g.normals, g.normals_host);
             gpu::download(*rec, *g.uv, g.uv_host);
         }
         g.blurred_radius = -1.0f;
+        g.valid = false;  // until the submit succeeds
         const std::vector<gpu::PassTime> last = rec->submit();
         times.insert(times.end(), last.begin(), last.end());
         g.blurred_radius = cp.occlusion_radius;
+        g.valid = true;
         if (!resident) {
-            g.valid = g.nxy_valid = true;
+            g.nxy_valid = true;
             g.rounded_valid = rounded_any;
             g.gradient_valid = gp.width() != 0;
             g.ink_host = ink;
+            if (!read_back_) g.base_host = g.normals_host = g.uv_host = ImageF();
         }
-        out.base = g.base_host;
-        out.normals = g.normals_host;
-        out.uv = g.uv_host;
+        if (read_back_) {
+            out.base = g.base_host;
+            out.normals = g.normals_host;
+            out.uv = g.uv_host;
+        }
         finish("composite", t0);
     }
 

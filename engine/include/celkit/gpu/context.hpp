@@ -6,6 +6,7 @@
 #include <vulkan/vulkan.h>
 
 #include <atomic>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -59,6 +60,12 @@ const char* device_type_name(VkPhysicalDeviceType type);
 struct ContextOptions {
     bool validation = false;      // enable VK_LAYER_KHRONOS_validation (required if true)
     std::string device_override;  // index or name substring; empty: the CELKIT_DEVICE environment variable
+    // Presentation (the viewer): the instance extensions the window system needs and a function that
+    // creates the window's surface on the new instance. The context then owns the surface, takes a queue
+    // family that computes, draws and presents to it (one queue for everything, so compute results reach
+    // the screen without a copy between queues) and enables VK_KHR_swapchain.
+    std::vector<std::string> instance_extensions;
+    std::function<VkSurfaceKHR(VkInstance)> create_surface;
 };
 
 class Context {
@@ -72,6 +79,10 @@ public:
     VkPhysicalDevice physical_device() const { return physical_device_; }
     VkDevice device() const { return device_; }
     VkQueue queue() const { return queue_; }
+    // Held around every use of the queue (submits, presents): the viewer computes frames on a worker
+    // thread while its UI thread draws.
+    std::mutex& queue_mutex() const { return queue_mutex_; }
+    VkSurfaceKHR surface() const { return surface_; }  // VK_NULL_HANDLE without presentation
     std::uint32_t queue_family() const { return queue_family_; }
     std::uint32_t device_index() const { return device_index_; }
     const DeviceCaps& caps() const { return caps_; }
@@ -95,7 +106,7 @@ private:
                                                          const VkDebugUtilsMessengerCallbackDataEXT* data,
                                                          void* user);
     void destroy();
-    void create_instance();
+    void create_instance(const std::vector<std::string>& extensions);
     void choose_device(const std::string& override_spec);
     void read_caps();
     void create_device();
@@ -103,6 +114,8 @@ private:
     bool validation_ = false;
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
+    mutable std::mutex queue_mutex_;
     VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
     VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;

@@ -167,6 +167,15 @@ extern const KernelDecl normals_complete;  // labels, flags, nxy -> normals
 extern const KernelDecl rounding_weights;  // labels, flags, scale, normals -> weights
 extern const KernelDecl compose_coords;    // labels, flags, rounded, coords -> uv (mode: 1 rounded, 2 coords)
 
+// Display packing (ops/pack_rgba8.hpp, shaders/pack_rgba8.comp).
+struct PackPush {
+    std::int32_t width, height, channels, pad;
+    float scale, offset, pad1, pad2;
+};
+static_assert(sizeof(PackPush) == 32);
+
+extern const KernelDecl pack_rgba8;  // planar float -> rgba8 storage image
+
 
 // ARAP registration (track/registration.hpp, shaders/registration_*.comp). One push block for all of
 // them (shaders/registration.glsl); RegistrationCell and RegistrationPin mirror its std430 structs.

@@ -23,6 +23,7 @@
 
 #include "celkit/core/image.hpp"
 #include "celkit/core/scene.hpp"
+#include "celkit/gpu/gpu_image.hpp"
 #include "celkit/ops/backend.hpp"
 #include "celkit/ops/laplace.hpp"
 #include "celkit/ops/texture_sample.hpp"
@@ -69,6 +70,20 @@ struct FrameStats {
     bool normals_reused = false, rounding_reused = false;
 };
 
+// The line art a frame composites: grey or RGB as given; grey+alpha or RGBA as luminance on white paper.
+ImageF lineart_of(const ImageF& pixels);
+
+// The last GPU render's resident passes (FrameRenderer::gpu_passes), valid until the next render.
+struct GpuFramePasses {
+    const gpu::GpuImage* color = nullptr;    // 3 channels
+    const gpu::GpuImage* shading = nullptr;  // 3 channels
+    const gpu::GpuImage* ao = nullptr;       // 1 channel
+    const gpu::GpuImage* depth = nullptr;    // 1 channel
+    const gpu::GpuImage* normals = nullptr;  // 3 channels
+    const gpu::GpuImage* uv = nullptr;       // 2 channels
+    const gpu::GpuImage* base = nullptr;     // 4 channels
+};
+
 class FrameRenderer {
 public:
     FrameRenderer(std::vector<Label> labels, SceneAssets assets, const ops::Exec& exec);
@@ -87,7 +102,14 @@ public:
                        FrameStats* stats = nullptr, const std::function<void(std::string_view)>& progress = {},
                        const ImageF* coords = nullptr);
 
+    // GPU backend: whether render() reads the passes back into FramePasses (default true). Without,
+    // FramePasses holds only the host-side labels and depth; the frame stays in gpu_passes().
+    void set_read_back(bool read_back) { read_back_ = read_back; }
+    // The passes of the last successful GPU render; all null on the CPU backend or before a render.
+    GpuFramePasses gpu_passes() const;
+
 private:
+    bool read_back_ = true;
     std::vector<Label> labels_;
     SceneAssets assets_;
     ops::Exec exec_;

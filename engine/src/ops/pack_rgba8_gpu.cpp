@@ -1,0 +1,21 @@
+// Display packing (ops/pack_rgba8.hpp): the GPU pass (shaders/pack_rgba8.comp).
+#include "celkit/core/error.hpp"
+#include "celkit/gpu/kernels.hpp"
+#include "celkit/ops/pack_rgba8.hpp"
+
+namespace celkit::ops {
+
+void pack_rgba8_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, gpu::Image2D& dst, const PackParams& params)
+{
+    namespace k = gpu::kernels;
+    if (src.channels() < 1 || src.channels() > 4) throw InvalidArgument("pack_rgba8: need 1-4 channels");
+    if (dst.format() != VK_FORMAT_R8G8B8A8_UNORM || static_cast<int>(dst.width()) != src.width() ||
+        static_cast<int>(dst.height()) != src.height())
+        throw InvalidArgument("pack_rgba8: the target must be an R8G8B8A8_UNORM image of the source's size");
+    rec.dispatch(k::pack_rgba8, {gpu::Binding::buffer(src.buffer(), gpu::Access::read), gpu::Binding::storage_image(dst, gpu::Access::write)},
+                 k::PackPush{src.width(), src.height(), src.channels(), 0, params.scale, params.offset, 0.0f, 0.0f},
+                 gpu::groups_for(k::pack_rgba8, static_cast<std::uint32_t>(src.width()), static_cast<std::uint32_t>(src.height())),
+                 "pack_rgba8");
+}
+
+}  // namespace celkit::ops

@@ -1,0 +1,82 @@
+// Display packing (ops/pack_rgba8.hpp): the GPU pass against the CPU reference, byte for byte, on a
+// 45 x 29 image (not a multiple of the 8 x 8 workgroup) with values below 0, above 1, at the rounding
+// boundaries and NaN, for 1-4 channels and a scale/offset (the normals view); the CPU reference against
+// the PNG writer's quantisation (what `celkit render` writes).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "celkit/core/image_io.hpp"
+#include "celkit/gpu/memory.hpp"
+#include "celkit/gpu/recorder.hpp"
+#include "celkit/ops/pack_rgba8.hpp"
+#include "gpu_test.hpp"
+
+namespace celkit::test {
+namespace {
+
+class PackRgba8 : public GpuTest {};
+
+ImageF test_image(int channels, unsigned seed)
+{
+    ImageF im(45, 29, channels);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-0.2f, 1.2f);
+    for (float& v : im.data()) v = u(rng);
+    im.data()[0] = NAN;
+    im.data()[1] = 0.5f / 255.0f;   // rounds up to 1
+    im.data()[2] = 254.5f / 255.0f;  // rounds up to 255
+    im.data()[3] = 1.0f;
+    return im;
+}
+
+std::vector<std::uint8_t> pack_gpu(gpu::Context& ctx, const ImageF& im, const ops::PackParams& p)
+{
+    gpu::GpuImage src(ctx, im.width(), im.height(), im.channels());
+    gpu::Image2D dst(ctx, static_cast<std::uint32_t>(im.width()), static_cast<std::uint32_t>(im.height()), VK_FORMAT_R8G8B8A8_UNORM);
+    gpu::Buffer out(ctx, im.plane_size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                                                   VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    gpu::MemoryUsage::device_local);
+    std::vector<std::uint8_t> bytes(im.plane_size() * 4);
+    gpu::Recorder rec(ctx);
+    gpu::upload(rec, src, im);
+    ops::pack_rgba8_gpu(rec, src, dst, p);
+    rec.copy_image_to_buffer(dst, out);
+    rec.download(out, std::as_writable_bytes(std::span<std::uint8_t>(bytes)));
+    rec.submit();
+    return bytes;
+}
+
+TEST_F(PackRgba8, GpuMatchesTheCpuReference)
+{
+    for (int channels = 1; channels <= 4; ++channels) {
+        SCOPED_TRACE(std::to_string(channels) + " channels");
+        const ImageF im = test_image(channels, 10u + static_cast<unsigned>(channels));
+        for (const ops::PackParams p : {ops::PackParams{}, ops::PackParams{0.5f, 0.5f}}) {
+            const std::vector<std::uint8_t> cpu = ops::pack_rgba8_cpu(im, p);
+            EXPECT_EQ(pack_gpu(context(), im, p), cpu);
+        }
+    }
+}
+
+TEST_F(PackRgba8, CpuReferenceQuantisesLikeThePngWriter)
+{
+    const ImageF im = test_image(3, 4);
+    const std::vector<std::uint8_t> packed = ops::pack_rgba8_cpu(im);
+    EXPECT_EQ(packed[0], 0);      // NaN
+    EXPECT_EQ(packed[4 * 1 + 0], 1);    // pixel 1 of channel 0: 0.5/255 rounds up
+    EXPECT_EQ(packed[4 * 2 + 0], 255);  // 254.5/255 rounds up
+    const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "celkit_pack_rgba8.png";
+    io::write_png(file, im);
+    const ImageF back = io::read_image(file).pixels;
+    std::filesystem::remove(file);
+    for (std::size_t i = 0; i < im.plane_size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            ASSERT_EQ(packed[i * 4 + static_cast<std::size_t>(c)], static_cast<int>(std::lround(back.plane(c)[i] * 255.0f))) << i;
+    for (std::size_t i = 0; i < im.plane_size(); ++i) ASSERT_EQ(packed[i * 4 + 3], 255);
+}
+
+}  // namespace
+}  // namespace celkit::test
