@@ -32,8 +32,13 @@ celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
 # Unit tests of engine internals (e.g. paint/cut_graph.hpp) include them from engine/src.
 target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen)
-# End-to-end tests run the command line.
+# End-to-end tests run the command line (and the viewer, when it is built).
 add_dependencies(celkit_tests celkit_cli celkit_make_sample)
+if(TARGET celkit_viewer)
+  target_sources(celkit_tests PRIVATE test_viewer.cpp)
+  add_dependencies(celkit_tests celkit_viewer)
+  target_compile_definitions(celkit_tests PRIVATE CELKIT_VIEWER_PATH="$<TARGET_FILE:celkit_viewer>")
+endif()
 target_compile_definitions(celkit_tests PRIVATE CELKIT_CLI_PATH="$<TARGET_FILE:celkit_cli>"
                                                CELKIT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
                                                CELKIT_MAKE_SAMPLE_PATH="$<TARGET_FILE:celkit_make_sample>")

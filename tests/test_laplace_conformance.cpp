@@ -297,8 +297,9 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
     EXPECT_EQ(report.gauge_components, host.report.gauge_components);
     EXPECT_LE(range_error(p, got, host.solution), 1e-4);
     for (std::size_t i = 0; i < p.kind.plane_size(); ++i) {
-        if (p.kind.data()[i] == kOutside)
+        if (p.kind.data()[i] == kOutside) {
             for (int c = 0; c < 4; ++c) ASSERT_EQ(got.plane(c)[i], -7.0f) << "outside pixel " << i;
+        }
         ASSERT_EQ(got.plane(3)[i], -7.0f) << "channel 3 is not the problem's";
     }
 

@@ -8,6 +8,7 @@ packages=(
   libglm-dev libglfw3-dev libeigen3-dev libstb-dev libpng-dev
   nlohmann-json3-dev libcli11-dev libtinyexr-dev libboost-graph-dev
   libgtest-dev libgmock-dev
+  libimgui-dev xvfb xauth
 )
 
 sudo=""

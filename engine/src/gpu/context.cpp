@@ -354,6 +354,10 @@ const Kernel& Context::kernel(const KernelDecl& decl)
     return *slot;
 }
 
-void Context::wait_idle() const { CELKIT_VK_CHECK(vkDeviceWaitIdle(device_)); }
+void Context::wait_idle() const
+{
+    std::lock_guard lock(queue_mutex_);  // vkDeviceWaitIdle uses every queue of the device
+    CELKIT_VK_CHECK(vkDeviceWaitIdle(device_));
+}
 
 }  // namespace celkit::gpu

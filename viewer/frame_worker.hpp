@@ -1,0 +1,79 @@
+// The viewer's frames, computed on a worker thread so the UI never waits: the animation chain
+// (track/sequence.hpp: paint frame 1, then registration, transfer and repaint frame by frame, on
+// `chain_exec`) and the render of each frame on the GPU (render/frame.hpp, no read-back), packed into a
+// resident RGBA8 image that the UI blits to the screen. Frames nearest the playhead go first (ahead
+// before behind); rendered frames stay cached, so scrubbing over them is instant.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "celkit/core/scene.hpp"
+#include "celkit/gpu/context.hpp"
+#include "celkit/gpu/memory.hpp"
+#include "celkit/ops/backend.hpp"
+#include "celkit/render/frame.hpp"
+#include "celkit/track/sequence.hpp"
+
+namespace celkit::viewer {
+
+struct Frame {
+    int index = 0;              // 1-based
+    gpu::Image2D image;         // R8G8B8A8_UNORM, the frame's size, in VK_IMAGE_LAYOUT_GENERAL
+    render::FrameStats stats;   // the render's stages
+    double chain_ms = 0.0;      // paint or registration + transfer + repaint of this frame
+};
+
+class FrameWorker {
+public:
+    FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec);
+    ~FrameWorker();  // stops the worker (after its current stage) and joins it
+    FrameWorker(const FrameWorker&) = delete;
+    FrameWorker& operator=(const FrameWorker&) = delete;
+
+    int frame_count() const { return static_cast<int>(scene_.frames.size()); }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    void set_playhead(int frame);
+    // The rendered frame, or null while it is not ready. The UI keeps the pointer while the GPU reads it.
+    std::shared_ptr<const Frame> frame(int index) const;
+
+    struct Status {
+        int computing = 0;       // the frame being worked on (0: idle)
+        std::string stage;       // its current stage
+        int ready = 0;           // rendered frames
+        std::string error;       // the first failure (the worker stops then)
+    };
+    Status status() const;
+
+private:
+    void run();
+    void compute(int index);     // the chain up to `index`, then its render
+    int next_target() const;     // nearest unrendered frame to the playhead, 0 when all are done
+    void set_stage(int index, const char* stage);
+
+    Scene scene_;
+    gpu::Context& context_;
+    ops::Exec chain_exec_;
+    int width_ = 0, height_ = 0;
+    track::SequenceParams params_;
+    render::RenderSettings settings_;
+    std::unique_ptr<render::FrameRenderer> renderer_;  // worker thread only
+    std::vector<std::optional<track::FrameState>> states_;  // worker thread only; index k - 1
+
+    mutable std::mutex mutex_;  // guards what follows
+    std::condition_variable wake_;
+    std::vector<std::shared_ptr<const Frame>> frames_;
+    int playhead_ = 1;
+    bool stop_ = false;
+    Status status_;
+    std::thread thread_;
+};
+
+}  // namespace celkit::viewer

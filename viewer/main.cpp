@@ -1,0 +1,59 @@
+// `celkit-viewer [SCENE.json]`: the live preview of a scene's shaded, textured animation. Errors are one
+// line on stderr with a non-zero exit, as for `celkit`.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+
+#include "app.hpp"
+#include "celkit/core/error.hpp"
+
+int main(int argc, char** argv)
+{
+    namespace fs = std::filesystem;
+    using celkit::viewer::AppOptions;
+    CLI::App app{"celkit-viewer - live preview of a celkit scene: scrub the animation, zoom and pan\n"
+                 "Keys: left/right frame, Home/End first/last, space play/pause, wheel zoom, right drag pan, F fit, 1 1:1"};
+    app.set_version_flag("--version", "celkit-viewer 0.1.0");
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        return std::string("celkit-viewer: error: ") + e.what() + " (see --help)\n";
+    });
+    AppOptions o;
+    std::string scene, screenshot, chain = "cpu";
+    app.add_option("scene", scene, "scene JSON (default: the bundled sample)");
+    app.add_option("--frame", o.frame, "frame shown first (1-based)")->capture_default_str();
+    app.add_option("--screenshot", screenshot,
+                   "show --frame, write what the window shows to this PNG once the frame is ready, and exit");
+    app.add_option("--timeout", o.timeout_s, "seconds --screenshot waits for its frame")->capture_default_str();
+    app.add_option("--chain-backend", chain, "where the animation chain (registration, transfer, repaint) runs; rendering is always on the GPU")
+        ->check(CLI::IsMember({"cpu", "gpu"}))
+        ->capture_default_str();
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        o.sample = scene.empty();
+        o.scene = o.sample ? fs::path(CELKIT_SAMPLE_SCENE) : fs::path(scene);
+        if (!fs::exists(o.scene))
+            throw celkit::IoError(o.scene.string() + ": no such file" +
+                                  (o.sample ? " (the bundled sample is missing: pass a scene file)" : ""));
+        if (!screenshot.empty()) {
+            o.screenshot = screenshot;
+            if (o.screenshot.extension() != ".png") throw celkit::IoError(screenshot + ": the screenshot is written as .png");
+            const fs::path dir = fs::absolute(o.screenshot).parent_path();
+            if (!fs::is_directory(dir)) throw celkit::IoError(screenshot + ": no directory " + dir.string());
+        }
+        o.chain_backend = chain == "gpu" ? celkit::ops::Backend::gpu : celkit::ops::Backend::cpu;
+        const char* validation = std::getenv("CELKIT_VALIDATION");
+        o.validation = validation && std::strcmp(validation, "0") != 0;
+        return celkit::viewer::run_app(o);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "celkit-viewer: error: %s\n", e.what());
+        return 1;
+    }
+}
