@@ -11,12 +11,13 @@ layout(std430, set = 0, binding = 3) readonly buffer Depth { float depth[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Blurred { float blurred[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Normals { float normals[]; };  // 3 planes
 layout(std430, set = 0, binding = 6) readonly buffer Ink { float ink[]; };          // 3 planes
-layout(std430, set = 0, binding = 7) buffer Base { float base[]; };                 // 4 planes
+layout(std430, set = 0, binding = 7) readonly buffer Base { float base[]; };        // 4 planes
 layout(std430, set = 0, binding = 8) writeonly buffer Color { float color[]; };     // 3 planes
 layout(std430, set = 0, binding = 9) writeonly buffer Shade { float shade[]; };     // 3 planes
 layout(std430, set = 0, binding = 10) writeonly buffer Ao { float ao_out[]; };
+layout(std430, set = 0, binding = 11) writeonly buffer BaseOut { float base_out[]; };  // 4 planes
 layout(push_constant) uniform Push {
-    int width, height, use_envmap, pad0;
+    int width, height, use_envmap, flags;  // flags: 1 no shading, 2 no lines
     vec3 light;  // normalised
     float ambient;
     float ao_strength;
@@ -36,7 +37,9 @@ void main()
     if (mode != 0) {
         rgb = mode == 1 ? style.rgb : vec3(base[i], base[i + plane], base[i + 2 * plane]);
         const vec3 n = vec3(normals[i], normals[i + plane], normals[i + 2 * plane]);
-        if (pc.use_envmap != 0) {
+        if ((pc.flags & 1) != 0) {
+            // shade stays 1
+        } else if (pc.use_envmap != 0) {
             const vec2 half_texel = 0.5 / vec2(textureSize(envmap, 0));
             const vec2 st = clamp(0.5 * (1.0 + n.xy), half_texel, 1.0 - half_texel);
             s = textureLod(envmap, st, 0.0).rgb;
@@ -45,11 +48,11 @@ void main()
         }
         ao = 1.0 - pc.ao_strength * clamp(blurred[i] - depth[i], 0.0, 1.0);
     }
-    base[i] = rgb.r;
-    base[i + plane] = rgb.g;
-    base[i + 2 * plane] = rgb.b;
-    base[i + 3 * plane] = 1.0;
-    const vec3 line = vec3(ink[i], ink[i + plane], ink[i + 2 * plane]);
+    base_out[i] = rgb.r;
+    base_out[i + plane] = rgb.g;
+    base_out[i + 2 * plane] = rgb.b;
+    base_out[i + 3 * plane] = 1.0;
+    const vec3 line = (pc.flags & 2) != 0 ? vec3(1.0) : vec3(ink[i], ink[i + plane], ink[i + 2 * plane]);
     const vec3 c = rgb * s * ao * line;
     color[i] = c.r;
     color[i + plane] = c.g;

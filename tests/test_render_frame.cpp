@@ -214,6 +214,49 @@ TEST_F(RenderFrame, WithoutReadBackTheFrameStaysOnTheGpu)
     EXPECT_EQ(cpu.gpu_passes().color, nullptr);
 }
 
+// The viewer's layer toggles, each off on its own and then all on again, on both backends and in one
+// renderer (so the GPU's resident passes are reused and must not keep a toggled state): shading off
+// gives shade 1, lines off the frame without the line art, occlusion off AO 1, texture off the body
+// flat in its texture's mean colour, colour off the disc white, rounding off the flat coordinates; all
+// on again the first frame exactly.
+TEST_F(RenderFrame, LayersToggleOffAndBackOn)
+{
+    const Synthetic s = synthetic();
+    for (const ops::Exec& exec : {ops::Exec::cpu(), gpu()}) {
+        SCOPED_TRACE(ops::backend_name(exec.backend));
+        render::FrameRenderer r(s.labels, assets_for(s.labels), exec);
+        render::RenderSettings st = settings();
+        const render::FramePasses all = r.render(1, s.lineart, s.label_image, s.depth, st);
+        auto with = [&](auto change) {
+            render::RenderSettings t = st;
+            change(t.layers);
+            return r.render(1, s.lineart, s.label_image, s.depth, t);
+        };
+        const render::FramePasses no_shading = with([](render::Layers& l) { l.shading = false; });
+        for (float v : no_shading.shading.data()) ASSERT_EQ(v, 1.0f);
+        const render::FramePasses no_lines = with([](render::Layers& l) { l.lines = false; });
+        EXPECT_NEAR(no_lines.color.at(11, 40, 0), no_lines.base.at(11, 40, 0) * no_lines.shading.at(11, 40, 0) * no_lines.ao.at(11, 40), 1e-6f);
+        EXPECT_GT(no_lines.color.at(11, 40, 0), all.color.at(11, 40, 0) + 0.1f);  // on the body's edge line
+        const render::FramePasses no_ao = with([](render::Layers& l) { l.occlusion = false; });
+        for (float v : no_ao.ao.data()) ASSERT_EQ(v, 1.0f);
+        const render::FramePasses no_texture = with([](render::Layers& l) { l.texture = false; });
+        const ops::MipChain chain = checker();
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_EQ(no_texture.base.at(20, 30, c), chain.levels.back().at(0, 0, c));
+            EXPECT_EQ(no_texture.base.at(40, 60, c), chain.levels.back().at(0, 0, c));
+        }
+        const render::FramePasses no_color = with([](render::Layers& l) { l.color = false; });
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(no_color.base.at(68, 40, c), 1.0f);
+        const render::FramePasses no_rounding = with([](render::Layers& l) { l.rounding = false; });
+        EXPECT_FLOAT_EQ(no_rounding.uv.at(15, 40, 0), 15.5f);
+        EXPECT_GT(std::abs(all.uv.at(15, 40, 0) - 15.5f), 0.05f);
+        const render::FramePasses again = r.render(1, s.lineart, s.label_image, s.depth, st);
+        EXPECT_EQ(max_abs_diff(again.color, all.color), 0.0f);
+        EXPECT_EQ(max_abs_diff(again.uv, all.uv), 0.0f);
+        EXPECT_EQ(max_abs_diff(again.base, all.base), 0.0f);
+    }
+}
+
 TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)
 {
     const Synthetic s = synthetic();

@@ -107,7 +107,7 @@ const KernelDecl texture_sample{"texture_sample", celkit_spirv_texture_sample,
                                 {BindingKind::sampled_image, B, B, B}, sizeof(TextureSamplePush), {8, 8, 1}};
 
 // Compositing: one lane per pixel, 8 x 8.
-const KernelDecl composite{"composite", celkit_spirv_composite, {BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B},
+const KernelDecl composite{"composite", celkit_spirv_composite, {BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B, B},
                            sizeof(CompositePush), {8, 8, 1}};
 const KernelDecl normals_complete{"normals_complete", celkit_spirv_normals_complete, {B, B, B, B}, sizeof(SurfacePush), {8, 8, 1}};
 const KernelDecl rounding_weights{"rounding_weights", celkit_spirv_rounding_weights, {B, B, B, B, B}, sizeof(SurfacePush), {8, 8, 1}};

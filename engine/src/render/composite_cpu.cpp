@@ -55,7 +55,9 @@ CompositeResult composite_cpu(const ImageF& ink, const ImageI32& labels, const s
             if (s.mode != 0) {
                 for (int c = 0; c < 3; ++c) rgb[c] = s.mode == 1 ? s.color[static_cast<std::size_t>(c)] : base.at(x, y, c);
                 const float nx = normals.at(x, y, 0), ny = normals.at(x, y, 1), nz = normals.at(x, y, 2);
-                if (env) {
+                if (!params.shading) {
+                    // shade stays 1
+                } else if (env) {
                     const float ew = static_cast<float>(env->width()), eh = static_cast<float>(env->height());
                     const float tx = std::clamp(0.5f * (1.0f + nx), 0.5f / ew, 1.0f - 0.5f / ew) * ew;
                     const float ty = std::clamp(0.5f * (1.0f + ny), 0.5f / eh, 1.0f - 0.5f / eh) * eh;
@@ -70,7 +72,8 @@ CompositeResult composite_cpu(const ImageF& ink, const ImageI32& labels, const s
             for (int c = 0; c < 3; ++c) {
                 r.base.at(x, y, c) = rgb[c];
                 r.shading.at(x, y, c) = shade[c];
-                r.color.at(x, y, c) = rgb[c] * shade[c] * ao * ink.at(x, y, ink.channels() >= 3 ? c : 0);
+                const float line = params.lines ? ink.at(x, y, ink.channels() >= 3 ? c : 0) : 1.0f;
+                r.color.at(x, y, c) = rgb[c] * shade[c] * ao * line;
             }
             r.base.at(x, y, 3) = 1.0f;
             r.ao.at(x, y) = ao;

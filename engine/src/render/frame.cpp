@@ -31,12 +31,12 @@ struct FrameRenderer::GpuResident {
     bool valid = false;  // the composite's inputs hold the last rendered surface
     bool nxy_valid = false, rounded_valid = false, gradient_valid = false;
     std::unique_ptr<gpu::GpuImage> ink, depth, blurred, nxy, normals, scale, weights, rounded, coords, uv, gradient, base;
-    std::unique_ptr<gpu::GpuImage> color, shade, ao;
+    std::unique_ptr<gpu::GpuImage> color, shade, ao, base_out;
     float blurred_radius = -1.0f;  // the occlusion radius `blurred` holds the depth blur of (-1: none)
     std::unique_ptr<gpu::Buffer> labels, flags;  // flags: surface_flags() of the renderer's labels
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
     std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
-    ImageF ink_host, base_host, normals_host, uv_host;       // what the device holds, as last read back
+    ImageF ink_host, normals_host, uv_host;                  // what the device holds, as last read back
 };
 
 FrameRenderer::~FrameRenderer() = default;
@@ -90,7 +90,7 @@ GpuFramePasses FrameRenderer::gpu_passes() const
 {
     if (!gpu_ || !gpu_->valid) return {};
     const GpuResident& g = *gpu_;
-    return {g.color.get(), g.shade.get(), g.ao.get(), g.depth.get(), g.normals.get(), g.uv.get(), g.base.get()};
+    return {g.color.get(), g.shade.get(), g.ao.get(), g.depth.get(), g.normals.get(), g.uv.get(), g.base_out.get(), g.labels.get()};
 }
 
 SceneAssets load_scene_assets(const Scene& scene)
@@ -145,7 +145,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
                                     : last_coords_.empty();
     const bool same_surface = same_frame && last_depth_ == depth && same_coords &&
                               std::equal(labels.data().begin(), labels.data().end(), last_labels_.data().begin());
-    const float strength = settings.rounding.strength;
+    const Layers& layers_on = settings.layers;
+    const float strength = layers_on.rounding ? settings.rounding.strength : 0.0f;
 
     FramePasses out;
     out.labels = labels;
@@ -162,12 +163,22 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     // leave a visible colour error): its solve runs 100x tighter than the others (mixed precision on the GPU).
     ops::LaplaceParams gparams = params;
     gparams.tolerance = settings.tolerance * 0.01;
-    const std::vector<LabelStyle> styles = label_styles(labels_);
+    std::vector<LabelStyle> styles = label_styles(labels_);
+    for (std::size_t l = 0; l < labels_.size(); ++l) {
+        LabelStyle& s = styles[l];
+        if (labels_[l].kind == LabelKind::color && !layers_on.color) s = {1, {1.0f, 1.0f, 1.0f}};
+        if (labels_[l].kind == LabelKind::texture && !layers_on.texture) {
+            const ImageF& mean = assets_.textures[l].levels.back();  // the 1x1 level
+            s = {1, {mean.at(0, 0, 0), mean.at(0, 0, 1), mean.at(0, 0, 2)}};
+        }
+    }
     CompositeParams cp;
     cp.light = settings.shading.light;
     cp.ambient = settings.shading.ambient;
     cp.occlusion_radius = settings.occlusion.radius;
-    cp.occlusion_strength = settings.occlusion.strength;
+    cp.occlusion_strength = layers_on.occlusion ? settings.occlusion.strength : 0.0f;
+    cp.shading = layers_on.shading;
+    cp.lines = layers_on.lines;
     cp.envmap = assets_.envmap ? &*assets_.envmap : nullptr;
     const ImageF ink = lineart_of(lineart);
 
@@ -251,6 +262,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
             g->ink = image(3), g->depth = image(1), g->blurred = image(1), g->nxy = image(2), g->normals = image(3);
             g->scale = image(1), g->weights = image(2), g->rounded = image(2), g->coords = image(2), g->uv = image(2);
             g->gradient = image(4), g->base = image(4), g->color = image(3), g->shade = image(3), g->ao = image(1);
+            g->base_out = image(4);
             g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
                                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                                       gpu::MemoryUsage::device_local);
@@ -278,7 +290,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         const bool same_ink = std::equal(ink.data().begin(), ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
         // Everything but the composite resident (a light, ambient or occlusion change)?
         const bool resident = g.valid && same_surface && reuse_normals && (!rounded_any || reuse_rounding) && same_ink &&
-                              (!read_back_ || !g.base_host.empty());  // the host copies exist when asked for
+                              strength == last_strength_ &&
+                              (!read_back_ || !g.normals_host.empty());  // the host copies exist when asked for
         st.normals_reused = reuse_normals;
         st.rounding_reused = reuse_rounding && rounded_any;
         if (reuse_normals) st.normals.converged = true;
@@ -343,14 +356,14 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         const std::vector<float> table = label_table(styles);
         const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
         composite_gpu(*rec, *g.ink, *g.labels, rec->constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
-                      cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao}, *g.blurred, blur);
+                      cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao, *g.base_out}, *g.blurred, blur);
         if (read_back_) {
             gpu::download(*rec, *g.color, out.color);
             gpu::download(*rec, *g.shade, out.shading);
             gpu::download(*rec, *g.ao, out.ao);
+            gpu::download(*rec, *g.base_out, out.base);
         }
         if (!resident && read_back_) {
-            gpu::download(*rec, *g.base, g.base_host);
             gpu::download(*rec, *g.normals, g.normals_host);
             gpu::download(*rec, *g.uv, g.uv_host);
         }
@@ -365,10 +378,9 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
             g.rounded_valid = rounded_any;
             g.gradient_valid = gp.width() != 0;
             g.ink_host = ink;
-            if (!read_back_) g.base_host = g.normals_host = g.uv_host = ImageF();
+            if (!read_back_) g.normals_host = g.uv_host = ImageF();
         }
         if (read_back_) {
-            out.base = g.base_host;
             out.normals = g.normals_host;
             out.uv = g.uv_host;
         }

@@ -146,7 +146,7 @@ extern const KernelDecl texture_sample;  // texture (sampled), coords, labels ->
 
 // Compositing of a rendered frame (render/composite.hpp, shaders/composite.comp).
 struct CompositePush {
-    std::int32_t width, height, use_envmap, pad0;
+    std::int32_t width, height, use_envmap, flags;  // flags: 1 no shading, 2 no lines
     float light[3];  // normalised (a vec3 at offset 16, std430-aligned)
     float ambient;
     float ao_strength;
@@ -154,7 +154,7 @@ struct CompositePush {
 };
 static_assert(sizeof(CompositePush) == 48);
 
-extern const KernelDecl composite;  // envmap (sampled), labels, table, depth, blurred, normals, ink, base -> color, shade, ao
+extern const KernelDecl composite;  // envmap (sampled), labels, table, depth, blurred, normals, ink, base -> color, shade, ao, base out
 
 // The surface passes between the render's solves (render/normals.hpp, render/rounding.hpp), one lane
 // per pixel; `flags` holds per label (shaded, textured) as a vec2.

@@ -29,6 +29,8 @@ struct CompositeParams {
     float occlusion_radius = 10.0f;
     float occlusion_strength = 0.5f;
     const ops::MipChain* envmap = nullptr;  // optional matcap (only its level 0 is read)
+    bool shading = true;  // false: shade 1 (the layer toggled off)
+    bool lines = true;    // false: the line art is not multiplied on
 };
 
 // How a label is drawn: mode 0 transparent (paper), 1 its flat colour, 2 the base image (texture or
@@ -54,12 +56,13 @@ CompositeResult composite_cpu(const ImageF& ink, const ImageI32& labels, const s
 
 // GPU form on resident images: blurs depth into `blurred` (Gaussian operator; skipped when blur_depth
 // is false and `blurred` already holds it) and records the composite dispatch.
-// labels: int32 per pixel; table: rec.constants() of label_table(); base is read and completed in
-// place (colours and paper written); outputs as CompositeResult, resident.
+// labels: int32 per pixel; table: rec.constants() of label_table(); base (the sampled textures and
+// gradients) is only read; outputs as CompositeResult, resident.
 struct GpuCompositeTargets {
     const gpu::GpuImage& color;    // 3 channels
     const gpu::GpuImage& shading;  // 3 channels
     const gpu::GpuImage& ao;       // 1 channel
+    const gpu::GpuImage& base;     // 4 channels
 };
 std::vector<float> label_table(const std::vector<LabelStyle>& styles);
 void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buffer& labels, const gpu::Buffer& table,

@@ -39,12 +39,22 @@ struct SceneAssets {
 };
 SceneAssets load_scene_assets(const Scene& scene);
 
+// The layers a frame shows (the viewer's toggles; all on for `celkit render`). Off: colour labels
+// white; texture labels their texture's mean colour, flat; shade 1; no rounding (strength 0); no
+// occlusion (AO 1); no line art multiplied on.
+struct Layers {
+    bool color = true, texture = true, shading = true, rounding = true, occlusion = true, lines = true;
+    bool operator==(const Layers&) const = default;
+};
+
 struct RenderSettings {
     Shading shading;
     Rounding rounding;
     Occlusion occlusion;
     double tolerance = 1e-5;  // relative residual (2-norm) of both solves
-    static RenderSettings of(const Scene& scene) { return {scene.shading, scene.rounding, scene.occlusion, 1e-5}; }
+    Layers layers;
+    static RenderSettings of(const Scene& scene) { return {scene.shading, scene.rounding, scene.occlusion, 1e-5, {}}; }
+    bool operator==(const RenderSettings&) const = default;
 };
 
 struct FramePasses {
@@ -81,7 +91,8 @@ struct GpuFramePasses {
     const gpu::GpuImage* depth = nullptr;    // 1 channel
     const gpu::GpuImage* normals = nullptr;  // 3 channels
     const gpu::GpuImage* uv = nullptr;       // 2 channels
-    const gpu::GpuImage* base = nullptr;     // 4 channels
+    const gpu::GpuImage* base = nullptr;     // 4 channels (color.png)
+    const gpu::Buffer* labels = nullptr;     // int32 per pixel
 };
 
 class FrameRenderer {
