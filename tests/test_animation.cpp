@@ -3,11 +3,13 @@
 // against the true motion, the labels of every later frame against the true parts, and the drift of
 // the carried texture coordinates against the true frame-1 positions.
 //
-// The bounds are the accuracy reached so far (measured: 1.46 px mean endpoint error on line pixels,
-// 0.57 px on all part pixels, 4.1 px mean drift at frame 12); the goals (1 px on lines, 2 px
-// inside) are met inside the parts but not yet on the lines between parts that move differently.
+// The bounds are the accuracy reached plus a margin (measured: 0.55 px mean endpoint error on line
+// pixels, 0.47 px on all part pixels, 4.05 px mean drift at frame 12; IoU >= 0.95 on every frame); the
+// issue's goals are 1 px on lines and 2 px inside. (The line error was 1.46 px while the outline ink
+// that LazyBrush gives the paper stayed put with it: track::drawing_mask.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -25,7 +27,7 @@ namespace fs = std::filesystem;
 
 std::string two(int k)
 {
-    char b[8];
+    char b[16];
     std::snprintf(b, sizeof b, "%02d", k);
     return b;
 }
@@ -74,6 +76,7 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
     const track::SequenceParams params;
     auto grey = [&](int k) { return io::to_luminance(io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]).pixels); };
     track::FrameState state = track::first_frame(scene, grey(1), params, exec);
+    double min_iou = 1.0;
     for (int k = 2; k <= frames; ++k) {
         SCOPED_TRACE("frame " + std::to_string(k));
         ImageF w;
@@ -94,8 +97,8 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
             ASSERT_GT(lines, 1000);
             std::printf("registration 1->2: mean endpoint error %.3f px on %d line pixels, %.3f px on %d part pixels\n",
                         line_err / lines, lines, all_err / all, all);
-            EXPECT_LE(line_err / lines, 1.7);
-            EXPECT_LE(all_err / all, 0.8);
+            EXPECT_LE(line_err / lines, 0.7);
+            EXPECT_LE(all_err / all, 0.6);
         }
         // Labels: IoU per true label over interior pixels.
         const ImageI32 truth = label_image(io::read_image(dir_ / "truth" / ("truth" + two(k) + ".png")).pixels);
@@ -108,10 +111,12 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
                     both += a && b, either += a || b;
                 }
             if (either == 0) continue;
+            min_iou = std::min(min_iou, double(both) / double(either));
             EXPECT_GE(double(both) / double(either), 0.95) << "label " << scene.labels[l].name;
         }
         state = std::move(next);
     }
+    std::printf("labels: lowest IoU %.4f over the labels of frames 2..%d\n", min_iou, frames);
     // Drift of the carried coordinates at the last frame: on textured pixels whose material point was
     // visible in frame 1, |coords - true frame-1 position|.
     const ImageF origin = io::read_image(dir_ / "truth" / ("origin" + two(frames) + ".exr")).pixels;
@@ -127,7 +132,33 @@ TEST_F(Animation, ChainFollowsTheTrueMotion)
         }
     ASSERT_GT(count, 1000);
     std::printf("texture-coordinate drift at frame %d: mean %.3f px over %d textured pixels\n", frames, drift / count, count);
-    EXPECT_LE(drift / count, 5.0);
+    EXPECT_LE(drift / count, 4.5);
+}
+
+// The drawing registered as a whole: shaded pixels and the ink that reaches them through ink, not an
+// ink blob on the paper apart from it, nor the paper.
+TEST(DrawingMask, OutlineInkJoinsTheDrawing)
+{
+    const std::vector<Label> labels{{"paper", LabelKind::transparent}, {"skin", LabelKind::color}};
+    ImageI32 l(20, 12, 1, 0);
+    ImageF grey(20, 12, 1, 1.0f);
+    for (int y = 2; y < 10; ++y)
+        for (int x = 2; x < 10; ++x) {
+            const bool ring = x < 4 || x >= 8 || y < 4 || y >= 8;  // 2-px outline, all of it labelled paper
+            if (ring)
+                grey.at(x, y) = 0.1f;
+            else
+                l.at(x, y) = 1;
+        }
+    grey.at(15, 5) = grey.at(16, 5) = 0.2f;  // ink on the paper, apart from the drawing
+    const ImageU8 m = track::drawing_mask(l, grey, labels, 0.5f);
+    EXPECT_EQ(m.at(5, 5), 1);  // shaded
+    EXPECT_EQ(m.at(2, 2), 1);  // the outline's outer corner, two ink pixels away from the shaded ones
+    EXPECT_EQ(m.at(9, 6), 1);
+    EXPECT_EQ(m.at(15, 5), 0);
+    EXPECT_EQ(m.at(1, 1), 0);  // paper
+    EXPECT_EQ(m.at(12, 6), 0);
+    EXPECT_THROW(track::drawing_mask(l, ImageF(5, 5, 1, 1.0f), labels, 0.5f), InvalidArgument);
 }
 
 // A pin of frame 2 pulls the registration there: the pinned point lands near `to`, and the pin's

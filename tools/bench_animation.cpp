@@ -73,8 +73,9 @@ bool same_floats(std::span<const float> a, std::span<const float> b)
     return true;
 }
 
-// next_frame's registration half (sequence.cpp): the whole drawing, then every textured region with
-// enough line pixels on its own, composed into W; the paper's identity is filled in by carry below.
+// next_frame's registration half (sequence.cpp): the whole drawing (track::drawing_mask: the shaded
+// pixels and their outline ink), then every textured region with enough line pixels on its own,
+// composed into W; the paper's identity is filled in by carry below.
 struct RegistrationTimes {
     double whole_ms = 0.0, regions_ms = 0.0;
     int regions = 0;
@@ -97,12 +98,9 @@ RegistrationTimes time_registration(const Input& in, const track::FrameState& pr
 
     RegistrationTimes t;
     auto t0 = Clock::now();
-    ImageU8 mask(w, h, 1, 0);
+    const ImageU8 mask = track::drawing_mask(prev.labels, prev.grey, scene.labels, params.registration.line_threshold);
     bool any = false;
-    for (std::size_t i = 0; i < mask.data().size(); ++i) {
-        mask.data()[i] = shaded(prev.labels.data()[i]) ? 1 : 0;
-        any = any || mask.data()[i];
-    }
+    for (std::size_t i = 0; i < mask.data().size() && !any; ++i) any = shaded(prev.labels.data()[i]);
     t.deformation = ImageF(w, h, 2, std::numeric_limits<float>::quiet_NaN());
     if (any) t.deformation = reg(prev.grey, mask, grey, pins, params.registration).deformation;
     t.whole_ms = ms_since(t0);

@@ -10,6 +10,34 @@
 
 namespace celkit::track {
 
+ImageU8 drawing_mask(const ImageI32& labels, const ImageF& grey, const std::vector<Label>& scene_labels,
+                     float threshold)
+{
+    const int w = labels.width(), h = labels.height();
+    if (grey.width() != w || grey.height() != h || grey.channels() != 1 || labels.channels() != 1)
+        throw InvalidArgument("drawing_mask: labels and grey must be 1-channel images of one size");
+    // Breadth first from every shaded pixel into line pixels: ink joins only through ink.
+    ImageU8 mask(w, h, 1, 0);
+    std::vector<std::size_t> queue;
+    for (std::size_t i = 0; i < mask.data().size(); ++i)
+        if (scene_labels[static_cast<std::size_t>(labels.data()[i])].kind != LabelKind::transparent) {
+            mask.data()[i] = 1;
+            queue.push_back(i);
+        }
+    const auto sw = static_cast<std::size_t>(w);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+        const int x = static_cast<int>(queue[head] % sw), y = static_cast<int>(queue[head] / sw);
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if (qx < 0 || qy < 0 || qx >= w || qy >= h || mask.at(qx, qy) || grey.at(qx, qy) >= threshold) continue;
+                mask.at(qx, qy) = 1;
+                queue.push_back(static_cast<std::size_t>(qy) * sw + static_cast<std::size_t>(qx));
+            }
+    }
+    return mask;
+}
+
 std::vector<Scribble> scribbles_of_frame(const Scene& scene, int frame)
 {
     std::vector<Scribble> out;
@@ -47,13 +75,10 @@ FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& 
     for (std::size_t i = 0; i < scene.pins.size(); ++i)
         if (scene.pins[i].frame == next && !std::isnan(prev.pin_points[i].x)) pins.push_back({prev.pin_points[i], scene.pins[i].to});
 
-    // The whole drawing, then each textured region on its own.
-    ImageU8 mask(w, h, 1, 0);
+    // The whole drawing (with its outline ink), then each textured region on its own.
+    const ImageU8 mask = drawing_mask(prev.labels, prev.grey, scene.labels, params.registration.line_threshold);
     bool any = false;
-    for (std::size_t i = 0; i < mask.data().size(); ++i) {
-        mask.data()[i] = shaded(prev.labels.data()[i]) ? 1 : 0;
-        any = any || mask.data()[i];
-    }
+    for (std::size_t i = 0; i < mask.data().size() && !any; ++i) any = shaded(prev.labels.data()[i]);
     ImageF W(w, h, 2, std::numeric_limits<float>::quiet_NaN());
     if (any) W = register_frames(prev.grey, mask, grey, pins, params.registration, exec).deformation;
     if (params.per_region && any) {
@@ -75,7 +100,8 @@ FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& 
         }
     }
 
-    // Paper (transparent labels) is not registered: it stays where it is, with the scribbles on it.
+    // Paper (transparent labels, but the drawing's outline ink) is not registered: it stays where it
+    // is, with the scribbles on it.
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
             if (!shaded(prev.labels.at(x, y)) && std::isnan(W.at(x, y, 0)))

@@ -4,7 +4,9 @@
 // and the scribbles, depth constraints, pins and texture coordinates are carried along the
 // deformation; correction scribbles drawn on frame k+1 (`"frame": k+1`) join there; LazyBrush
 // repaints frame k+1 from the carried scribbles; coordinates of pixels nothing reached are
-// extrapolated. Paper (transparent labels) is not registered: it and the scribbles on it stay put.
+// extrapolated. Paper (transparent labels) is not registered: it and the scribbles on it stay put,
+// but for the drawing's outline ink that LazyBrush gave it (drawing_mask), which moves with the
+// drawing.
 #pragma once
 
 #include <vector>
@@ -19,7 +21,8 @@
 namespace celkit::track {
 
 // Lattice cells of 24 px for the chain: on the 12-frame sample 16-px cells drift 6.2 px by frame 12 and
-// 24-px ones 4.3 px (mean endpoint error 1->2: 0.70 vs 0.57 px; 32 px: 4.1 px, 0.48 px, 20% slower).
+// 24-px ones 4.3 px (mean endpoint error 1->2: 0.70 vs 0.57 px; 32 px: 4.1 px, 0.48 px, 20% slower;
+// measured before drawing_mask, which brought 24 px to 0.47 px and left the drift as it was).
 inline RegistrationParams sequence_registration()
 {
     RegistrationParams p;
@@ -46,6 +49,13 @@ struct FrameState {
     // Per scene pin: its `from` point (given in frame 1) carried to this frame; NaN once lost.
     std::vector<ScenePoint> pin_points;
 };
+
+// The drawing registered as a whole by next_frame: the shaded (non-transparent) pixels of `labels`
+// plus the line pixels (grey < line_threshold) that reach them through transparent-labelled line
+// pixels (8-connected). LazyBrush gives the paper much of the outer contour (on the sample, half of
+// frame 1's line pixels): that ink is the character's outline and moves with it, not with the paper.
+ImageU8 drawing_mask(const ImageI32& labels, const ImageF& grey, const std::vector<Label>& scene_labels,
+                     float line_threshold);
 
 // The scribbles drawn on a given frame.
 std::vector<Scribble> scribbles_of_frame(const Scene& scene, int frame);
