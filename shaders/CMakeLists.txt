@@ -36,6 +36,7 @@ celkit_add_shaders(celkit_shaders
   rounding_weights.comp
   compose_coords.comp
   pack_rgba8.comp
+  pack_labels.comp
   registration_match.comp
   registration_fill.comp
   registration_fit.comp

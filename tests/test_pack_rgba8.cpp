@@ -61,6 +61,28 @@ TEST_F(PackRgba8, GpuMatchesTheCpuReference)
     }
 }
 
+TEST_F(PackRgba8, LabelColoursMatchTheCpuReference)
+{
+    ImageI32 labels(37, 21, 1);
+    for (std::size_t i = 0; i < labels.data().size(); ++i) labels.data()[i] = static_cast<int>((i * 7919u) % 700u);
+    gpu::Context& ctx = context();
+    gpu::Buffer src(ctx, labels.plane_size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    gpu::MemoryUsage::device_local);
+    gpu::Image2D dst(ctx, 37, 21, VK_FORMAT_R8G8B8A8_UNORM);
+    gpu::Buffer out(ctx, labels.plane_size() * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    gpu::MemoryUsage::device_local);
+    std::vector<std::uint8_t> bytes(labels.plane_size() * 4);
+    gpu::Recorder rec(ctx);
+    rec.upload(src, std::as_bytes(labels.data()));
+    ops::pack_labels_rgba8_gpu(rec, src, 37, 21, dst);
+    rec.copy_image_to_buffer(dst, out);
+    rec.download(out, std::as_writable_bytes(std::span<std::uint8_t>(bytes)));
+    rec.submit();
+    EXPECT_EQ(bytes, ops::pack_labels_rgba8_cpu(labels));
+    EXPECT_EQ(ops::label_color(0), (std::array<std::uint8_t, 3>{0, 0, 0}));
+    EXPECT_NE(ops::label_color(1), ops::label_color(2));
+}
+
 TEST_F(PackRgba8, CpuReferenceQuantisesLikeThePngWriter)
 {
     const ImageF im = test_image(3, 4);

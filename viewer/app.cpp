@@ -19,13 +19,15 @@
 #include "celkit/gpu/check.hpp"
 #include "frame_worker.hpp"
 #include "presenter.hpp"
+#include "script.hpp"
 
 namespace celkit::viewer {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr int kPanelHeight = 92;  // the timeline panel at the bottom of the window
+constexpr int kPanelHeight = 92;     // the timeline panel at the bottom of the window
+constexpr int kControlsWidth = 290;  // the controls panel at the right
 
 // GLFW's lifetime and its error messages (the last one goes into the exception of a failed call).
 struct Glfw {
@@ -104,10 +106,11 @@ struct Ui {
     }
 };
 
-// Zoom 1 at the top-left when the frame fits above the panel, else fitted and centred.
+// Zoom 1 at the top-left when the frame fits beside and above the panels, else fitted and centred.
 View fit_view(VkExtent2D window, int width, int height, bool pixel_exact)
 {
-    const float area_w = static_cast<float>(window.width), area_h = std::max(1.0f, static_cast<float>(window.height) - kPanelHeight);
+    const float area_w = std::max(1.0f, static_cast<float>(window.width) - kControlsWidth);
+    const float area_h = std::max(1.0f, static_cast<float>(window.height) - kPanelHeight);
     const float fit = std::min(area_w / static_cast<float>(width), area_h / static_cast<float>(height));
     if (pixel_exact || fit >= 1.0f) return {1.0f, 0.0f, 0.0f};
     return {fit, 0.5f * (area_w - fit * static_cast<float>(width)), 0.5f * (area_h - fit * static_cast<float>(height))};
@@ -130,12 +133,109 @@ std::string stage_summary(const render::FrameStats& stats)
 
 }  // namespace
 
+namespace {
+
+// A titled separator (ImGui 1.86 has no SeparatorText).
+void section(const char* title)
+{
+    ImGui::Spacing();
+    ImGui::TextDisabled("%s", title);
+    ImGui::Separator();
+}
+
+// The controls panel: the pass shown, the layers, the light and the effect parameters; edits `look`.
+void controls_panel(Look& look, const Scene& scene, const Frame* shown, int ww, int wh)
+{
+    ImGui::SetNextWindowPos(ImVec2(static_cast<float>(ww - kControlsWidth), 0.0f));
+    ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kControlsWidth), static_cast<float>(std::max(1, wh - kPanelHeight))));
+    ImGui::Begin("controls", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                          ImGuiWindowFlags_NoSavedSettings);
+    int pass = static_cast<int>(look.pass);
+    ImGui::SetNextItemWidth(150.0f);
+    if (ImGui::Combo("pass", &pass, kPassNames, IM_ARRAYSIZE(kPassNames))) look.pass = static_cast<Pass>(pass);
+    section("layers");
+    render::Layers& l = look.settings.layers;
+    ImGui::Checkbox("colour", &l.color);
+    ImGui::SameLine(100.0f);
+    ImGui::Checkbox("texture", &l.texture);
+    ImGui::SameLine(190.0f);
+    ImGui::Checkbox("lines", &l.lines);
+    ImGui::Checkbox("shading", &l.shading);
+    ImGui::SameLine(100.0f);
+    ImGui::Checkbox("rounding", &l.rounding);
+    ImGui::SameLine(190.0f);
+    ImGui::Checkbox("AO", &l.occlusion);
+    section("light (drag on the frame)");
+    std::array<float, 3>& light = look.settings.shading.light;
+    ImGui::Text("direction %.2f %.2f %.2f", static_cast<double>(light[0]), static_cast<double>(light[1]), static_cast<double>(light[2]));
+    ImGui::SliderFloat("ambient", &look.settings.shading.ambient, 0.0f, 1.0f);
+    section("effects");
+    ImGui::SliderFloat("rounding", &look.settings.rounding.strength, 0.0f, 2.0f);
+    ImGui::SliderFloat("AO radius", &look.settings.occlusion.radius, 1.0f, 40.0f);
+    ImGui::SliderFloat("AO strength", &look.settings.occlusion.strength, 0.0f, 1.0f);
+    if (ImGui::Button("reset to the scene")) look.settings = render::RenderSettings::of(scene);
+    if (shown) {
+        section("last render of this frame");
+        for (const render::StageTime& t : shown->stats.stages) {
+            if (t.gpu_ms >= 0.0)
+                ImGui::Text("%-10s %7.1f ms  (GPU %.1f)", t.stage.c_str(), t.wall_ms, t.gpu_ms);
+            else
+                ImGui::Text("%-10s %7.1f ms", t.stage.c_str(), t.wall_ms);
+        }
+        const auto solve = [](const char* name, const ops::LaplaceReport& r, bool reused) {
+            if (reused) ImGui::Text("%s: reused", name);
+            else if (r.free_pixels > 0) ImGui::Text("%s: %d cycles, residual %.1e", name, r.iterations, r.relative_residual);
+        };
+        solve("normals", shown->stats.normals, shown->stats.normals_reused);
+        solve("rounding", shown->stats.rounding, shown->stats.rounding_reused);
+    }
+    ImGui::End();
+}
+
+// A script action applied to the look / playhead; false for the blocking ones (wait, screenshot).
+bool apply(const Action& a, Look& look, int& target)
+{
+    render::RenderSettings& s = look.settings;
+    switch (a.kind) {
+        case Action::Kind::frame: target = static_cast<int>(a.values[0]); return true;
+        case Action::Kind::pass:
+            for (int p = 0; p < IM_ARRAYSIZE(kPassNames); ++p)
+                if (a.name == std::string(kPassNames[p]).substr(0, a.name.size())) look.pass = static_cast<Pass>(p);
+            return true;
+        case Action::Kind::layer: {
+            const bool on = a.values[0] != 0.0f;
+            render::Layers& l = s.layers;
+            bool* flag = a.name == "color" ? &l.color : a.name == "texture" ? &l.texture : a.name == "shading" ? &l.shading
+                       : a.name == "rounding" ? &l.rounding : a.name == "occlusion" ? &l.occlusion : &l.lines;
+            *flag = on;
+            return true;
+        }
+        case Action::Kind::light: s.shading.light = {a.values[0], a.values[1], a.values[2]}; return true;
+        case Action::Kind::ambient: s.shading.ambient = a.values[0]; return true;
+        case Action::Kind::rounding: s.rounding.strength = a.values[0]; return true;
+        case Action::Kind::occlusion: s.occlusion = {a.values[0], a.values[1]}; return true;
+        default: return false;
+    }
+}
+
+}  // namespace
+
 int run_app(const AppOptions& options)
 {
     const Scene scene = load_scene(options.scene);
-    if (options.frame < 1 || options.frame > static_cast<int>(scene.frames.size()))
-        throw InvalidArgument("--frame " + std::to_string(options.frame) + ": the scene has frames 1-" +
-                              std::to_string(scene.frames.size()));
+    const int n = static_cast<int>(scene.frames.size());
+    if (options.frame < 1 || options.frame > n)
+        throw InvalidArgument("--frame " + std::to_string(options.frame) + ": the scene has frames 1-" + std::to_string(n));
+    std::vector<Action> script;
+    if (!options.script.empty()) script = parse_script(options.script);
+    if (!options.screenshot.empty()) {
+        script.push_back({Action::Kind::screenshot, options.screenshot.string(), {}, 0});
+        script.push_back({Action::Kind::quit, {}, {}, 0});
+    }
+    for (const Action& a : script)
+        if (a.kind == Action::Kind::frame && (a.values[0] < 1 || a.values[0] > static_cast<float>(n) || a.values[0] != std::floor(a.values[0])))
+            throw InvalidArgument(options.script.string() + ":" + std::to_string(a.line) + ": frame " +
+                                  std::to_string(a.values[0]) + " is not one of 1-" + std::to_string(n));
     render::SceneAssets assets;
     try {
         assets = render::load_scene_assets(scene);
@@ -147,7 +247,7 @@ int run_app(const AppOptions& options)
 
     Glfw glfw;
     const std::string title = "celkit-viewer - " + (options.sample ? std::string("bundled sample") : options.scene.filename().string());
-    Window window(std::max(fw, 480), fh + kPanelHeight, title);
+    Window window(fw + kControlsWidth, std::max(fh, 420) + kPanelHeight, title);
 
     gpu::ContextOptions co;
     co.validation = options.validation;
@@ -174,18 +274,19 @@ int run_app(const AppOptions& options)
         });
         auto worker_owner = std::make_unique<FrameWorker>(scene, std::move(assets), context, chain);
         FrameWorker& worker = *worker_owner;
-        const int n = worker.frame_count();
         int current = options.frame;
         worker.set_playhead(current);
-        const bool screenshot = !options.screenshot.empty();
-        View view = fit_view(presenter.extent(), fw, fh, screenshot);
-        bool playing = false, fitted = true;
+        Look look = worker.look();
+        const bool scripted = !script.empty();
+        View view = fit_view(presenter.extent(), fw, fh, scripted);
+        bool playing = false, fitted = !scripted;
         auto last_step = Clock::now();
-        const auto started = Clock::now();
-        std::shared_ptr<const Frame> shown;  // the frame on the screen (the last ready one while computing)
+        std::size_t next_action = 0;
+        auto action_started = Clock::now();
+        std::shared_ptr<const Frame> shown;  // the frame on the screen (the last one while computing)
 
         while (!glfwWindowShouldClose(window.handle)) {
-            glfwWaitEventsTimeout(playing ? 0.005 : 1.0 / 30.0);
+            glfwWaitEventsTimeout(playing || next_action < script.size() ? 0.005 : 1.0 / 30.0);
             int ww = 0, wh = 0;
             glfwGetFramebufferSize(window.handle, &ww, &wh);
             if (ww == 0 || wh == 0) continue;  // minimised
@@ -195,7 +296,22 @@ int run_app(const AppOptions& options)
             ImGui::NewFrame();
             ImGuiIO& io = ImGui::GetIO();
             int target = current;
-            if (!io.WantCaptureKeyboard && !screenshot) {
+
+            // The script: its non-blocking actions now, a blocking one holds it until its frame is ready.
+            const Action* blocking = nullptr;
+            while (next_action < script.size()) {
+                const Action& a = script[next_action];
+                if (a.kind == Action::Kind::quit) break;
+                if (!apply(a, look, target)) {
+                    blocking = &a;
+                    break;
+                }
+                ++next_action;
+                action_started = Clock::now();
+            }
+            if (next_action < script.size() && script[next_action].kind == Action::Kind::quit) break;
+
+            if (!io.WantCaptureKeyboard && !scripted) {
                 if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) target = current + 1;
                 if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) target = current - 1;
                 if (ImGui::IsKeyPressed(GLFW_KEY_HOME, false)) target = 1;
@@ -204,13 +320,13 @@ int run_app(const AppOptions& options)
                 if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) fitted = true;
                 if (ImGui::IsKeyPressed(GLFW_KEY_1, false)) view = {1.0f, 0.0f, 0.0f}, fitted = false;
             }
-            // Zoom about the cursor with the wheel; pan with the right or middle button.
-            if (!io.WantCaptureMouse && !screenshot) {
+            // Wheel: zoom about the cursor; right or middle drag: pan; left drag: the light.
+            if (!io.WantCaptureMouse && !scripted) {
                 if (io.MouseWheel != 0.0f) {
                     const float z = std::clamp(view.zoom * std::pow(1.15f, io.MouseWheel), 0.05f, 64.0f);
-                    const float s = z / view.zoom;
-                    view.offset_x = io.MousePos.x - s * (io.MousePos.x - view.offset_x);
-                    view.offset_y = io.MousePos.y - s * (io.MousePos.y - view.offset_y);
+                    const float k = z / view.zoom;
+                    view.offset_x = io.MousePos.x - k * (io.MousePos.x - view.offset_x);
+                    view.offset_y = io.MousePos.y - k * (io.MousePos.y - view.offset_y);
                     view.zoom = z;
                     fitted = false;
                 }
@@ -219,17 +335,39 @@ int run_app(const AppOptions& options)
                     view.offset_y += io.MouseDelta.y;
                     fitted = false;
                 }
+                if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+                    // A virtual trackball over the frame: the cursor's offset from the frame's centre,
+                    // in units of half its smaller side, is the light's (x, y).
+                    const float r = 0.5f * view.zoom * static_cast<float>(std::min(fw, fh));
+                    float lx = (io.MousePos.x - (view.offset_x + 0.5f * view.zoom * static_cast<float>(fw))) / r;
+                    float ly = (io.MousePos.y - (view.offset_y + 0.5f * view.zoom * static_cast<float>(fh))) / r;
+                    const float len = std::hypot(lx, ly);
+                    if (len > 0.98f) lx *= 0.98f / len, ly *= 0.98f / len;
+                    look.settings.shading.light = {lx, ly, std::sqrt(std::max(0.0f, 1.0f - lx * lx - ly * ly))};
+                }
             }
-            if (fitted && !screenshot) view = fit_view(presenter.extent(), fw, fh, false);
+            if (fitted) view = fit_view(presenter.extent(), fw, fh, false);
 
-            // Playback at the scene's rate; a frame not computed yet holds the playhead (shown as computing).
+            // Playback at the scene's rate; a frame not rendered yet holds the playhead (shown as computing).
             if (playing && std::chrono::duration<double>(Clock::now() - last_step).count() >= 1.0 / scene.fps) {
                 const int next = current % n + 1;
-                if (worker.frame(next)) {
+                if (const auto f = worker.frame(next); f && worker.current(*f)) {
                     target = next;
                     last_step = Clock::now();
                 }
             }
+
+            // What the script, the keys and the mouse changed counts for this frame's readiness; the
+            // panels' edits below count from the next.
+            auto commit = [&] {
+                target = std::clamp(target, 1, n);
+                if (target != current) {
+                    current = target;
+                    worker.set_playhead(current);
+                }
+                worker.set_look(look);
+            };
+            commit();
 
             // The timeline panel.
             const FrameWorker::Status st = worker.status();
@@ -252,17 +390,19 @@ int run_app(const AppOptions& options)
             if (ImGui::SliderInt("##frame", &slider, 1, n, "frame %d")) target = slider;
             ImGui::SameLine();
             ImGui::Text("%d/%d  %.0f fps", current, n, static_cast<double>(scene.fps));
-            const std::shared_ptr<const Frame> ready = worker.frame(current);
+            const std::shared_ptr<const Frame> latest = worker.frame(current);
+            const bool ready = latest && worker.current(*latest);
             if (!st.error.empty()) {
                 ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "error: %s", st.error.c_str());
             } else if (ready) {
-                ImGui::Text("frame %d: %s", current, stage_summary(ready->stats).c_str());
+                ImGui::Text("frame %d: %s", current, stage_summary(latest->stats).c_str());
             } else {
-                ImGui::Text("frame %d: computing (%s)...", current, st.computing ? st.stage.c_str() : "queued");
+                ImGui::Text("frame %d: computing (%s)...", current, st.computing == current ? st.stage.c_str() : "queued");
             }
-            ImGui::Text("cached %d/%d frames%s%s", st.ready, n, st.computing ? "; working on frame " : "",
+            ImGui::Text("rendered %d/%d frames with these settings%s%s", st.ready, n, st.computing ? "; working on frame " : "",
                         st.computing ? std::to_string(st.computing).c_str() : "");
             ImGui::End();
+            controls_panel(look, scene, latest.get(), ww, wh);
             if (!ready && st.error.empty()) {  // say so over the image too: the shown frame is an older one
                 ImGui::SetNextWindowPos(ImVec2(8.0f, 8.0f));
                 ImGui::SetNextWindowBgAlpha(0.6f);
@@ -273,26 +413,28 @@ int run_app(const AppOptions& options)
             }
             ImGui::Render();
 
-            target = std::clamp(target, 1, n);
-            if (target != current) {
-                current = target;
-                worker.set_playhead(current);
-            }
-            if (ready) shown = ready;
-            const bool capture = screenshot && ready && ready->index == options.frame;
+            if (latest) shown = latest;
+            // A blocking action completes with a drawn frame of the current look (the screenshot captures it).
+            const bool completes = blocking && ready && latest->index == current;
+            const bool capture = completes && blocking->kind == Action::Kind::screenshot;
             ImageF captured;
             const bool drawn = presenter.draw(shown ? &shown->image : nullptr, shown, view, ImGui::GetDrawData(),
                                               capture ? &captured : nullptr);
-            if (capture && drawn) {
-                io::write_png(options.screenshot, captured);
-                std::printf("%s: frame %d as the window shows it (%dx%d)\n", options.screenshot.string().c_str(), current,
-                            captured.width(), captured.height());
-                break;
+            if (completes && drawn) {
+                if (capture) {
+                    io::write_png(blocking->name, captured);
+                    std::printf("%s: frame %d as the window shows it (%dx%d)\n", blocking->name.c_str(), current,
+                                captured.width(), captured.height());
+                    std::fflush(stdout);
+                }
+                ++next_action;
+                action_started = Clock::now();
             }
-            if (screenshot) {
+            commit();
+            if (scripted) {
                 if (!st.error.empty()) throw Error(st.error);
-                if (std::chrono::duration<double>(Clock::now() - started).count() > options.timeout_s)
-                    throw Error("--screenshot: frame " + std::to_string(options.frame) + " not ready after " +
+                if (blocking && std::chrono::duration<double>(Clock::now() - action_started).count() > options.timeout_s)
+                    throw Error("frame " + std::to_string(current) + " not rendered after " +
                                 std::to_string(static_cast<int>(options.timeout_s)) + " s");
             }
         }

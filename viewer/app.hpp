@@ -14,6 +14,7 @@ struct AppOptions {
     bool sample = false;               // it is the bundled sample
     int frame = 1;                     // the frame shown first
     std::filesystem::path screenshot;  // non-empty: show `frame`, write what the window shows here, exit
+    std::filesystem::path script;      // non-empty: actions to replay (script.hpp); --screenshot runs after them
     ops::Backend chain_backend = ops::Backend::cpu;  // the animation chain's backend (rendering is always GPU)
     double timeout_s = 600.0;          // --screenshot gives up after this long
     bool validation = false;           // Vulkan validation layer on (CELKIT_VALIDATION=1)

@@ -1,6 +1,7 @@
 // The viewer's background frames (frame_worker.hpp).
 #include "frame_worker.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 
@@ -16,9 +17,11 @@ FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& 
     const io::LoadedImage first = io::read_image(scene_.frames.front());
     width_ = first.pixels.width();
     height_ = first.pixels.height();
-    settings_ = render::RenderSettings::of(scene_);
-    renderer_ = std::make_unique<render::FrameRenderer>(scene_.labels, std::move(assets), ops::Exec::gpu(context_));
-    renderer_->set_read_back(false);
+    look_.settings = render::RenderSettings::of(scene_);
+    interactive_ = std::make_unique<render::FrameRenderer>(scene_.labels, assets, ops::Exec::gpu(context_));
+    background_ = std::make_unique<render::FrameRenderer>(scene_.labels, std::move(assets), ops::Exec::gpu(context_));
+    interactive_->set_read_back(false);
+    background_->set_read_back(false);
     states_.resize(scene_.frames.size());
     frames_.resize(scene_.frames.size());
     thread_ = std::thread([this] { run(); });
@@ -43,6 +46,35 @@ void FrameWorker::set_playhead(int frame)
     wake_.notify_all();
 }
 
+void FrameWorker::set_look(const Look& look)
+{
+    {
+        std::lock_guard lock(mutex_);
+        if (look == look_) return;
+        look_ = look;
+        ++version_;
+    }
+    wake_.notify_all();
+}
+
+Look FrameWorker::look() const
+{
+    std::lock_guard lock(mutex_);
+    return look_;
+}
+
+bool FrameWorker::current(const Frame& frame) const
+{
+    std::lock_guard lock(mutex_);
+    return frame.version == version_;
+}
+
+bool FrameWorker::wanted(int index) const
+{
+    const std::shared_ptr<const Frame>& f = frames_[static_cast<std::size_t>(index - 1)];
+    return !f || f->version != version_;
+}
+
 std::shared_ptr<const Frame> FrameWorker::frame(int index) const
 {
     std::lock_guard lock(mutex_);
@@ -53,7 +85,9 @@ std::shared_ptr<const Frame> FrameWorker::frame(int index) const
 FrameWorker::Status FrameWorker::status() const
 {
     std::lock_guard lock(mutex_);
-    return status_;
+    Status s = status_;
+    for (const std::shared_ptr<const Frame>& f : frames_) s.ready += f && f->version == version_;
+    return s;
 }
 
 void FrameWorker::set_stage(int index, const char* stage)
@@ -69,7 +103,7 @@ int FrameWorker::next_target() const
     const int n = frame_count();
     for (int d = 0; d < n; ++d)
         for (int k : {playhead_ + d, playhead_ - d})
-            if (k >= 1 && k <= n && !frames_[static_cast<std::size_t>(k - 1)]) return k;
+            if (k >= 1 && k <= n && wanted(k)) return k;
     return 0;
 }
 
@@ -121,16 +155,42 @@ void FrameWorker::compute(int index)
     auto frame = std::make_shared<Frame>();
     frame->index = index;
     frame->chain_ms = chain_ms;
-    renderer_->render(index, lineart, state.labels, state.depth, settings_, &frame->stats,
-                      [&](std::string_view stage) { set_stage(index, std::string(stage).c_str()); }, &state.coords);
+    Look look;
+    bool playhead = false;
+    {
+        std::lock_guard lock(mutex_);
+        look = look_;
+        frame->version = version_;
+        playhead = index == playhead_;
+    }
+    render::FrameRenderer& renderer = playhead ? *interactive_ : *background_;
+    const render::FramePasses passes =
+        renderer.render(index, lineart, state.labels, state.depth, look.settings, &frame->stats,
+                        [&](std::string_view stage) { set_stage(index, std::string(stage).c_str()); }, &state.coords);
     frame->image = gpu::Image2D(context_, static_cast<std::uint32_t>(width_), static_cast<std::uint32_t>(height_),
                                 VK_FORMAT_R8G8B8A8_UNORM);
+    const render::GpuFramePasses g = renderer.gpu_passes();
     gpu::Recorder rec(context_);
-    ops::pack_rgba8_gpu(rec, *renderer_->gpu_passes().color, frame->image);
+    switch (look.pass) {
+        case Pass::frame: ops::pack_rgba8_gpu(rec, *g.color, frame->image); break;
+        case Pass::labels: ops::pack_labels_rgba8_gpu(rec, *g.labels, width_, height_, frame->image); break;
+        case Pass::depth: {
+            const float top = *std::max_element(passes.depth.data().begin(), passes.depth.data().end());
+            ops::pack_rgba8_gpu(rec, *g.depth, frame->image, {1.0f / std::max(1.0f, top), 0.0f});
+            break;
+        }
+        case Pass::normals: ops::pack_rgba8_gpu(rec, *g.normals, frame->image, {0.5f, 0.5f}); break;
+        case Pass::uv:
+            ops::pack_rgba8_gpu(rec, *g.uv, frame->image, {1.0f / static_cast<float>(std::max(width_, height_)), 0.0f});
+            break;
+        case Pass::shading: ops::pack_rgba8_gpu(rec, *g.shading, frame->image); break;
+        case Pass::ao: ops::pack_rgba8_gpu(rec, *g.ao, frame->image); break;
+        case Pass::flat: ops::pack_rgba8_gpu(rec, *g.base, frame->image); break;
+    }
     rec.submit();
     std::lock_guard lock(mutex_);
-    frames_[static_cast<std::size_t>(index - 1)] = std::move(frame);
-    ++status_.ready;
+    std::shared_ptr<const Frame>& slot = frames_[static_cast<std::size_t>(index - 1)];
+    slot = std::move(frame);
     status_.computing = 0;
     status_.stage.clear();
 }

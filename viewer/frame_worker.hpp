@@ -3,9 +3,14 @@
 // `chain_exec`) and the render of each frame on the GPU (render/frame.hpp, no read-back), packed into a
 // resident RGBA8 image that the UI blits to the screen. Frames nearest the playhead go first (ahead
 // before behind); rendered frames stay cached, so scrubbing over them is instant.
+//
+// The look (render settings, layers and the pass shown) can change at any time: every cached frame
+// becomes stale (still shown, marked as such) and is rendered again, the playhead's frame first. The
+// playhead's frame has a renderer of its own, so re-rendering it with a new light or strength reuses
+// its resident solves (render/frame.hpp) while the background frames use the other.
 #pragma once
 
-#include <atomic>
+#include <cstdint>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -23,8 +28,20 @@
 
 namespace celkit::viewer {
 
+// What the frame image shows: the rendered frame or one of its passes (as `celkit render --passes`
+// writes them, for the eye: normals (n + 1) / 2, depth / its largest level, uv / the frame's size).
+enum class Pass { frame, labels, depth, normals, uv, shading, ao, flat };
+inline constexpr const char* kPassNames[] = {"frame", "labels", "depth", "normals", "uv", "shading", "ao", "flat colours"};
+
+struct Look {
+    render::RenderSettings settings;
+    Pass pass = Pass::frame;
+    bool operator==(const Look&) const = default;
+};
+
 struct Frame {
     int index = 0;              // 1-based
+    std::uint64_t version = 0;  // of the look it shows
     gpu::Image2D image;         // R8G8B8A8_UNORM, the frame's size, in VK_IMAGE_LAYOUT_GENERAL
     render::FrameStats stats;   // the render's stages
     double chain_ms = 0.0;      // paint or registration + transfer + repaint of this frame
@@ -41,13 +58,17 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
     void set_playhead(int frame);
-    // The rendered frame, or null while it is not ready. The UI keeps the pointer while the GPU reads it.
+    void set_look(const Look& look);
+    Look look() const;
+    // The frame's latest image (maybe of an older look: see current()), or null before its first render.
+    // The UI keeps the pointer while the GPU reads it.
     std::shared_ptr<const Frame> frame(int index) const;
+    bool current(const Frame& frame) const;
 
     struct Status {
         int computing = 0;       // the frame being worked on (0: idle)
         std::string stage;       // its current stage
-        int ready = 0;           // rendered frames
+        int ready = 0;           // frames rendered with the current look
         std::string error;       // the first failure (the worker stops then)
     };
     Status status() const;
@@ -57,20 +78,22 @@ private:
     void compute(int index);     // the chain up to `index`, then its render
     int next_target() const;     // nearest unrendered frame to the playhead, 0 when all are done
     void set_stage(int index, const char* stage);
+    bool wanted(int index) const;  // missing or stale; caller holds mutex_
 
     Scene scene_;
     gpu::Context& context_;
     ops::Exec chain_exec_;
     int width_ = 0, height_ = 0;
     track::SequenceParams params_;
-    render::RenderSettings settings_;
-    std::unique_ptr<render::FrameRenderer> renderer_;  // worker thread only
+    std::unique_ptr<render::FrameRenderer> interactive_, background_;  // worker thread only
     std::vector<std::optional<track::FrameState>> states_;  // worker thread only; index k - 1
 
     mutable std::mutex mutex_;  // guards what follows
     std::condition_variable wake_;
     std::vector<std::shared_ptr<const Frame>> frames_;
     int playhead_ = 1;
+    Look look_;
+    std::uint64_t version_ = 1;
     bool stop_ = false;
     Status status_;
     std::thread thread_;

@@ -18,4 +18,16 @@ void pack_rgba8_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, gpu::Image2D& 
                  "pack_rgba8");
 }
 
+void pack_labels_rgba8_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, int width, int height, gpu::Image2D& dst)
+{
+    namespace k = gpu::kernels;
+    if (dst.format() != VK_FORMAT_R8G8B8A8_UNORM || static_cast<int>(dst.width()) != width || static_cast<int>(dst.height()) != height)
+        throw InvalidArgument("pack_labels: the target must be an R8G8B8A8_UNORM image of the labels' size");
+    const std::int32_t push[4] = {width, height, 0, 0};
+    rec.dispatch(k::pack_labels, {gpu::Binding::buffer(labels, gpu::Access::read), gpu::Binding::storage_image(dst, gpu::Access::write)},
+                 push, sizeof push,
+                 gpu::groups_for(k::pack_labels, static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)),
+                 "pack_labels");
+}
+
 }  // namespace celkit::ops

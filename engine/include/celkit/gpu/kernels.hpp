@@ -174,7 +174,8 @@ struct PackPush {
 };
 static_assert(sizeof(PackPush) == 32);
 
-extern const KernelDecl pack_rgba8;  // planar float -> rgba8 storage image
+extern const KernelDecl pack_rgba8;   // planar float -> rgba8 storage image
+extern const KernelDecl pack_labels;  // int32 labels -> rgba8 storage image (push: width, height, 0, 0)
 
 
 // ARAP registration (track/registration.hpp, shaders/registration_*.comp). One push block for all of

@@ -3,6 +3,7 @@
 // (a 4th channel ignored); alpha 255.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -21,5 +22,11 @@ struct PackParams {
 std::vector<std::uint8_t> pack_rgba8_cpu(const ImageF& image, const PackParams& params = {});
 // GPU: into `dst`, an R8G8B8A8_UNORM image of src's size.
 void pack_rgba8_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, gpu::Image2D& dst, const PackParams& params = {});
+
+// A label pass shown as colours: label 0 black, others a fixed palette (label_color()).
+std::array<std::uint8_t, 3> label_color(int label);
+std::vector<std::uint8_t> pack_labels_rgba8_cpu(const ImageI32& labels);
+// GPU: labels (int32 per pixel, width x height) into `dst` (R8G8B8A8_UNORM of that size).
+void pack_labels_rgba8_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, int width, int height, gpu::Image2D& dst);
 
 }  // namespace celkit::ops

@@ -1,0 +1,79 @@
+// The viewer's action scripts (script.hpp).
+#include "script.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "celkit/core/error.hpp"
+
+namespace celkit::viewer {
+
+std::vector<Action> parse_script(const std::filesystem::path& file)
+{
+    std::ifstream in(file);
+    if (!in) throw IoError(file.string() + ": cannot read the script");
+    std::vector<Action> actions;
+    std::string text;
+    for (int line = 1; std::getline(in, text); ++line) {
+        if (const auto hash = text.find('#'); hash != std::string::npos) text.erase(hash);
+        std::istringstream words(text);
+        std::string verb;
+        if (!(words >> verb)) continue;
+        const std::string where = file.string() + ":" + std::to_string(line) + ": ";
+        auto numbers = [&](std::size_t count) {
+            std::vector<float> v(count);
+            for (float& x : v)
+                if (!(words >> x)) throw InvalidArgument(where + verb + " needs " + std::to_string(count) + " number(s)");
+            return v;
+        };
+        auto word = [&](const char* what) {
+            std::string w;
+            if (!(words >> w)) throw InvalidArgument(where + verb + " needs " + what);
+            return w;
+        };
+        Action a{Action::Kind::quit, {}, {}, line};
+        if (verb == "frame") {
+            a.kind = Action::Kind::frame, a.values = numbers(1);
+        } else if (verb == "wait") {
+            a.kind = Action::Kind::wait;
+        } else if (verb == "pass") {
+            a.kind = Action::Kind::pass, a.name = word("a pass name");
+            static const char* passes[] = {"frame", "labels", "depth", "normals", "uv", "shading", "ao", "flat"};
+            if (std::find(std::begin(passes), std::end(passes), a.name) == std::end(passes))
+                throw InvalidArgument(where + "unknown pass '" + a.name + "' (frame, labels, depth, normals, uv, shading, ao, flat)");
+        } else if (verb == "layer") {
+            a.kind = Action::Kind::layer, a.name = word("a layer name");
+            static const char* layers[] = {"color", "texture", "shading", "rounding", "occlusion", "lines"};
+            if (std::find(std::begin(layers), std::end(layers), a.name) == std::end(layers))
+                throw InvalidArgument(where + "unknown layer '" + a.name + "' (color, texture, shading, rounding, occlusion, lines)");
+            const std::string state = word("on or off");
+            if (state != "on" && state != "off") throw InvalidArgument(where + "layer " + a.name + ": on or off, not '" + state + "'");
+            a.values = {state == "on" ? 1.0f : 0.0f};
+        } else if (verb == "light") {
+            a.kind = Action::Kind::light, a.values = numbers(3);
+            if (a.values[0] == 0.0f && a.values[1] == 0.0f && a.values[2] == 0.0f)
+                throw InvalidArgument(where + "the light direction must not be zero");
+        } else if (verb == "ambient") {
+            a.kind = Action::Kind::ambient, a.values = numbers(1);
+        } else if (verb == "rounding") {
+            a.kind = Action::Kind::rounding, a.values = numbers(1);
+        } else if (verb == "occlusion") {
+            a.kind = Action::Kind::occlusion, a.values = numbers(2);
+        } else if (verb == "screenshot") {
+            a.kind = Action::Kind::screenshot, a.name = word("a file name");
+            if (std::filesystem::path(a.name).extension() != ".png")
+                throw InvalidArgument(where + a.name + ": the screenshot is written as .png");
+        } else if (verb == "quit") {
+            a.kind = Action::Kind::quit;
+        } else {
+            throw InvalidArgument(where + "unknown action '" + verb + "'");
+        }
+        std::string extra;
+        if (words >> extra) throw InvalidArgument(where + "unexpected '" + extra + "' after " + verb);
+        actions.push_back(std::move(a));
+    }
+    return actions;
+}
+
+}  // namespace celkit::viewer
