@@ -31,7 +31,7 @@ celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
 # Eigen: dense reference solves in the Laplace tests.
 # Unit tests of engine internals (e.g. paint/cut_graph.hpp) include them from engine/src.
 target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen)
+target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen nlohmann_json::nlohmann_json)
 # End-to-end tests run the command line (and the viewer, when it is built).
 add_dependencies(celkit_tests celkit_cli celkit_make_sample)
 if(TARGET celkit_viewer)

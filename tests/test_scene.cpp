@@ -195,6 +195,26 @@ TEST(Scene, RoundTripsThroughTheWriter)
     EXPECT_EQ(env.shading.envmap, std::filesystem::path("/base/env/matcap.png"));
 }
 
+// A "save as" in another directory: relative frame, texture and envmap names re-expressed from there
+// (absolute ones kept), so the saved scene names the same files; the rest unchanged.
+TEST(Scene, RebasedSceneNamesTheSameFiles)
+{
+    const std::string text =
+        R"({"frames": ["a.png", "/abs/c.png"], "labels": [{"name": "paper", "transparent": true},
+            {"name": "cloth", "texture": "t/cloth.png"}], "shading": {"envmap": "env/m.png"},
+            "scribbles": [{"label": "cloth", "points": [[1, 2]]}]})";
+    const Scene a = parse_scene(text, "/base/scenes");
+    const Scene b = rebase_scene(a, "/base/other/deeper");
+    EXPECT_EQ(b.frame_names, (std::vector<std::string>{"../../scenes/a.png", "/abs/c.png"}));
+    EXPECT_EQ(b.labels[1].texture_name, "../../scenes/t/cloth.png");
+    EXPECT_EQ(b.shading.envmap_name, "../../scenes/env/m.png");
+    const Scene c = parse_scene(scene_to_json(b), "/base/other/deeper");
+    EXPECT_EQ(std::filesystem::path(c.frames[0]).lexically_normal(), std::filesystem::path("/base/scenes/a.png"));
+    EXPECT_EQ(std::filesystem::path(c.labels[1].texture).lexically_normal(), std::filesystem::path("/base/scenes/t/cloth.png"));
+    EXPECT_EQ(c.scribbles, a.scribbles);
+    EXPECT_EQ(rebase_scene(a, "/base/scenes").frame_names, a.frame_names);  // the same directory: as written
+}
+
 TEST(Scene, WriterRejectsInconsistentScenes)
 {
     Scene s = parse_scene(example, "");

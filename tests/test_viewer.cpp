@@ -8,10 +8,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "celkit/core/image_io.hpp"
+#include "celkit/ops/pack_rgba8.hpp"
 
 namespace celkit::test {
 namespace {
@@ -64,6 +69,94 @@ TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
         for (int x = 0; x < a.width(); ++x) panel += a.at(x, a.height() - 5, 0);
         EXPECT_LT(panel / a.width(), 0.5);
     }
+}
+
+// A scripted session on a fresh copy of the sample (written by the generator): a new light and ambient,
+// then the normals pass. The first screenshot must equal `celkit render` of the scene with that light
+// and ambient written into it, the second the (n + 1) / 2 view (ops::pack_rgba8_cpu) of the normals
+// pass `celkit render --passes` writes; a script error is refused before the window opens.
+TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
+{
+    ASSERT_EQ(run(std::string(CELKIT_MAKE_SAMPLE_PATH) + " " + (dir_ / "sample").string() + log("make.txt")), 0);
+    const fs::path scene = dir_ / "sample" / "scene.json";
+    {  // the reference scene: the same with the light and ambient the script sets
+        std::ifstream in(scene);
+        nlohmann::json j = nlohmann::json::parse(in);
+        j["shading"]["light"] = {-0.6, 0.3, 0.75};
+        j["shading"]["ambient"] = 0.4;
+        std::ofstream(dir_ / "sample" / "relit.json") << j.dump(2);
+    }
+    std::ofstream(dir_ / "script.txt") << "frame 1\nlight -0.6 0.3 0.75\nambient 0.4\nscreenshot " << (dir_ / "lit.png").string()
+                                       << "\npass normals\nscreenshot " << (dir_ / "normals.png").string() << "\nquit\n";
+    const std::string viewer = std::string("CELKIT_VALIDATION=1 xvfb-run -a -s '-screen 0 1280x1024x24' ") + CELKIT_VIEWER_PATH +
+                               " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
+    ASSERT_EQ(run(viewer), 0) << viewer;
+    const std::string render = std::string("CELKIT_VALIDATION=1 ") + CELKIT_CLI_PATH + " render " +
+                               (dir_ / "sample" / "relit.json").string() + " --backend gpu -o " + (dir_ / "ref.png").string() +
+                               " --passes " + (dir_ / "passes").string() + log("render.txt");
+    ASSERT_EQ(run(render), 0) << render;
+    const ImageF lit = io::read_image(dir_ / "lit.png").pixels, ref = io::read_image(dir_ / "ref.png").pixels;
+    const ImageF shot = io::read_image(dir_ / "normals.png").pixels, normals = io::read_image(dir_ / "passes" / "normals.exr").pixels;
+    const std::vector<std::uint8_t> expected = ops::pack_rgba8_cpu(normals, {0.5f, 0.5f});
+    double lit_worst = 0.0, normals_worst = 0.0;
+    for (int y = 0; y < ref.height(); ++y)
+        for (int x = 0; x < ref.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                lit_worst = std::max(lit_worst, std::abs(double(lit.at(x, y, c)) - double(ref.at(x, y, c))));
+                const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(ref.width()) + static_cast<std::size_t>(x);
+                normals_worst = std::max(normals_worst, std::abs(double(shot.at(x, y, c)) - expected[i * 4 + static_cast<std::size_t>(c)] / 255.0));
+            }
+    std::printf("relit: max %.4f; normals view: max %.4f\n", lit_worst, normals_worst);
+    EXPECT_LE(lit_worst, 1.0 / 255 + 1e-6);
+    EXPECT_LE(normals_worst, 1.0 / 255 + 1e-6);
+
+    std::ofstream(dir_ / "bad.txt") << "frame 1\nlayer sparkle on\n";
+    const std::string bad = std::string(CELKIT_VIEWER_PATH) + " " + scene.string() + " --script " + (dir_ / "bad.txt").string() +
+                            log("bad_log.txt");
+    EXPECT_EQ(run(bad), 1 << 8);
+    std::ifstream err(dir_ / "bad_log.txt");
+    const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("bad.txt:2: unknown layer 'sparkle'"), std::string::npos) << text;
+}
+
+// Editing: a scripted scribble on frame 1 of a fresh sample copy repaints the frame, and the scene
+// saved next to it and in another directory (paths re-expressed) both render, with `celkit render`,
+// to what the window shows; the scribble did change the frame.
+TEST_F(Viewer, ScriptedScribbleRepaintsAndSaves)
+{
+    ASSERT_EQ(run(std::string(CELKIT_MAKE_SAMPLE_PATH) + " " + (dir_ / "sample").string() + log("make.txt")), 0);
+    const fs::path scene = dir_ / "sample" / "scene.json";
+    fs::create_directories(dir_ / "elsewhere");
+    std::ofstream(dir_ / "script.txt") << "scribble shoes 200 385 215 392 230 398 244 404 238 418 222 420 206 412\nsave " << (dir_ / "sample" / "edited.json").string()
+                                       << "\nsave " << (dir_ / "elsewhere" / "edited.json").string() << "\nscreenshot "
+                                       << (dir_ / "edited.png").string() << "\nquit\n";
+    const std::string viewer = std::string("CELKIT_VALIDATION=1 xvfb-run -a -s '-screen 0 1280x1024x24' ") + CELKIT_VIEWER_PATH +
+                               " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
+    ASSERT_EQ(run(viewer), 0) << viewer;
+    const ImageF shot = io::read_image(dir_ / "edited.png").pixels;
+    for (const fs::path& edited : {dir_ / "sample" / "edited.json", dir_ / "elsewhere" / "edited.json"}) {
+        SCOPED_TRACE(edited.string());
+        std::ifstream in(edited);
+        EXPECT_EQ(nlohmann::json::parse(in)["scribbles"].size(), 18u);  // the sample's 17 and the new one
+        const fs::path ref = dir_ / "ref.png";
+        const std::string render = std::string(CELKIT_CLI_PATH) + " render " + edited.string() + " --backend gpu -o " +
+                                   ref.string() + log("render.txt");
+        ASSERT_EQ(run(render), 0) << render;
+        const ImageF r = io::read_image(ref).pixels;
+        double worst = 0.0;
+        for (int y = 0; y < r.height(); ++y)
+            for (int x = 0; x < r.width(); ++x)
+                for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(shot.at(x, y, c)) - double(r.at(x, y, c))));
+        EXPECT_LE(worst, 1.0 / 255 + 1e-6);
+    }
+    const std::string original = std::string(CELKIT_CLI_PATH) + " render " + scene.string() + " --backend gpu -o " +
+                                 (dir_ / "original.png").string() + log("render.txt");
+    ASSERT_EQ(run(original), 0);
+    const ImageF o = io::read_image(dir_ / "original.png").pixels;
+    int changed = 0;
+    for (int y = 0; y < o.height(); ++y)
+        for (int x = 0; x < o.width(); ++x) changed += std::abs(o.at(x, y, 0) - shot.at(x, y, 0)) > 0.1f;
+    EXPECT_GT(changed, 100) << "pixels the new scribble repainted";
 }
 
 TEST_F(Viewer, BadInputIsOneLineAndNonZero)

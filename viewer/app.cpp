@@ -143,8 +143,62 @@ void section(const char* title)
     ImGui::Separator();
 }
 
-// The controls panel: the pass shown, the layers, the light and the effect parameters; edits `look`.
-void controls_panel(Look& look, const Scene& scene, const Frame* shown, int ww, int wh)
+// What the left mouse button does on the frame.
+enum class Tool { light, scribble, erase, depth };
+
+// The editing state: the scene as edited in the window, the tool and what is being drawn.
+struct Editor {
+    Scene scene;
+    bool read_only = false;  // the bundled sample: save refuses
+    Tool tool = Tool::light;
+    int label = 1;
+    bool hard = false;
+    bool show = false;                // draw the scribbles and depth arrows over the frame (always
+                                      // while an editing tool is chosen)
+    std::vector<ScenePoint> stroke;   // the scribble or arrow being drawn (image coordinates)
+    std::string message;              // the last save or edit message
+    bool save_requested = false;
+};
+
+ImU32 label_colour(const Label& l)
+{
+    if (l.kind == LabelKind::color)
+        return IM_COL32(static_cast<int>(l.color[0] * 255.0f), static_cast<int>(l.color[1] * 255.0f), static_cast<int>(l.color[2] * 255.0f), 255);
+    return l.kind == LabelKind::texture ? IM_COL32(230, 200, 60, 255) : IM_COL32(120, 170, 255, 255);
+}
+
+// The scribbles and depth arrows of the shown frame over the image, and the stroke being drawn.
+void draw_overlay(const Editor& ed, const std::vector<Scribble>& scribbles, const std::vector<DepthConstraint>& depth,
+                  const View& view)
+{
+    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    auto at = [&](const ScenePoint& p) { return ImVec2(view.offset_x + p.x * view.zoom, view.offset_y + p.y * view.zoom); };
+    auto polyline = [&](const std::vector<ScenePoint>& pts, ImU32 colour, float width) {
+        if (pts.size() == 1) dl->AddCircleFilled(at(pts[0]), 0.5f * width + 1.0f, colour);
+        for (std::size_t i = 1; i < pts.size(); ++i) dl->AddLine(at(pts[i - 1]), at(pts[i]), colour, width);
+    };
+    if (ed.show || ed.tool != Tool::light) {
+        for (const Scribble& s : scribbles)
+            polyline(s.points, label_colour(ed.scene.labels[static_cast<std::size_t>(s.label)]), std::max(1.5f, s.width * view.zoom * 0.5f));
+        for (const DepthConstraint& c : depth) {
+            if (c.kind == DepthKind::equal) {
+                polyline(c.equal, IM_COL32(255, 255, 255, 200), 1.5f);
+                continue;
+            }
+            dl->AddLine(at(c.front), at(c.back), IM_COL32(255, 60, 200, 230), 2.0f);
+            dl->AddCircleFilled(at(c.front), 4.0f, IM_COL32(255, 60, 200, 230));
+            dl->AddCircle(at(c.back), 5.0f, IM_COL32(255, 60, 200, 230), 0, 2.0f);
+        }
+    }
+    if (!ed.stroke.empty()) {
+        const ImU32 colour = ed.tool == Tool::depth ? IM_COL32(255, 60, 200, 255) : label_colour(ed.scene.labels[static_cast<std::size_t>(ed.label)]);
+        polyline(ed.stroke, colour, 3.0f);
+    }
+}
+
+// The controls panel: the pass shown, the layers, the light and the effect parameters (edits `look`),
+// and the editing tools (edits `ed`).
+void controls_panel(Look& look, Editor& ed, const Scene& scene, const Frame* shown, int ww, int wh)
 {
     ImGui::SetNextWindowPos(ImVec2(static_cast<float>(ww - kControlsWidth), 0.0f));
     ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kControlsWidth), static_cast<float>(std::max(1, wh - kPanelHeight))));
@@ -174,6 +228,28 @@ void controls_panel(Look& look, const Scene& scene, const Frame* shown, int ww, 
     ImGui::SliderFloat("AO radius", &look.settings.occlusion.radius, 1.0f, 40.0f);
     ImGui::SliderFloat("AO strength", &look.settings.occlusion.strength, 0.0f, 1.0f);
     if (ImGui::Button("reset to the scene")) look.settings = render::RenderSettings::of(scene);
+    section("edit (left drag on the frame)");
+    int tool = static_cast<int>(ed.tool);
+    ImGui::RadioButton("light", &tool, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("scribble", &tool, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("erase", &tool, 2);
+    ImGui::SameLine();
+    ImGui::RadioButton("depth", &tool, 3);
+    ed.tool = static_cast<Tool>(tool);
+    ImGui::SetNextItemWidth(150.0f);
+    if (ImGui::BeginCombo("label", ed.scene.labels[static_cast<std::size_t>(ed.label)].name.c_str())) {
+        for (std::size_t i = 0; i < ed.scene.labels.size(); ++i)
+            if (ImGui::Selectable(ed.scene.labels[i].name.c_str(), static_cast<int>(i) == ed.label)) ed.label = static_cast<int>(i);
+        ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("hard", &ed.hard);
+    ImGui::Checkbox("show scribbles", &ed.show);
+    ImGui::SameLine();
+    if (ImGui::Button("save (Ctrl+S)")) ed.save_requested = true;
+    if (!ed.message.empty()) ImGui::TextWrapped("%s", ed.message.c_str());
     if (shown) {
         section("last render of this frame");
         for (const render::StageTime& t : shown->stats.stages) {
@@ -192,11 +268,44 @@ void controls_panel(Look& look, const Scene& scene, const Frame* shown, int ww, 
     ImGui::End();
 }
 
-// A script action applied to the look / playhead; false for the blocking ones (wait, screenshot).
-bool apply(const Action& a, Look& look, int& target)
+// Saves the edited scene over its file (atomically; the loader refused unknown keys, so nothing of the
+// file is lost), or to `file` when given.
+void save(Editor& ed, const std::filesystem::path& scene_file, const std::filesystem::path& file = {})
+{
+    if (file.empty() && ed.read_only) {
+        ed.message = "the bundled sample is not saved over: open a copy of it to keep edits";
+        return;
+    }
+    const std::filesystem::path target = file.empty() ? scene_file : file;
+    save_scene(rebase_scene(ed.scene, std::filesystem::absolute(target).parent_path()), target);
+    ed.message = "saved " + target.string();
+}
+
+// A script action applied to the look / playhead / scene; false for the blocking ones (wait, screenshot).
+bool apply(const Action& a, Look& look, int& target, Editor& ed, FrameWorker& worker, int current,
+           const std::filesystem::path& scene_file)
 {
     render::RenderSettings& s = look.settings;
     switch (a.kind) {
+        case Action::Kind::scribble: {
+            Scribble sc;
+            for (std::size_t i = 0; i < ed.scene.labels.size(); ++i)
+                if (ed.scene.labels[i].name == a.name) sc.label = static_cast<int>(i);
+            for (std::size_t i = 0; i + 1 < a.values.size(); i += 2) sc.points.push_back({a.values[i], a.values[i + 1]});
+            sc.frame = current;
+            ed.scene.scribbles.push_back(sc);
+            worker.edit(ed.scene, current);
+            return true;
+        }
+        case Action::Kind::depth: {
+            DepthConstraint c;
+            c.front = {a.values[0], a.values[1]};
+            c.back = {a.values[2], a.values[3]};
+            ed.scene.depth.push_back(c);
+            worker.edit(ed.scene, 1);
+            return true;
+        }
+        case Action::Kind::save: save(ed, scene_file, a.name); return true;
         case Action::Kind::frame: target = static_cast<int>(a.values[0]); return true;
         case Action::Kind::pass:
             for (int p = 0; p < IM_ARRAYSIZE(kPassNames); ++p)
@@ -232,10 +341,14 @@ int run_app(const AppOptions& options)
         script.push_back({Action::Kind::screenshot, options.screenshot.string(), {}, 0});
         script.push_back({Action::Kind::quit, {}, {}, 0});
     }
-    for (const Action& a : script)
+    for (const Action& a : script) {
+        const std::string where = options.script.string() + ":" + std::to_string(a.line) + ": ";
         if (a.kind == Action::Kind::frame && (a.values[0] < 1 || a.values[0] > static_cast<float>(n) || a.values[0] != std::floor(a.values[0])))
-            throw InvalidArgument(options.script.string() + ":" + std::to_string(a.line) + ": frame " +
-                                  std::to_string(a.values[0]) + " is not one of 1-" + std::to_string(n));
+            throw InvalidArgument(where + "frame " + std::to_string(a.values[0]) + " is not one of 1-" + std::to_string(n));
+        if (a.kind == Action::Kind::scribble &&
+            std::none_of(scene.labels.begin(), scene.labels.end(), [&](const Label& l) { return l.name == a.name; }))
+            throw InvalidArgument(where + "the scene has no label \"" + a.name + "\"");
+    }
     render::SceneAssets assets;
     try {
         assets = render::load_scene_assets(scene);
@@ -284,6 +397,10 @@ int run_app(const AppOptions& options)
         std::size_t next_action = 0;
         auto action_started = Clock::now();
         std::shared_ptr<const Frame> shown;  // the frame on the screen (the last one while computing)
+        Editor ed;
+        ed.scene = scene;
+        ed.read_only = options.sample;
+        ed.label = scene.labels.size() > 1 ? 1 : 0;
 
         while (!glfwWindowShouldClose(window.handle)) {
             glfwWaitEventsTimeout(playing || next_action < script.size() ? 0.005 : 1.0 / 30.0);
@@ -302,7 +419,7 @@ int run_app(const AppOptions& options)
             while (next_action < script.size()) {
                 const Action& a = script[next_action];
                 if (a.kind == Action::Kind::quit) break;
-                if (!apply(a, look, target)) {
+                if (!apply(a, look, target, ed, worker, current, options.scene)) {
                     blocking = &a;
                     break;
                 }
@@ -319,6 +436,15 @@ int run_app(const AppOptions& options)
                 if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) playing = !playing;
                 if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) fitted = true;
                 if (ImGui::IsKeyPressed(GLFW_KEY_1, false)) view = {1.0f, 0.0f, 0.0f}, fitted = false;
+                if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) ed.save_requested = true;
+            }
+            if (ed.save_requested) {
+                ed.save_requested = false;
+                try {
+                    save(ed, options.scene);
+                } catch (const std::exception& e) {
+                    ed.message = std::string("not saved: ") + e.what();
+                }
             }
             // Wheel: zoom about the cursor; right or middle drag: pan; left drag: the light.
             if (!io.WantCaptureMouse && !scripted) {
@@ -335,7 +461,53 @@ int run_app(const AppOptions& options)
                     view.offset_y += io.MouseDelta.y;
                     fitted = false;
                 }
-                if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+                // The cursor in image coordinates (pixel (x, y) covers [x, x + 1) x [y, y + 1)).
+                const ScenePoint p{(io.MousePos.x - view.offset_x) / view.zoom, (io.MousePos.y - view.offset_y) / view.zoom};
+                const bool inside = p.x >= 0.0f && p.y >= 0.0f && p.x < static_cast<float>(fw) && p.y < static_cast<float>(fh);
+                if (ed.tool == Tool::scribble || ed.tool == Tool::depth) {
+                    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && inside) ed.stroke = {p};
+                    if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ed.stroke.empty() && inside) {
+                        const ScenePoint& last = ed.stroke.back();
+                        if (ed.tool == Tool::depth) ed.stroke.resize(1), ed.stroke.push_back(p);
+                        else if (std::hypot(p.x - last.x, p.y - last.y) >= 1.5f) ed.stroke.push_back(p);
+                    }
+                    if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !ed.stroke.empty()) {
+                        if (ed.tool == Tool::scribble) {
+                            Scribble s;
+                            s.label = ed.label, s.points = ed.stroke, s.hard = ed.hard, s.frame = current;
+                            ed.scene.scribbles.push_back(s);
+                            worker.edit(ed.scene, current);
+                            ed.message = "scribble added on frame " + std::to_string(current) + " (unsaved)";
+                        } else if (current != 1) {
+                            ed.message = "depth arrows are drawn on frame 1 (the chain carries them)";
+                        } else if (ed.stroke.size() == 2) {
+                            DepthConstraint c;
+                            c.front = ed.stroke[0], c.back = ed.stroke[1];
+                            ed.scene.depth.push_back(c);
+                            worker.edit(ed.scene, 1);
+                            ed.message = "depth arrow added (unsaved)";
+                        }
+                        ed.stroke.clear();
+                    }
+                } else if (ed.tool == Tool::erase) {
+                    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+                        // Points of this frame's own scribbles within 6 screen px of the cursor go.
+                        const float r = 6.0f / view.zoom;
+                        bool changed = false;
+                        auto& all = ed.scene.scribbles;
+                        for (Scribble& s : all) {
+                            if (s.frame != current) continue;
+                            const std::size_t before = s.points.size();
+                            std::erase_if(s.points, [&](const ScenePoint& q) { return std::hypot(q.x - p.x, q.y - p.y) < r; });
+                            changed = changed || s.points.size() != before;
+                        }
+                        std::erase_if(all, [](const Scribble& s) { return s.points.empty(); });
+                        if (changed) {
+                            worker.edit(ed.scene, current);
+                            ed.message = "erased on frame " + std::to_string(current) + " (unsaved)";
+                        }
+                    }
+                } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
                     // A virtual trackball over the frame: the cursor's offset from the frame's centre,
                     // in units of half its smaller side, is the light's (x, y).
                     const float r = 0.5f * view.zoom * static_cast<float>(std::min(fw, fh));
@@ -402,7 +574,8 @@ int run_app(const AppOptions& options)
             ImGui::Text("rendered %d/%d frames with these settings%s%s", st.ready, n, st.computing ? "; working on frame " : "",
                         st.computing ? std::to_string(st.computing).c_str() : "");
             ImGui::End();
-            controls_panel(look, scene, latest.get(), ww, wh);
+            controls_panel(look, ed, scene, latest.get(), ww, wh);
+            draw_overlay(ed, worker.scribbles(current), current == 1 ? ed.scene.depth : worker.depth(current), view);
             if (!ready && st.error.empty()) {  // say so over the image too: the shown frame is an older one
                 ImGui::SetNextWindowPos(ImVec2(8.0f, 8.0f));
                 ImGui::SetNextWindowBgAlpha(0.6f);

@@ -12,18 +12,24 @@
 namespace celkit::viewer {
 
 FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec)
-    : scene_(std::move(scene)), context_(context), chain_exec_(chain_exec)
+    : scene_(std::make_shared<const Scene>(std::move(scene))), context_(context), chain_exec_(chain_exec)
 {
-    const io::LoadedImage first = io::read_image(scene_.frames.front());
+    const Scene& s = *scene_;
+    const io::LoadedImage first = io::read_image(s.frames.front());
     width_ = first.pixels.width();
     height_ = first.pixels.height();
-    look_.settings = render::RenderSettings::of(scene_);
-    interactive_ = std::make_unique<render::FrameRenderer>(scene_.labels, assets, ops::Exec::gpu(context_));
-    background_ = std::make_unique<render::FrameRenderer>(scene_.labels, std::move(assets), ops::Exec::gpu(context_));
+    frame_count_ = static_cast<int>(s.frames.size());
+    look_.settings = render::RenderSettings::of(s);
+    interactive_ = std::make_unique<render::FrameRenderer>(s.labels, assets, ops::Exec::gpu(context_));
+    background_ = std::make_unique<render::FrameRenderer>(s.labels, std::move(assets), ops::Exec::gpu(context_));
     interactive_->set_read_back(false);
     background_->set_read_back(false);
-    states_.resize(scene_.frames.size());
-    frames_.resize(scene_.frames.size());
+    const std::size_t n = s.frames.size();
+    states_.resize(n);
+    frames_.resize(n);
+    epochs_.assign(n, 0);
+    scribbles_.resize(n);
+    depth_.resize(n);
     thread_ = std::thread([this] { run(); });
 }
 
@@ -66,13 +72,39 @@ Look FrameWorker::look() const
 bool FrameWorker::current(const Frame& frame) const
 {
     std::lock_guard lock(mutex_);
-    return frame.version == version_;
+    return frame.version == version_ && frame.epoch == epochs_[static_cast<std::size_t>(frame.index - 1)];
 }
 
 bool FrameWorker::wanted(int index) const
 {
     const std::shared_ptr<const Frame>& f = frames_[static_cast<std::size_t>(index - 1)];
-    return !f || f->version != version_;
+    return !f || f->version != version_ || f->epoch != epochs_[static_cast<std::size_t>(index - 1)];
+}
+
+void FrameWorker::edit(const Scene& scene, int from)
+{
+    {
+        std::lock_guard lock(mutex_);
+        scene_ = std::make_shared<const Scene>(scene);
+        ++scene_version_;
+        from = std::clamp(from, 1, frame_count_);
+        invalidate_from_ = invalidate_from_ == 0 ? from : std::min(invalidate_from_, from);
+        for (int k = from; k <= frame_count_; ++k) ++epochs_[static_cast<std::size_t>(k - 1)];
+        status_.error.clear();  // an edit may fix what failed
+    }
+    wake_.notify_all();
+}
+
+std::vector<Scribble> FrameWorker::scribbles(int index) const
+{
+    std::lock_guard lock(mutex_);
+    return index >= 1 && index <= frame_count_ ? scribbles_[static_cast<std::size_t>(index - 1)] : std::vector<Scribble>{};
+}
+
+std::vector<DepthConstraint> FrameWorker::depth(int index) const
+{
+    std::lock_guard lock(mutex_);
+    return index >= 1 && index <= frame_count_ ? depth_[static_cast<std::size_t>(index - 1)] : std::vector<DepthConstraint>{};
 }
 
 std::shared_ptr<const Frame> FrameWorker::frame(int index) const
@@ -130,6 +162,22 @@ void FrameWorker::run()
 void FrameWorker::compute(int index)
 {
     using Clock = std::chrono::steady_clock;
+    std::shared_ptr<const Scene> scene_ptr;
+    std::uint64_t scene_version = 0;
+    {
+        std::lock_guard lock(mutex_);
+        if (invalidate_from_ != 0) {
+            for (int k = invalidate_from_; k <= frame_count_; ++k) states_[static_cast<std::size_t>(k - 1)].reset();
+            invalidate_from_ = 0;
+        }
+        scene_ptr = scene_;
+        scene_version = scene_version_;
+    }
+    const Scene& scene = *scene_ptr;  // this round's snapshot
+    auto edited = [&] {  // an edit since the snapshot: this round's results are stale
+        std::lock_guard lock(mutex_);
+        return scene_version != scene_version_;
+    };
     // The chain runs in order: every state before `index` first (each one a unit of work, so a moved
     // playhead is seen between frames).
     int first_missing = 1;
@@ -138,20 +186,23 @@ void FrameWorker::compute(int index)
     for (int k = first_missing; k <= index; ++k) {
         const auto t0 = Clock::now();
         set_stage(k, k == 1 ? "paint" : "registration");
-        const ImageF grey = io::to_luminance(io::read_image(scene_.frames[static_cast<std::size_t>(k - 1)]).pixels);
+        const ImageF grey = io::to_luminance(io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]).pixels);
         states_[static_cast<std::size_t>(k - 1)] =
-            k == 1 ? track::first_frame(scene_, grey, params_, chain_exec_)
-                   : track::next_frame(scene_, *states_[static_cast<std::size_t>(k - 2)], grey, params_, chain_exec_);
+            k == 1 ? track::first_frame(scene, grey, params_, chain_exec_)
+                   : track::next_frame(scene, *states_[static_cast<std::size_t>(k - 2)], grey, params_, chain_exec_);
         chain_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        if (edited()) return;
         {
             std::lock_guard lock(mutex_);
+            scribbles_[static_cast<std::size_t>(k - 1)] = states_[static_cast<std::size_t>(k - 1)]->scribbles;
+            depth_[static_cast<std::size_t>(k - 1)] = states_[static_cast<std::size_t>(k - 1)]->depth;
             if (stop_) return;
             // A frame nearer the playhead than `index` now? Stop here; the next round picks it.
             if (k < index && next_target() != index) return;
         }
     }
     const track::FrameState& state = *states_[static_cast<std::size_t>(index - 1)];
-    const ImageF lineart = render::lineart_of(io::read_image(scene_.frames[static_cast<std::size_t>(index - 1)]).pixels);
+    const ImageF lineart = render::lineart_of(io::read_image(scene.frames[static_cast<std::size_t>(index - 1)]).pixels);
     auto frame = std::make_shared<Frame>();
     frame->index = index;
     frame->chain_ms = chain_ms;
@@ -161,6 +212,7 @@ void FrameWorker::compute(int index)
         std::lock_guard lock(mutex_);
         look = look_;
         frame->version = version_;
+        frame->epoch = epochs_[static_cast<std::size_t>(index - 1)];
         playhead = index == playhead_;
     }
     render::FrameRenderer& renderer = playhead ? *interactive_ : *background_;
@@ -188,6 +240,7 @@ void FrameWorker::compute(int index)
         case Pass::flat: ops::pack_rgba8_gpu(rec, *g.base, frame->image); break;
     }
     rec.submit();
+    if (edited()) return;
     std::lock_guard lock(mutex_);
     std::shared_ptr<const Frame>& slot = frames_[static_cast<std::size_t>(index - 1)];
     slot = std::move(frame);

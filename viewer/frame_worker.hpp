@@ -8,6 +8,9 @@
 // becomes stale (still shown, marked as such) and is rendered again, the playhead's frame first. The
 // playhead's frame has a renderer of its own, so re-rendering it with a new light or strength reuses
 // its resident solves (render/frame.hpp) while the background frames use the other.
+//
+// The scene itself can be edited (scribbles, depth arrows): the chain is recomputed from the edited
+// frame on (its LazyBrush repaint first), earlier frames stay as they are.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +45,7 @@ struct Look {
 struct Frame {
     int index = 0;              // 1-based
     std::uint64_t version = 0;  // of the look it shows
+    std::uint64_t epoch = 0;    // of the frame's chain state it shows (edits bump it)
     gpu::Image2D image;         // R8G8B8A8_UNORM, the frame's size, in VK_IMAGE_LAYOUT_GENERAL
     render::FrameStats stats;   // the render's stages
     double chain_ms = 0.0;      // paint or registration + transfer + repaint of this frame
@@ -54,12 +58,18 @@ public:
     FrameWorker(const FrameWorker&) = delete;
     FrameWorker& operator=(const FrameWorker&) = delete;
 
-    int frame_count() const { return static_cast<int>(scene_.frames.size()); }
+    int frame_count() const { return frame_count_; }
     int width() const { return width_; }
     int height() const { return height_; }
     void set_playhead(int frame);
     void set_look(const Look& look);
     Look look() const;
+    // Replaces the scene (same frames and labels, edited scribbles or depth) and recomputes the chain
+    // from frame `from` on.
+    void edit(const Scene& scene, int from);
+    // The scribbles and depth constraints the chain carries on frame `index` (empty before its state).
+    std::vector<Scribble> scribbles(int index) const;
+    std::vector<DepthConstraint> depth(int index) const;
     // The frame's latest image (maybe of an older look: see current()), or null before its first render.
     // The UI keeps the pointer while the GPU reads it.
     std::shared_ptr<const Frame> frame(int index) const;
@@ -80,10 +90,10 @@ private:
     void set_stage(int index, const char* stage);
     bool wanted(int index) const;  // missing or stale; caller holds mutex_
 
-    Scene scene_;
+    std::shared_ptr<const Scene> scene_;  // guarded by mutex_; the worker works on a snapshot
     gpu::Context& context_;
     ops::Exec chain_exec_;
-    int width_ = 0, height_ = 0;
+    int width_ = 0, height_ = 0, frame_count_ = 0;
     track::SequenceParams params_;
     std::unique_ptr<render::FrameRenderer> interactive_, background_;  // worker thread only
     std::vector<std::optional<track::FrameState>> states_;  // worker thread only; index k - 1
@@ -91,6 +101,11 @@ private:
     mutable std::mutex mutex_;  // guards what follows
     std::condition_variable wake_;
     std::vector<std::shared_ptr<const Frame>> frames_;
+    std::vector<std::uint64_t> epochs_;              // per frame: bumped when its chain state is invalidated
+    int invalidate_from_ = 0;                        // states from this frame on are to be dropped (0: none)
+    std::uint64_t scene_version_ = 0;                // bumped by edit()
+    std::vector<std::vector<Scribble>> scribbles_;   // per frame, as carried
+    std::vector<std::vector<DepthConstraint>> depth_;
     int playhead_ = 1;
     Look look_;
     std::uint64_t version_ = 1;

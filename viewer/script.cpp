@@ -60,6 +60,15 @@ std::vector<Action> parse_script(const std::filesystem::path& file)
             a.kind = Action::Kind::rounding, a.values = numbers(1);
         } else if (verb == "occlusion") {
             a.kind = Action::Kind::occlusion, a.values = numbers(2);
+        } else if (verb == "scribble") {
+            a.kind = Action::Kind::scribble, a.name = word("a label name");
+            float v = 0.0f;
+            while (words >> v) a.values.push_back(v);
+            if (a.values.empty() || a.values.size() % 2 != 0) throw InvalidArgument(where + "scribble needs x y pairs");
+        } else if (verb == "depth") {
+            a.kind = Action::Kind::depth, a.values = numbers(4);
+        } else if (verb == "save") {
+            a.kind = Action::Kind::save, a.name = word("a file name");
         } else if (verb == "screenshot") {
             a.kind = Action::Kind::screenshot, a.name = word("a file name");
             if (std::filesystem::path(a.name).extension() != ".png")

@@ -6,6 +6,9 @@
 //   layer NAME on|off            color | texture | shading | rounding | occlusion | lines
 //   light X Y Z                  direction towards the light (x right, y down, z to the viewer)
 //   ambient A | rounding S | occlusion RADIUS STRENGTH
+//   scribble LABEL X Y [X Y ...] a scribble of that label on the playhead's frame (repaints it)
+//   depth FX FY BX BY            a depth arrow on frame 1: (FX, FY) in front of (BX, BY)
+//   save FILE.json               write the edited scene there
 //   screenshot FILE.png          wait, then write what the window shows
 //   quit
 // The whole file is checked before the window opens: errors name the file and line.
@@ -18,7 +21,7 @@
 namespace celkit::viewer {
 
 struct Action {
-    enum class Kind { frame, wait, pass, layer, light, ambient, rounding, occlusion, screenshot, quit } kind;
+    enum class Kind { frame, wait, pass, layer, light, ambient, rounding, occlusion, scribble, depth, save, screenshot, quit } kind;
     std::string name;            // pass or layer name, screenshot file
     std::vector<float> values;   // frame number, on (1) / off (0), light, ambient, ...
     int line = 0;

@@ -644,6 +644,23 @@ void save_scene(const Scene& scene, const std::filesystem::path& file)
     io::write_file_atomic(file, std::as_bytes(std::span(text.data(), text.size())));
 }
 
+Scene rebase_scene(const Scene& scene, const std::filesystem::path& dir)
+{
+    namespace fs = std::filesystem;
+    const fs::path to = fs::weakly_canonical(fs::absolute(dir));
+    auto rename = [&](std::string& name, fs::path& resolved) {
+        if (name.empty() || fs::path(name).is_absolute()) return;
+        name = fs::weakly_canonical(fs::absolute(resolved)).lexically_relative(to).generic_string();
+        resolved = to / name;
+    };
+    Scene out = scene;
+    for (std::size_t i = 0; i < out.frames.size(); ++i) rename(out.frame_names[i], out.frames[i]);
+    for (Label& l : out.labels) rename(l.texture_name, l.texture);
+    rename(out.shading.envmap_name, out.shading.envmap);
+    out.base_dir = to;
+    return out;
+}
+
 void check_points_inside(const Scene& scene, int width, int height)
 {
     if (width <= 0 || height <= 0)

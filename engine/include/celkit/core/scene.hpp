@@ -141,6 +141,10 @@ std::string scene_to_json(const Scene& scene);
 // scene_to_json written through io::write_file_atomic.
 void save_scene(const Scene& scene, const std::filesystem::path& file);
 
+// The scene as a file in `dir` would name its files: every relative frame, texture and envmap path
+// re-expressed relative to `dir` (absolute ones stay), base_dir = dir. For a "save as" elsewhere.
+Scene rebase_scene(const Scene& scene, const std::filesystem::path& dir);
+
 // Checks that every scribble, depth and pin point lies inside frame 1 (0 <= x < width, 0 <= y < height);
 // InvalidArgument like `scribbles[0].points[1]: (900, 10) is outside frame 1 (720x576)`.
 void check_points_inside(const Scene& scene, int width, int height);
