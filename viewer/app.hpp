@@ -18,6 +18,7 @@ struct AppOptions {
     ops::Backend chain_backend = ops::Backend::cpu;  // the animation chain's backend (rendering is always GPU)
     double timeout_s = 600.0;          // --screenshot gives up after this long
     bool validation = false;           // Vulkan validation layer on (CELKIT_VALIDATION=1)
+    bool bench = false;                // --bench: measure the interactive loop, print, exit
 };
 
 // Runs the window until it is closed (or the screenshot is written); returns the exit status. Errors

@@ -107,6 +107,15 @@ std::vector<DepthConstraint> FrameWorker::depth(int index) const
     return index >= 1 && index <= frame_count_ ? depth_[static_cast<std::size_t>(index - 1)] : std::vector<DepthConstraint>{};
 }
 
+void FrameWorker::set_prefetch(bool prefetch)
+{
+    {
+        std::lock_guard lock(mutex_);
+        prefetch_ = prefetch;
+    }
+    wake_.notify_all();
+}
+
 std::shared_ptr<const Frame> FrameWorker::frame(int index) const
 {
     std::lock_guard lock(mutex_);
@@ -132,6 +141,7 @@ void FrameWorker::set_stage(int index, const char* stage)
 // Nearest to the playhead; at equal distance the later frame (playback runs forward). Caller holds mutex_.
 int FrameWorker::next_target() const
 {
+    if (!prefetch_) return wanted(playhead_) ? playhead_ : 0;
     const int n = frame_count();
     for (int d = 0; d < n; ++d)
         for (int k : {playhead_ + d, playhead_ - d})

@@ -62,6 +62,8 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
     void set_playhead(int frame);
+    // Off: only the playhead's frame is computed (the benchmark's "not cached yet" frames).
+    void set_prefetch(bool prefetch);
     void set_look(const Look& look);
     Look look() const;
     // Replaces the scene (same frames and labels, edited scribbles or depth) and recomputes the chain
@@ -107,6 +109,7 @@ private:
     std::vector<std::vector<Scribble>> scribbles_;   // per frame, as carried
     std::vector<std::vector<DepthConstraint>> depth_;
     int playhead_ = 1;
+    bool prefetch_ = true;
     Look look_;
     std::uint64_t version_ = 1;
     bool stop_ = false;

@@ -28,6 +28,8 @@ int main(int argc, char** argv)
     app.add_option("--screenshot", screenshot,
                    "show --frame, write what the window shows to this PNG once the frame is ready, and exit");
     app.add_option("--script", o.script, "replay UI actions from this file (see the README), e.g. for tests")->check(CLI::ExistingFile);
+    app.add_flag("--bench", o.bench,
+                 "measure the interactive loop (scrubbing to frames not computed yet, dragging the light), print, exit");
     app.add_option("--timeout", o.timeout_s, "seconds --screenshot waits for its frame")->capture_default_str();
     app.add_option("--chain-backend", chain, "where the animation chain (registration, transfer, repaint) runs; rendering is always on the GPU")
         ->check(CLI::IsMember({"cpu", "gpu"}))
