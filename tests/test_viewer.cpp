@@ -72,7 +72,7 @@ TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
 }
 
 // A scripted session on a fresh copy of the sample (written by the generator): a new light and ambient,
-// then the normals pass. The first screenshot must equal `celkit render` of the scene with that light
+// then a window resize and the normals pass. The first screenshot must equal `celkit render` of the scene with that light
 // and ambient written into it, the second the (n + 1) / 2 view (ops::pack_rgba8_cpu) of the normals
 // pass `celkit render --passes` writes; a script error is refused before the window opens.
 TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
@@ -87,7 +87,7 @@ TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
         std::ofstream(dir_ / "sample" / "relit.json") << j.dump(2);
     }
     std::ofstream(dir_ / "script.txt") << "frame 1\nlight -0.6 0.3 0.75\nambient 0.4\nscreenshot " << (dir_ / "lit.png").string()
-                                       << "\npass normals\nscreenshot " << (dir_ / "normals.png").string() << "\nquit\n";
+                                       << "\nresize 1100 760\npass normals\nscreenshot " << (dir_ / "normals.png").string() << "\nquit\n";
     const std::string viewer = std::string("CELKIT_VALIDATION=1 xvfb-run -a -s '-screen 0 1280x1024x24' ") + CELKIT_VIEWER_PATH +
                                " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
     ASSERT_EQ(run(viewer), 0) << viewer;
@@ -97,6 +97,8 @@ TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
     ASSERT_EQ(run(render), 0) << render;
     const ImageF lit = io::read_image(dir_ / "lit.png").pixels, ref = io::read_image(dir_ / "ref.png").pixels;
     const ImageF shot = io::read_image(dir_ / "normals.png").pixels, normals = io::read_image(dir_ / "passes" / "normals.exr").pixels;
+    EXPECT_EQ(shot.width(), 1100);  // after the resize (the swapchain recreated)
+    EXPECT_EQ(shot.height(), 760);
     const std::vector<std::uint8_t> expected = ops::pack_rgba8_cpu(normals, {0.5f, 0.5f});
     double lit_worst = 0.0, normals_worst = 0.0;
     for (int y = 0; y < ref.height(); ++y)

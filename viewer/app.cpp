@@ -357,10 +357,13 @@ void save(Editor& ed, const std::filesystem::path& scene_file, const std::filesy
 
 // A script action applied to the look / playhead / scene; false for the blocking ones (wait, screenshot).
 bool apply(const Action& a, Look& look, int& target, Editor& ed, FrameWorker& worker, int current,
-           const std::filesystem::path& scene_file)
+           const std::filesystem::path& scene_file, GLFWwindow* window)
 {
     render::RenderSettings& s = look.settings;
     switch (a.kind) {
+        case Action::Kind::resize:
+            glfwSetWindowSize(window, static_cast<int>(a.values[0]), static_cast<int>(a.values[1]));
+            return true;
         case Action::Kind::scribble: {
             Scribble sc;
             for (std::size_t i = 0; i < ed.scene.labels.size(); ++i)
@@ -496,7 +499,7 @@ int run_app(const AppOptions& options)
             while (next_action < script.size()) {
                 const Action& a = script[next_action];
                 if (a.kind == Action::Kind::quit) break;
-                if (!apply(a, look, target, ed, worker, current, options.scene)) {
+                if (!apply(a, look, target, ed, worker, current, options.scene, window.handle)) {
                     blocking = &a;
                     break;
                 }

@@ -67,6 +67,10 @@ std::vector<Action> parse_script(const std::filesystem::path& file)
             if (a.values.empty() || a.values.size() % 2 != 0) throw InvalidArgument(where + "scribble needs x y pairs");
         } else if (verb == "depth") {
             a.kind = Action::Kind::depth, a.values = numbers(4);
+        } else if (verb == "resize") {
+            a.kind = Action::Kind::resize, a.values = numbers(2);
+            if (a.values[0] < 1 || a.values[1] < 1 || a.values[0] > 16384 || a.values[1] > 16384)
+                throw InvalidArgument(where + "resize: width and height in 1-16384");
         } else if (verb == "save") {
             a.kind = Action::Kind::save, a.name = word("a file name");
         } else if (verb == "screenshot") {

@@ -9,6 +9,7 @@
 //   scribble LABEL X Y [X Y ...] a scribble of that label on the playhead's frame (repaints it)
 //   depth FX FY BX BY            a depth arrow on frame 1: (FX, FY) in front of (BX, BY)
 //   save FILE.json               write the edited scene there
+//   resize W H                   resize the window (the swapchain is recreated)
 //   screenshot FILE.png          wait, then write what the window shows
 //   quit
 // The whole file is checked before the window opens: errors name the file and line.
@@ -21,7 +22,7 @@
 namespace celkit::viewer {
 
 struct Action {
-    enum class Kind { frame, wait, pass, layer, light, ambient, rounding, occlusion, scribble, depth, save, screenshot, quit } kind;
+    enum class Kind { frame, wait, pass, layer, light, ambient, rounding, occlusion, scribble, depth, save, resize, screenshot, quit } kind;
     std::string name;            // pass or layer name, screenshot file
     std::vector<float> values;   // frame number, on (1) / off (0), light, ambient, ...
     int line = 0;
