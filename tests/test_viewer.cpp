@@ -25,6 +25,13 @@ namespace fs = std::filesystem;
 
 int run(const std::string& command) { return std::system(command.c_str()); }
 
+// xvfb-run with the validation layer on; the display search starts at a number of this process's own,
+// so test processes that ctest runs side by side do not race for the same display.
+std::string xvfb()
+{
+    return "CELKIT_VALIDATION=1 xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) + " -s '-screen 0 1280x1024x24' ";
+}
+
 class Viewer : public ::testing::Test {
 protected:
     void SetUp() override
@@ -45,7 +52,7 @@ TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
         SCOPED_TRACE("frame " + std::to_string(frame));
         const fs::path shot = dir_ / ("shot" + std::to_string(frame) + ".png");
         const fs::path ref = dir_ / ("ref" + std::to_string(frame) + ".png");
-        const std::string viewer = std::string("CELKIT_VALIDATION=1 xvfb-run -a -s '-screen 0 1280x1024x24' ") +
+        const std::string viewer = xvfb() +
                                    CELKIT_VIEWER_PATH + " " + scene + " --chain-backend gpu --frame " +
                                    std::to_string(frame) + " --screenshot " + shot.string() + log("viewer.txt");
         ASSERT_EQ(run(viewer), 0) << viewer;
@@ -88,7 +95,7 @@ TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
     }
     std::ofstream(dir_ / "script.txt") << "frame 1\nlight -0.6 0.3 0.75\nambient 0.4\nscreenshot " << (dir_ / "lit.png").string()
                                        << "\nresize 1100 760\npass normals\nscreenshot " << (dir_ / "normals.png").string() << "\nquit\n";
-    const std::string viewer = std::string("CELKIT_VALIDATION=1 xvfb-run -a -s '-screen 0 1280x1024x24' ") + CELKIT_VIEWER_PATH +
+    const std::string viewer = xvfb() + CELKIT_VIEWER_PATH +
                                " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
     ASSERT_EQ(run(viewer), 0) << viewer;
     const std::string render = std::string("CELKIT_VALIDATION=1 ") + CELKIT_CLI_PATH + " render " +
@@ -132,7 +139,7 @@ TEST_F(Viewer, ScriptedScribbleRepaintsAndSaves)
     std::ofstream(dir_ / "script.txt") << "scribble shoes 200 385 215 392 230 398 244 404 238 418 222 420 206 412\nsave " << (dir_ / "sample" / "edited.json").string()
                                        << "\nsave " << (dir_ / "elsewhere" / "edited.json").string() << "\nscreenshot "
                                        << (dir_ / "edited.png").string() << "\nquit\n";
-    const std::string viewer = std::string("CELKIT_VALIDATION=1 xvfb-run -a -s '-screen 0 1280x1024x24' ") + CELKIT_VIEWER_PATH +
+    const std::string viewer = xvfb() + CELKIT_VIEWER_PATH +
                                " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
     ASSERT_EQ(run(viewer), 0) << viewer;
     const ImageF shot = io::read_image(dir_ / "edited.png").pixels;
