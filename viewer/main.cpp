@@ -15,8 +15,9 @@ int main(int argc, char** argv)
 {
     namespace fs = std::filesystem;
     using celkit::viewer::AppOptions;
-    CLI::App app{"celkit-viewer - live preview of a celkit scene: scrub the animation, zoom and pan\n"
-                 "Keys: left/right frame, Home/End first/last, space play/pause, wheel zoom, right drag pan, F fit, 1 1:1"};
+    CLI::App app{"celkit-viewer - live preview and editing of a celkit scene's shaded, textured animation\n"
+                 "Keys: left/right frame, Home/End first/last, space play/pause, wheel zoom, right drag pan, F fit, 1 1:1;\n"
+                 "left drag: the chosen tool (light, scribble, erase, depth arrow); Ctrl+S saves the scene"};
     app.set_version_flag("--version", "celkit-viewer 0.1.0");
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
         return std::string("celkit-viewer: error: ") + e.what() + " (see --help)\n";
