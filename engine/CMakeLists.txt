@@ -56,6 +56,14 @@ set(CELKIT_PIPELINE_SOURCES
   src/track/transfer.cpp
   src/track/sequence.cpp
   src/track/cache.cpp
+  src/segment/sigma_fit.cpp
+  src/segment/outline_inputs_cpu.cpp
+  src/segment/outline_inputs_gpu.cpp
+  src/segment/outline_fill.cpp
+  src/segment/regions.cpp
+  src/segment/colour.cpp
+  src/segment/classify.cpp
+  src/segment/segment.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

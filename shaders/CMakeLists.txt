@@ -6,6 +6,7 @@ celkit_add_shaders(celkit_shaders
   log_cols.comp
   upsample4x.comp
   log_negative_mask.comp
+  segment_outline_inputs.comp
   copy_vec4.comp
   distance_columns.comp
   distance_rows.comp

@@ -25,6 +25,9 @@ add_executable(celkit_tests
   test_pack_rgba8.cpp
   test_registration.cpp
   test_registration_conformance.cpp
+  test_segment.cpp
+  test_segment_conformance.cpp
+  test_segment_cli.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)

@@ -31,6 +31,7 @@
 #include "celkit/shaders/log_negative_mask.spv.h"
 #include "celkit/shaders/log_rows.spv.h"
 #include "celkit/shaders/upsample4x.spv.h"
+#include "celkit/shaders/segment_outline_inputs.spv.h"
 
 #include "celkit/shaders/texture_sample.spv.h"
 #include "celkit/shaders/composite.spv.h"
@@ -64,6 +65,8 @@ const KernelDecl upsample4x{"upsample4x", celkit_spirv_upsample4x, {B, B}, sizeo
 const KernelDecl log_negative_mask{"log_negative_mask", celkit_spirv_log_negative_mask, {B, B}, sizeof(MaskPush), {64, 1, 1}};
 
 
+const KernelDecl segment_outline_inputs{"segment_outline_inputs", celkit_spirv_segment_outline_inputs, {B, B, B, B},
+                                      sizeof(SegmentInputsPush), {64, 1, 1}};
 const KernelDecl copy_vec4{"copy_vec4", celkit_spirv_copy_vec4, {B, B}, sizeof(CopyPush), {64, 1, 1}};
 
 // Distance passes: one lane per column / row (sequential scans along it), 64 lanes per group; JFA and

@@ -44,6 +44,14 @@ struct MaskPush {
 };
 static_assert(sizeof(MaskPush) == 16);
 
+// Segmentation outline inputs (segment/outline.hpp): pixels [first, first + count) of the band.
+struct SegmentInputsPush {
+    std::int32_t first, count;
+    float threshold;
+    std::int32_t stride;  // words per row of the 2-D dispatch grid
+};
+static_assert(sizeof(SegmentInputsPush) == 16);
+
 struct CopyPush {
     std::int32_t count, row;  // vec4s to copy; invocations per row of the dispatch grid
 };
@@ -104,6 +112,7 @@ extern const KernelDecl log_rows;           // src, smooth, second, weights[2(2r
 extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r+1)]
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
 extern const KernelDecl log_negative_mask;  // response, packed bytes
+extern const KernelDecl segment_outline_inputs;  // intensity, response -> sharpened, packed mask bytes
 extern const KernelDecl copy_vec4;              // src -> dst (bandwidth yardstick of the benches)
 extern const KernelDecl distance_columns;       // features -> nearest feature row per column (1 lane/column)
 extern const KernelDecl distance_rows;          // near rows, scratch v, z -> distance, nearest (1 lane/row)

@@ -1,0 +1,50 @@
+// Foreground / background classification of segmented regions (Sykora et al. 2005, section 2.3) and
+// the per-region colour statistics it shares with the colour clustering. CPU: per-region histograms.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "celkit/core/image.hpp"
+#include "celkit/segment/colour.hpp"
+
+namespace celkit::segment {
+
+enum class RegionClass : std::uint8_t { background = 0, foreground = 1 };
+const char* region_class_name(RegionClass c);  // "background" | "foreground"
+
+// Homogeneity test: the region's interior pixels (all four neighbours in the region: anti-aliased
+// outline fringes stay out) are histogrammed per Lab channel in bins of bin_width; after a [1 2 1]
+// smoothing, a peak is a local maximum holding >= peak_mass of the samples in its bin and the two
+// beside it, and two peaks are distinct when the histogram between them dips to valley * the lower
+// one (0.75: the soft transitions between the tones of a texture fill the valley). Two or more distinct peaks in any
+// channel: textured. Fewer than min_samples interior pixels: homogeneous (too little evidence).
+struct HomogeneityParams {
+    float bin_width = 4.0f;  // Lab units: noise of ~2 delta E spreads over a bin or two
+    float peak_mass = 0.1f;
+    float valley = 0.75f;
+    int min_samples = 32;
+};
+
+struct RegionStats {
+    int area = 0;  // input pixels
+    Lab median{};  // per-channel median of the interior pixels (all pixels when none is interior)
+    bool textured = false;
+};
+// One entry per region id 1..count (index id - 1).
+std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const ImageF& lab,
+                                      const HomogeneityParams& params);
+
+// Regions larger than background_area * image area are background (the paper's area rule; 0.25: a
+// character's largest part, its body, stays below a quarter of the frame); smaller ones are
+// foreground unless textured. overrides (region id -> class) win over both rules.
+struct ClassifyParams {
+    float background_area = 0.25f;
+    HomogeneityParams homogeneity;
+    std::map<int, RegionClass> overrides;
+};
+std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
+                                          const ClassifyParams& params);
+
+}  // namespace celkit::segment

@@ -1,0 +1,114 @@
+// Region statistics (median colour, homogeneity) and classification (segment/classify.hpp).
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "celkit/segment/classify.hpp"
+
+namespace celkit::segment {
+
+namespace {
+
+// Distinct significant peaks of one channel's samples (HomogeneityParams).
+int significant_peaks(const std::vector<float>& values, const HomogeneityParams& p)
+{
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    const int bins = static_cast<int>((*hi - *lo) / p.bin_width) + 3;  // a margin bin on each side
+    std::vector<double> raw(static_cast<std::size_t>(bins), 0.0), hist(raw.size(), 0.0);
+    for (float v : values) raw[static_cast<std::size_t>((v - *lo) / p.bin_width) + 1] += 1.0;
+    for (int i = 0; i < bins; ++i)
+        hist[i] = 0.5 * raw[i] + 0.25 * ((i > 0 ? raw[i - 1] : 0.0) + (i + 1 < bins ? raw[i + 1] : 0.0));
+    const double min_mass = p.peak_mass * static_cast<double>(values.size());
+    int peaks = 0;
+    double last_peak = 0.0, valley = 0.0;  // height of the previous significant peak, lowest bin since
+    for (int i = 0; i < bins; ++i) {
+        valley = std::min(valley, hist[i]);
+        const bool local_max = (i == 0 || hist[i] >= hist[i - 1]) && (i + 1 == bins || hist[i] > hist[i + 1]);
+        if (!local_max) continue;
+        const double mass = raw[i] + (i > 0 ? raw[i - 1] : 0.0) + (i + 1 < bins ? raw[i + 1] : 0.0);
+        if (mass < min_mass) continue;
+        if (peaks == 0 || valley <= p.valley * std::min(last_peak, hist[i])) {
+            ++peaks;
+            last_peak = hist[i];
+        } else {
+            last_peak = std::max(last_peak, hist[i]);  // the same peak, continued
+        }
+        valley = hist[i];
+    }
+    return peaks;
+}
+
+}  // namespace
+
+const char* region_class_name(RegionClass c)
+{
+    return c == RegionClass::foreground ? "foreground" : "background";
+}
+
+std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const ImageF& lab,
+                                      const HomogeneityParams& params)
+{
+    const int w = labels.width(), h = labels.height();
+    if (lab.width() != w || lab.height() != h || lab.channels() != 3)
+        throw InvalidArgument("region_stats: the Lab image must match the label map");
+    // Pixels grouped by region (counting sort), interior pixels first within each group.
+    std::vector<int> start(static_cast<std::size_t>(count) + 2, 0), interior(static_cast<std::size_t>(count) + 1, 0);
+    auto is_interior = [&](int x, int y) {
+        const std::int32_t l = labels.at(x, y);
+        return x > 0 && y > 0 && x + 1 < w && y + 1 < h && labels.at(x - 1, y) == l && labels.at(x + 1, y) == l &&
+               labels.at(x, y - 1) == l && labels.at(x, y + 1) == l;
+    };
+    for (std::int32_t l : labels.data())
+        if (l > 0) ++start[l + 1];
+    for (int l = 1; l <= count + 1; ++l) start[l] += start[l - 1];
+    std::vector<int> order(static_cast<std::size_t>(start[count + 1]));
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::int32_t l = labels.at(x, y);
+            if (l <= 0) continue;
+            if (l > count) throw InvalidArgument("region_stats: label " + std::to_string(l) + " over the count");
+            if (is_interior(x, y)) ++interior[l];
+        }
+    std::vector<int> next_interior(start.begin(), start.end() - 1), next_rim(count + 1);
+    for (int l = 1; l <= count; ++l) next_rim[l] = start[l] + interior[l];
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::int32_t l = labels.at(x, y);
+            if (l > 0)
+                order[static_cast<std::size_t>(is_interior(x, y) ? next_interior[l]++ : next_rim[l]++)] = y * w + x;
+        }
+    std::vector<RegionStats> out(static_cast<std::size_t>(count));
+    std::vector<float> values;
+    for (int l = 1; l <= count; ++l) {
+        RegionStats& s = out[l - 1];
+        s.area = start[l + 1] - start[l];
+        const int used = interior[l] > 0 ? interior[l] : s.area;
+        for (int c = 0; c < 3; ++c) {
+            values.clear();
+            for (int i = start[l]; i < start[l] + used; ++i) values.push_back(lab.plane(c)[order[i]]);
+            if (interior[l] >= params.min_samples && significant_peaks(values, params) >= 2) s.textured = true;
+            const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+            std::nth_element(values.begin(), mid, values.end());
+            s.median[c] = *mid;
+        }
+    }
+    return out;
+}
+
+std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
+                                          const ClassifyParams& params)
+{
+    std::vector<RegionClass> out(stats.size());
+    const double limit = params.background_area * static_cast<double>(image_area);
+    for (std::size_t i = 0; i < stats.size(); ++i)
+        out[i] = stats[i].area > limit || stats[i].textured ? RegionClass::background : RegionClass::foreground;
+    for (const auto& [id, c] : params.overrides) {
+        if (id < 1 || id > static_cast<int>(stats.size()))
+            throw InvalidArgument("class override: no region " + std::to_string(id) + " (regions are 1.." +
+                                  std::to_string(stats.size()) + ")");
+        out[id - 1] = c;
+    }
+    return out;
+}
+
+}  // namespace celkit::segment

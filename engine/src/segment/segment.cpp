@@ -1,0 +1,126 @@
+// The segmentation pipeline (segment/segment.hpp): stages in order, each timed.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "celkit/core/image_io.hpp"
+#include "celkit/segment/regions.hpp"
+#include "celkit/segment/segment.hpp"
+
+namespace celkit::segment {
+
+namespace {
+
+class Stopwatch {
+public:
+    explicit Stopwatch(std::vector<StageTime>& times) : times_(times) {}
+    void lap(const char* name)
+    {
+        const auto now = std::chrono::steady_clock::now();
+        times_.push_back({name, std::chrono::duration<double, std::milli>(now - last_).count()});
+        last_ = now;
+    }
+
+private:
+    std::vector<StageTime>& times_;
+    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+Segmentation segment(const ImageF& image, const SegmentParams& params, const ops::Exec& exec)
+{
+    if (params.supersample != 1 && params.supersample != 4)
+        throw InvalidArgument("segmentation supersample must be 1 or 4 (got " + std::to_string(params.supersample) +
+                              ")");
+    Segmentation out;
+    out.supersample = params.supersample;
+    Stopwatch clock(out.times);
+    const ImageF luminance = io::to_luminance(image);
+    out.sigma = params.sigma > 0.0f ? params.sigma : fit_sigma(luminance, params.sigma_fit, exec);
+    clock.lap("sigma fit");
+    const OutlineInputs inputs =
+        outline_inputs(luminance, {out.sigma, params.supersample, params.negative_threshold}, exec);
+    clock.lap("log4x, mask, sharpen");
+    Outlines outlines = detect_outlines(inputs, params.outline);
+    clock.lap("outline detection");
+    if (params.outline.authenticate) authenticate_outlines(inputs, outlines);
+    clock.lap("authentication");
+    const int s2 = params.supersample * params.supersample;
+    DenseRegions dense = label_regions(outlines.mask, params.min_region_area > 0 ? params.min_region_area : s2);
+    std::vector<float> ink;
+    for (int seed : outlines.seeds) ink.push_back(inputs.intensity.data()[seed]);
+    if (!ink.empty()) {
+        std::nth_element(ink.begin(), ink.begin() + static_cast<std::ptrdiff_t>(ink.size() / 2), ink.end());
+        trim_outlines(dense, inputs.intensity, ink[ink.size() / 2]);
+    }
+    Regions regions = downsample_regions(std::move(dense), params.supersample);
+    if (regions.count > 65535)
+        throw InvalidArgument("segmentation found " + std::to_string(regions.count) +
+                              " regions, more than a 16-bit label map holds");
+    clock.lap("labelling, trimming");
+    const std::vector<RegionStats> stats =
+        region_stats(regions.labels, regions.count, to_lab(image), params.classify.homogeneity);
+    const std::vector<RegionClass> classes =
+        classify_regions(stats, static_cast<long long>(image.width()) * image.height(), params.classify);
+    clock.lap("classification");
+    std::vector<Lab> points(stats.size());
+    std::vector<float> weights(stats.size());
+    for (std::size_t i = 0; i < stats.size(); ++i) {
+        points[i] = stats[i].median;
+        weights[i] = static_cast<float>(stats[i].area);
+    }
+    const Clusters clusters = mean_shift(points, weights, params.colour);
+    out.regions.resize(stats.size());
+    for (std::size_t i = 0; i < stats.size(); ++i) {
+        Region& r = out.regions[i];
+        r.area = stats[i].area;
+        r.median = stats[i].median;
+        r.textured = stats[i].textured;
+        r.region_class = classes[i];
+        r.cluster = clusters.of_point[i];
+        r.colour = lab_to_srgb(clusters.modes[r.cluster]);
+    }
+    out.palette = clusters.modes;
+    clock.lap("colour clustering");
+    out.labels = std::move(regions.labels);
+    out.dense_labels = std::move(regions.dense);
+    out.dense_outline = ImageU8(out.dense_labels.width(), out.dense_labels.height(), 1);
+    for (std::size_t p = 0; p < out.dense_outline.plane_size(); ++p)
+        out.dense_outline.data()[p] = out.dense_labels.data()[p] == 0 ? 1 : 0;
+    return out;
+}
+
+ImageF render_preview(const Segmentation& s)
+{
+    ImageF out(s.labels.width(), s.labels.height(), 3);
+    for (std::size_t p = 0; p < s.labels.plane_size(); ++p) {
+        const std::int32_t l = s.labels.data()[p];
+        for (int c = 0; c < 3; ++c) out.plane(c)[p] = l > 0 ? s.regions[l - 1].colour[c] : 0.0f;
+    }
+    return out;
+}
+
+std::string palette_json(const Segmentation& s)
+{
+    nlohmann::ordered_json regions = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < s.regions.size(); ++i) {
+        const Region& r = s.regions[i];
+        nlohmann::ordered_json colour = nlohmann::ordered_json::array();
+        for (float v : r.colour) colour.push_back(static_cast<int>(std::lround(v * 255.0f)));
+        regions.push_back({{"id", i + 1},
+                           {"color", colour},
+                           {"class", region_class_name(r.region_class)},
+                           {"area", r.area},
+                           {"cluster", r.cluster}});
+    }
+    const nlohmann::ordered_json doc{{"width", s.labels.width()},
+                                     {"height", s.labels.height()},
+                                     {"sigma", s.sigma},
+                                     {"supersample", s.supersample},
+                                     {"regions", regions}};
+    return doc.dump(2) + "\n";
+}
+
+}  // namespace celkit::segment

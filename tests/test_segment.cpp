@@ -1,0 +1,254 @@
+// Cartoon segmentation (segment/*.hpp) on generated cartoons with known regions
+// (tools/segment_cartoon.hpp): region accuracy, outline authentication against a dark background,
+// one colour per painted colour, foreground/background classes, the sigma fit, and the building blocks
+// (labelling, downsampling, homogeneity, mean shift) against brute-force expectations.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "celkit/segment/regions.hpp"
+#include "celkit/segment/segment.hpp"
+#include "segment_test_util.hpp"
+
+namespace celkit::test {
+namespace {
+
+using segment::RegionClass;
+
+struct Scored {
+    sample::CartoonArt art;
+    segment::Segmentation seg;
+    std::vector<TruthRegion> truth;
+};
+
+Scored segment_cartoon(const sample::CartoonOptions& options, const segment::SegmentParams& params = {})
+{
+    Scored s{sample::make_cartoon(options, sample::default_cartoon_shapes()), {}, {}};
+    s.seg = segment::segment(s.art.image, params, ops::Exec::cpu());
+    s.truth = match_regions(s.art, s.seg.labels);
+    return s;
+}
+
+double min_iou(const std::vector<TruthRegion>& truth, int min_area = 100)
+{
+    double worst = 1.0;
+    for (const TruthRegion& r : truth)
+        if (r.area >= min_area) worst = std::min(worst, r.iou);
+    return worst;
+}
+
+// Segment id of the largest ground-truth region of a shape.
+int segment_of_shape(const Scored& s, int shape)
+{
+    int best = 0, area = 0;
+    for (const TruthRegion& r : s.truth)
+        if (r.shape == shape && r.area > area) {
+            area = r.area;
+            best = r.segment;
+        }
+    return best;
+}
+
+TEST(Segment, RegionsMatchTheGroundTruth)
+{
+    for (unsigned seed : {1u, 2u}) {
+        sample::CartoonOptions o;
+        o.seed = seed;
+        const Scored s = segment_cartoon(o);
+        int counted = 0;
+        for (const TruthRegion& r : s.truth) {
+            if (r.area < 100) continue;
+            ++counted;
+            EXPECT_GE(r.iou, 0.9) << "seed " << seed << ": shape " << r.shape << " (" << r.area << " px)";
+        }
+        EXPECT_EQ(counted, 9) << "seed " << seed;  // paper, 9 shapes but one pupil (97 px)
+        EXPECT_EQ(s.truth.size(), 10u);
+        std::printf("seed %u: sigma %.2f, %zu segments, min IoU %.4f over %d regions\n", seed, s.seg.sigma,
+                    s.seg.regions.size(), min_iou(s.truth), counted);
+    }
+}
+
+// A dark textured background touching the outlines (luminance ~0.2 vs ink 0.05): the outlines are
+// kept (no peeling) and the background and the shapes keep their regions (no leaking).
+TEST(Segment, AuthenticationKeepsOutlinesOnADarkBackground)
+{
+    sample::CartoonOptions o;
+    o.paper_a = {0.26f, 0.22f, 0.30f};
+    o.paper_b = {0.18f, 0.15f, 0.22f};
+    const Scored s = segment_cartoon(o);
+    EXPECT_GE(min_iou(s.truth), 0.9);
+    // Ink cores (pixels fully inside a stroke of width >= 2) must be outline.
+    const sample::CartoonArt& art = s.art;
+    std::size_t cores = 0, kept = 0;
+    for (int y = 1; y + 1 < o.height; ++y)
+        for (int x = 1; x + 1 < o.width; ++x) {
+            bool core = true;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) core &= art.outline.at(x + dx, y + dy) == 1;
+            if (!core) continue;
+            ++cores;
+            kept += s.seg.labels.at(x, y) == 0;
+        }
+    ASSERT_GT(cores, 500u);
+    EXPECT_GE(double(kept) / double(cores), 0.97);
+    segment::SegmentParams plain;
+    plain.outline.authenticate = false;
+    const Scored d = segment_cartoon(o, plain);
+    std::printf("dark background: min IoU %.4f authenticated, %.4f detection only; ink cores kept %.4f\n",
+                min_iou(s.truth), min_iou(d.truth), double(kept) / double(cores));
+}
+
+TEST(Segment, EqualColoursGetOneClusterColour)
+{
+    const Scored s = segment_cartoon({});
+    auto colour = [&](int shape) {
+        const int id = segment_of_shape(s, shape);
+        EXPECT_GT(id, 0) << "shape " << shape;
+        return id > 0 ? s.seg.regions[id - 1].colour : std::array<float, 3>{-1, -1, -1};
+    };
+    EXPECT_EQ(colour(2), colour(3));  // the eyes
+    EXPECT_EQ(colour(4), colour(5));  // the pupils
+    EXPECT_EQ(colour(6), colour(7));  // shirt and ball
+    EXPECT_NE(colour(1), colour(6));
+    EXPECT_NE(colour(2), colour(8));
+    // The cluster colour is the painted one (within noise): shirt red (0.85, 0.2, 0.2).
+    EXPECT_NEAR(colour(6)[0], 0.85f, 0.03f);
+    EXPECT_NEAR(colour(6)[1], 0.20f, 0.03f);
+}
+
+TEST(Segment, BackgroundRegionsAreBackground)
+{
+    const Scored s = segment_cartoon({});
+    for (int shape = 0; shape <= 9; ++shape) {
+        const int id = segment_of_shape(s, shape);
+        ASSERT_GT(id, 0) << "shape " << shape;
+        // Shape 0 is the paper (large), 9 the small hole showing it (textured); the rest are flat.
+        const RegionClass expected = shape == 0 || shape == 9 ? RegionClass::background : RegionClass::foreground;
+        EXPECT_EQ(s.seg.regions[id - 1].region_class, expected) << "shape " << shape;
+    }
+    EXPECT_TRUE(s.seg.regions[segment_of_shape(s, 9) - 1].textured);
+    // A per-region override wins.
+    segment::SegmentParams params;
+    params.classify.overrides[segment_of_shape(s, 9)] = RegionClass::foreground;
+    params.classify.overrides[segment_of_shape(s, 1)] = RegionClass::background;
+    const segment::Segmentation o = segment::segment(s.art.image, params, ops::Exec::cpu());
+    EXPECT_EQ(o.regions[segment_of_shape(s, 9) - 1].region_class, RegionClass::foreground);
+    EXPECT_EQ(o.regions[segment_of_shape(s, 1) - 1].region_class, RegionClass::background);
+}
+
+// Vertical dark lines of one width on white: sigma = width / 2 (nearest candidate).
+TEST(Segment, SigmaFitsTheOutlineThickness)
+{
+    for (float width : {1.5f, 2.0f, 4.0f, 8.0f}) {
+        ImageF img(160, 64, 1, 1.0f);
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 160; ++x)
+                for (float cx : {30.3f, 70.6f, 110.1f, 140.5f}) {
+                    const float cover = std::clamp(width / 2 + 0.5f - std::abs(x + 0.5f - cx), 0.0f, 1.0f);
+                    img.at(x, y) = std::min(img.at(x, y), 1.0f - 0.9f * cover);
+                }
+        const float sigma = segment::fit_sigma(img, {}, ops::Exec::cpu());
+        EXPECT_GE(sigma, width / 2 / 1.45f) << width;
+        EXPECT_LE(sigma, width / 2 * 1.45f) << width;
+    }
+    EXPECT_EQ(segment::fit_sigma(ImageF(32, 32, 1, 1.0f), {}, ops::Exec::cpu()), segment::SigmaFitParams{}.fallback);
+}
+
+TEST(Segment, LabellingIsFourConnectedAndDropsSlivers)
+{
+    // Outline: a diagonal staircase (8-connected only) splits the plane for 4-connected regions.
+    ImageU8 outline(8, 8, 1);
+    for (int i = 0; i < 8; ++i) outline.at(i, 7 - i) = 1;
+    outline.at(7, 7) = 1;
+    outline.at(6, 6) = 1;
+    outline.at(7, 6) = 1;  // (7,7) is a 1-pixel region enclosed: becomes outline below
+    const segment::DenseRegions r = segment::label_regions(outline, 2);
+    EXPECT_EQ(r.count, 2);
+    EXPECT_EQ(r.labels.at(0, 0), 1);
+    EXPECT_EQ(r.labels.at(7, 5), 2);
+    EXPECT_EQ(r.labels.at(5, 5), 2);
+    // Majority of each 2x2 block, outline included; ids renumbered in raster order.
+    segment::DenseRegions d{ImageI32(4, 2, 1), 3};
+    const std::int32_t v[8] = {3, 3, 0, 1, 3, 0, 1, 1};
+    for (int i = 0; i < 8; ++i) d.labels.data()[i] = v[i];
+    const segment::Regions down = segment::downsample_regions(d, 2);
+    EXPECT_EQ(down.count, 2);
+    EXPECT_EQ(down.labels.at(0, 0), 1);  // 3, 3, 3, 0 -> region 3, renumbered 1
+    EXPECT_EQ(down.labels.at(1, 0), 2);  // 0, 1, 1, 1 -> region 1, renumbered 2
+}
+
+TEST(Segment, HomogeneityAndMeanShift)
+{
+    // Region 1: one colour with noise; region 2: two tones in stripes.
+    ImageI32 labels(64, 32, 1);
+    ImageF lab(64, 32, 3);
+    std::mt19937 rng(3);
+    std::normal_distribution<float> noise(0.0f, 1.5f);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) {
+            labels.at(x, y) = x < 32 ? 1 : 2;
+            const float l = x < 32 ? 60.0f : ((x / 3) % 2 ? 70.0f : 50.0f);
+            lab.at(x, y, 0) = l + noise(rng);
+            lab.at(x, y, 1) = 10.0f + noise(rng);
+            lab.at(x, y, 2) = -5.0f + noise(rng);
+        }
+    const auto stats = segment::region_stats(labels, 2, lab, {});
+    EXPECT_FALSE(stats[0].textured);
+    EXPECT_TRUE(stats[1].textured);
+    EXPECT_NEAR(stats[0].median[0], 60.0f, 1.0f);
+    // Mean shift: two groups 3 delta E wide, 30 apart, give two modes; members share them exactly.
+    const std::vector<segment::Lab> points{{50, 0, 0}, {52, 1, 0}, {51, -1, 1}, {80, 0, 0}, {82, 1, 1}};
+    const std::vector<float> weights{1, 2, 1, 3, 1};
+    const segment::Clusters c = segment::mean_shift(points, weights, {});
+    ASSERT_EQ(c.modes.size(), 2u);
+    EXPECT_EQ(c.of_point[0], c.of_point[1]);
+    EXPECT_EQ(c.of_point[1], c.of_point[2]);
+    EXPECT_EQ(c.of_point[3], c.of_point[4]);
+    EXPECT_NE(c.of_point[0], c.of_point[3]);
+    EXPECT_NEAR(c.modes[c.of_point[0]][0], (50 + 2 * 52 + 51) / 4.0f, 1e-3f);
+}
+
+TEST(Segment, LabColourRoundTrip)
+{
+    for (const std::array<float, 3> rgb :
+         {std::array<float, 3>{1, 1, 1}, {0, 0, 0}, {0.85f, 0.2f, 0.2f}, {0.3f, 0.5f, 0.9f}}) {
+        const segment::Lab lab = segment::srgb_to_lab(rgb);
+        const auto back = segment::lab_to_srgb(lab);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(back[c], rgb[c], 1e-4f);
+    }
+    EXPECT_NEAR(segment::srgb_to_lab({1, 1, 1})[0], 100.0f, 1e-3f);
+    const segment::Lab red = segment::srgb_to_lab({1, 0, 0});  // published: 53.24, 80.09, 67.20
+    EXPECT_NEAR(red[0], 53.24f, 0.05f);
+    EXPECT_NEAR(red[1], 80.09f, 0.1f);
+    EXPECT_NEAR(red[2], 67.20f, 0.1f);
+}
+
+// 4000x4000: a serpentine of outlines makes one region 16M pixels long in fill order, the case that
+// overflows a recursive fill. Supersample 1 and a given sigma keep the test to a few seconds.
+TEST(Segment, HugeImageDoesNotOverflowTheStack)
+{
+    const int n = 4000;
+    ImageF img(n, n, 1, 0.9f);
+    for (int y = 8; y < n - 8; y += 16)
+        for (int x = 0; x < n; ++x) {
+            const bool gap = (y / 16) % 2 ? x < 40 : x >= n - 40;
+            if (!gap)
+                for (int t = 0; t < 3; ++t) img.at(x, y + t) = 0.05f;
+        }
+    segment::SegmentParams params;
+    params.sigma = 1.0f;
+    params.supersample = 1;
+    const auto t0 = std::chrono::steady_clock::now();
+    const segment::Segmentation s = segment::segment(img, params, ops::Exec::cpu());
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_EQ(s.regions.size(), 1u);
+    EXPECT_GT(s.regions[0].area, n * n * 3 / 4);
+    EXPECT_EQ(s.labels.at(n / 2, 4), 1);
+    EXPECT_EQ(s.labels.at(n / 2, n - 4), 1);
+    std::printf("4000x4000 (supersample 1): %.0f ms\n", ms);
+}
+
+}  // namespace
+}  // namespace celkit::test

@@ -1,0 +1,117 @@
+// `celkit segment IN.png`: cartoon segmentation (segment/segment.hpp) into a 16-bit region label map,
+// a foreground/background class map, a palette (JSON) and a flat-colour preview. Every output is
+// computed and encoded before the first is written (each write atomic), so a failure leaves no file.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "celkit/core/image_io.hpp"
+#include "celkit/segment/segment.hpp"
+#include "commands.hpp"
+
+namespace celkit::cli {
+
+namespace {
+
+struct SegmentOptions {
+    std::string input, labels, classes, palette, preview;
+    float sigma = 0.0f;
+    int supersample = 4;
+    float bandwidth = 8.0f;
+    float background_area = 0.25f;
+    std::vector<int> foreground, background;
+    BackendChoice backend;
+};
+
+void require_extension(const std::string& path, const char* ext, const char* what)
+{
+    if (path.empty()) return;
+    const std::string e = std::filesystem::path(path).extension().string();
+    if (e != ext) throw IoError(path + ": " + what + " must be a " + ext + " file");
+}
+
+int run_segment(const SegmentOptions& o)
+{
+    require_extension(o.labels, ".png", "--labels");
+    require_extension(o.classes, ".png", "--classes");
+    require_extension(o.preview, ".png", "--preview");
+    require_extension(o.palette, ".json", "--palette");
+    const io::LoadedImage in = io::read_image(o.input);
+    segment::SegmentParams params;
+    params.sigma = o.sigma;
+    params.supersample = o.supersample;
+    params.colour.bandwidth = o.bandwidth;
+    params.classify.background_area = o.background_area;
+    for (int id : o.foreground) params.classify.overrides[id] = segment::RegionClass::foreground;
+    for (int id : o.background) params.classify.overrides[id] = segment::RegionClass::background;
+
+    std::unique_ptr<gpu::Context> context;
+    const ops::Exec exec = o.backend.resolve(context);
+    const auto start = std::chrono::steady_clock::now();
+    segment::Segmentation s;
+    try {
+        s = segment::segment(in.pixels, params, exec);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(o.input + ": " + e.what());
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    const int w = s.labels.width(), h = s.labels.height();
+    ImageF labels(w, h, 1), classes(w, h, 1);
+    for (std::size_t p = 0; p < labels.plane_size(); ++p) {
+        const std::int32_t l = s.labels.data()[p];
+        labels.data()[p] = static_cast<float>(l) / 65535.0f;
+        const bool fg = l > 0 && s.regions[l - 1].region_class == segment::RegionClass::foreground;
+        classes.data()[p] = fg ? 1.0f / 255.0f : 0.0f;  // stored values 0 / 1
+    }
+    const std::string palette = segment::palette_json(s);
+    const ImageF preview = o.preview.empty() ? ImageF() : segment::render_preview(s);
+    if (!o.labels.empty()) io::write_png(o.labels, labels, 16);
+    if (!o.classes.empty()) io::write_png(o.classes, classes, 8);
+    if (!o.palette.empty()) io::write_file_atomic(o.palette, std::as_bytes(std::span(palette.data(), palette.size())));
+    if (!o.preview.empty()) io::write_png(o.preview, preview, 8);
+
+    int fg = 0;
+    for (const auto& r : s.regions) fg += r.region_class == segment::RegionClass::foreground;
+    std::printf("%s: %dx%d, sigma %.2f, %zu regions (%d foreground, %zu colours), segmented on %s in %.1f ms\n",
+                o.input.c_str(), w, h, s.sigma, s.regions.size(), fg, s.palette.size(),
+                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", ms);
+    return 0;
+}
+
+}  // namespace
+
+Command add_segment_command(CLI::App& app)
+{
+    auto o = std::make_shared<SegmentOptions>();
+    CLI::App* cmd = app.add_subcommand("segment", "Segment a cartoon frame into outlines and regions (Sykora et al.)");
+    cmd->add_option("input", o->input, "the frame (.png, .jpg, .exr, .pfm)")->required();
+    cmd->add_option("--labels", o->labels, "16-bit grey PNG of region ids at input resolution (0 = outline)");
+    cmd->add_option("--classes", o->classes, "8-bit grey PNG: 1 foreground, 0 background and outlines");
+    cmd->add_option("--palette", o->palette, "JSON: per region id its clustered colour, class and area");
+    cmd->add_option("--preview", o->preview, "PNG: regions in their clustered colours, outlines black");
+    cmd->add_option("--sigma", o->sigma, "LoG sigma in pixels (default: fitted to the outline thickness)")
+        ->check(CLI::Range(0.3f, 20.0f));
+    cmd->add_option("--supersample", o->supersample, "outline detection grid: 4 (sub-pixel) or 1 (huge images)")
+        ->check(CLI::IsMember({1, 4}))
+        ->capture_default_str();
+    cmd->add_option("--bandwidth", o->bandwidth, "mean-shift bandwidth in CIELab units (delta E)")
+        ->check(CLI::Range(0.1f, 200.0f))
+        ->capture_default_str();
+    cmd->add_option("--background-area", o->background_area, "regions above this fraction of the image are background")
+        ->check(CLI::Range(0.0f, 1.0f))
+        ->capture_default_str();
+    cmd->add_option("--foreground", o->foreground, "region ids forced to foreground")->delimiter(',');
+    cmd->add_option("--background", o->background, "region ids forced to background")->delimiter(',');
+    o->backend.add_option(*cmd);
+    cmd->footer(
+        "Outlines: the negative LoG response at 4x resolution, grown from the darkest pixels and\n"
+        "authenticated on the sharpened image. Regions: the 4-connected areas between outlines. Large or\n"
+        "textured regions are background. Equal colours get one palette colour (mean shift in CIELab).\n"
+        "The backend runs the LoG passes; fills, labelling and clustering run on the CPU.");
+    return {cmd, [o] { return run_segment(*o); }};
+}
+
+}  // namespace celkit::cli
