@@ -26,10 +26,14 @@ namespace fs = std::filesystem;
 int run(const std::string& command) { return std::system(command.c_str()); }
 
 // xvfb-run with the validation layer on; the display search starts at a number of this process's own,
-// so test processes that ctest runs side by side do not race for the same display.
+// so test processes that ctest runs side by side do not race for the same display. Under the ASan
+// preset, LeakSanitizer reports 112 bytes that the window-system path of the Vulkan driver allocates
+// in a library unloaded before exit (an "unknown module" no suppression can name): leak checking is
+// off for the viewer process only; address and UB checks stay on, and every other test checks leaks.
 std::string xvfb()
 {
-    return "CELKIT_VALIDATION=1 xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) + " -s '-screen 0 1280x1024x24' ";
+    return "CELKIT_VALIDATION=1 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 xvfb-run -a -n " +
+           std::to_string(100 + ::getpid() % 800) + " -s '-screen 0 1280x1024x24' ";
 }
 
 class Viewer : public ::testing::Test {
