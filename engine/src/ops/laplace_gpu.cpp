@@ -674,17 +674,23 @@ private:
     k::LaplaceState state_host_{};
 };
 
-}  // namespace
-
-LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params,
-                                std::unique_ptr<gpu::Recorder>& rec, const LaplaceDeviceIo& io,
-                                std::vector<gpu::PassTime>* pass_times)
+// What both GPU entries refuse before any work.
+void check_gpu_solve(const LaplaceProblem& problem, const LaplaceParams& params)
 {
     validate(problem);
     if (params.method != LaplaceMethod::multigrid && params.method != LaplaceMethod::jacobi)
         throw InvalidArgument(std::string("laplace: method ") + laplace_method_name(params.method) +
                               " runs on the CPU backend (GPU: multigrid or jacobi)");
     if (!(params.tolerance > 0.0)) throw InvalidArgument("laplace: tolerance must be positive");
+}
+
+}  // namespace
+
+LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params,
+                                std::unique_ptr<gpu::Recorder>& rec, const LaplaceDeviceIo& io,
+                                std::vector<gpu::PassTime>* pass_times)
+{
+    check_gpu_solve(problem, params);
     if (!rec) throw InvalidArgument("laplace: the device-resident solve needs a recording to continue");
     const int w = problem.width(), h = problem.height(), channels = problem.channels();
     auto fits = [&](const gpu::GpuImage* g, int min_channels, int max_channels, const char* what) {
@@ -735,11 +741,7 @@ LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplacePara
 LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Context& context,
                                 std::vector<gpu::PassTime>* pass_times)
 {
-    validate(problem);
-    if (params.method != LaplaceMethod::multigrid && params.method != LaplaceMethod::jacobi)
-        throw InvalidArgument(std::string("laplace: method ") + laplace_method_name(params.method) +
-                              " runs on the CPU backend (GPU: multigrid or jacobi)");
-    if (!(params.tolerance > 0.0)) throw InvalidArgument("laplace: tolerance must be positive");
+    check_gpu_solve(problem, params);
     if (params.initial && (params.initial->width() != problem.width() || params.initial->height() != problem.height() ||
                            params.initial->channels() != problem.channels()))
         throw InvalidArgument("laplace: initial guess must match the problem's size and channels");
