@@ -5,6 +5,7 @@ set(CELKIT_CORE_SOURCES
   src/core/png_io.cpp
   src/core/exr_io.cpp
   src/core/pfm_io.cpp
+  src/core/json_read.cpp
   src/core/scene.cpp
 )
 
