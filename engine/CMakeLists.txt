@@ -65,6 +65,8 @@ set(CELKIT_PIPELINE_SOURCES
   src/segment/colour.cpp
   src/segment/classify.cpp
   src/segment/segment.cpp
+  src/segment/select.cpp
+  src/segment/extract.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})

@@ -28,6 +28,7 @@ add_executable(celkit_tests
   test_segment.cpp
   test_segment_conformance.cpp
   test_segment_cli.cpp
+  test_extract.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)

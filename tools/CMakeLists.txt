@@ -1,7 +1,8 @@
 # The `celkit` command line.
 add_executable(celkit_cli celkit.cpp backend_choice.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
-  bench_animation.cpp cmd_segment.cpp bench_segment.cpp)
+  bench_animation.cpp cmd_segment.cpp bench_segment.cpp
+  segment_choice.cpp cmd_extract.cpp)
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 target_link_libraries(celkit_cli PRIVATE celkit CLI11::CLI11)
 # `celkit render` without a scene renders the bundled sample of this source tree.

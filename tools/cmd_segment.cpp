@@ -17,20 +17,9 @@ namespace {
 
 struct SegmentOptions {
     std::string input, labels, classes, palette, preview;
-    float sigma = 0.0f;
-    int supersample = 4;
-    float bandwidth = 8.0f;
-    float background_area = 0.25f;
-    std::vector<int> foreground, background;
+    SegmentChoice segmentation;
     BackendChoice backend;
 };
-
-void require_extension(const std::string& path, const char* ext, const char* what)
-{
-    if (path.empty()) return;
-    const std::string e = std::filesystem::path(path).extension().string();
-    if (e != ext) throw IoError(path + ": " + what + " must be a " + ext + " file");
-}
 
 int run_segment(const SegmentOptions& o)
 {
@@ -39,23 +28,10 @@ int run_segment(const SegmentOptions& o)
     require_extension(o.preview, ".png", "--preview");
     require_extension(o.palette, ".json", "--palette");
     const io::LoadedImage in = io::read_image(o.input);
-    segment::SegmentParams params;
-    params.sigma = o.sigma;
-    params.supersample = o.supersample;
-    params.colour.bandwidth = o.bandwidth;
-    params.classify.background_area = o.background_area;
-    for (int id : o.foreground) params.classify.overrides[id] = segment::RegionClass::foreground;
-    for (int id : o.background) params.classify.overrides[id] = segment::RegionClass::background;
-
     std::unique_ptr<gpu::Context> context;
     const ops::Exec exec = o.backend.resolve(context);
     const auto start = std::chrono::steady_clock::now();
-    segment::Segmentation s;
-    try {
-        s = segment::segment(in.pixels, params, exec);
-    } catch (const InvalidArgument& e) {
-        throw InvalidArgument(o.input + ": " + e.what());
-    }
+    const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     const int w = s.labels.width(), h = s.labels.height();
@@ -92,19 +68,7 @@ Command add_segment_command(CLI::App& app)
     cmd->add_option("--classes", o->classes, "8-bit grey PNG: 1 foreground, 0 background and outlines");
     cmd->add_option("--palette", o->palette, "JSON: per region id its clustered colour, class and area");
     cmd->add_option("--preview", o->preview, "PNG: regions in their clustered colours, outlines black");
-    cmd->add_option("--sigma", o->sigma, "LoG sigma in pixels (default: fitted to the outline thickness)")
-        ->check(CLI::Range(0.3f, 20.0f));
-    cmd->add_option("--supersample", o->supersample, "outline detection grid: 4 (sub-pixel) or 1 (huge images)")
-        ->check(CLI::IsMember({1, 4}))
-        ->capture_default_str();
-    cmd->add_option("--bandwidth", o->bandwidth, "mean-shift bandwidth in CIELab units (delta E)")
-        ->check(CLI::Range(0.1f, 200.0f))
-        ->capture_default_str();
-    cmd->add_option("--background-area", o->background_area, "regions above this fraction of the image are background")
-        ->check(CLI::Range(0.0f, 1.0f))
-        ->capture_default_str();
-    cmd->add_option("--foreground", o->foreground, "region ids forced to foreground")->delimiter(',');
-    cmd->add_option("--background", o->background, "region ids forced to background")->delimiter(',');
+    o->segmentation.add_options(*cmd, true);
     o->backend.add_option(*cmd);
     cmd->footer(
         "Outlines: the negative LoG response at 4x resolution, grown from the darkest pixels and\n"

@@ -11,6 +11,7 @@
 
 #include "celkit/gpu/context.hpp"
 #include "celkit/ops/backend.hpp"
+#include "celkit/segment/segment.hpp"
 
 namespace celkit::cli {
 
@@ -25,6 +26,7 @@ Command add_bench_command(CLI::App& app);
 Command add_paint_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_segment_command(CLI::App& app);
+Command add_extract_command(CLI::App& app);
 
 // Median of benchmark samples (cmd_bench.cpp).
 double median(std::vector<double> v);
@@ -53,5 +55,22 @@ struct BackendChoice {
     // Resolves the choice; creates the context for the GPU (kept in `context`).
     ops::Exec resolve(std::unique_ptr<gpu::Context>& context) const;
 };
+
+// Segmentation options shared by segment, extract and the commands built on them (segment_choice.cpp):
+// --sigma, --supersample (when offered), --bandwidth, --background-area, --foreground, --background.
+struct SegmentChoice {
+    float sigma = 0.0f;
+    int supersample = 4;
+    float bandwidth = 8.0f;
+    float background_area = 0.25f;
+    std::vector<int> foreground, background;
+    void add_options(CLI::App& command, bool offer_supersample);
+    segment::SegmentParams params() const;
+    // Segments `image`; engine argument errors are prefixed with `input` (the file name).
+    segment::Segmentation run(const ImageF& image, const std::string& input, const ops::Exec& exec) const;
+};
+
+// Refuses an output path whose extension is not `ext` (".png"), naming the option.
+void require_extension(const std::string& path, const char* ext, const char* what);
 
 }  // namespace celkit::cli

@@ -1,0 +1,188 @@
+// Fragment extraction (segment/extract.hpp): the two distance fields on the dense grid, the outline
+// thickness from their medial axis, and the fragment's image and region map.
+#include "celkit/segment/extract.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "celkit/core/error.hpp"
+#include "celkit/ops/distance.hpp"
+
+namespace celkit::segment {
+
+Fragment extract_fragment(const Segmentation& s, const std::vector<int>& regions, const ops::Exec& exec)
+{
+    const ImageI32& labels = s.dense_labels;
+    if (labels.empty()) throw InvalidArgument("extract_fragment: empty segmentation");
+    const int count = static_cast<int>(s.regions.size());
+    std::vector<std::uint8_t> selected(static_cast<std::size_t>(count) + 1, 0);
+    for (const int id : regions) {
+        if (id < 1 || id > count)
+            throw InvalidArgument("extract_fragment: region id " + std::to_string(id) + " is not in 1.." +
+                                  std::to_string(count));
+        selected[id] = 1;
+    }
+    Fragment f;
+    for (int id = 1; id <= count; ++id)
+        if (selected[id]) f.regions.push_back(id);
+    if (f.regions.empty()) throw InvalidArgument("extract_fragment: no region selected");
+
+    const int w = labels.width(), h = labels.height();
+    ImageU8 sel(w, h, 1), rest(w, h, 1);
+    for (std::size_t p = 0; p < labels.plane_size(); ++p) {
+        const std::int32_t l = labels.data()[p];
+        sel.data()[p] = l > 0 && selected[l];
+        rest.data()[p] = l > 0 && !selected[l];
+    }
+    ops::DistanceParams dp;
+    dp.nearest = false;
+    dp.allow_empty = true;  // every region selected: no "rest"
+    const ImageF d_sel = ops::distance_transform(sel, dp, exec).distance;
+    const ImageF d_rest = ops::distance_transform(rest, dp, exec).distance;
+
+    // Steps 1 and 2: the closer outline pixels, and the distances on the medial axis.
+    f.dense_mask = ImageU8(w, h, 1);
+    std::vector<float> medial;
+    for (std::size_t p = 0; p < labels.plane_size(); ++p) {
+        if (labels.data()[p] != 0) {
+            f.dense_mask.data()[p] = sel.data()[p];
+            continue;
+        }
+        const float a = d_sel.data()[p], b = d_rest.data()[p];
+        if (a < b) f.dense_mask.data()[p] = 1;
+        if (std::isfinite(b) && std::abs(a - b) <= 1.0f) medial.push_back(a);
+    }
+    // Step 3: the whole outline, up to its thickness from the selection.
+    if (!medial.empty()) {
+        const auto mid = medial.begin() + static_cast<std::ptrdiff_t>(medial.size() / 2);
+        std::nth_element(medial.begin(), mid, medial.end());
+        const float thickness = 2.0f * *mid;
+        f.outline_thickness = thickness / static_cast<float>(s.supersample);
+        f.medial_pixels = static_cast<int>(medial.size());
+        for (std::size_t p = 0; p < labels.plane_size(); ++p)
+            if (labels.data()[p] == 0 && d_sel.data()[p] <= thickness) f.dense_mask.data()[p] = 1;
+    }
+    return f;
+}
+
+namespace {
+
+void check_scale(const Segmentation& s, const Fragment& f, int scale)
+{
+    if (scale != 1 && scale != s.supersample)
+        throw InvalidArgument("fragment scale must be 1 or " + std::to_string(s.supersample) + " (got " +
+                              std::to_string(scale) + ")");
+    if (f.dense_mask.width() != s.dense_labels.width() || f.dense_mask.height() != s.dense_labels.height())
+        throw InvalidArgument("fragment does not belong to this segmentation (sizes differ)");
+}
+
+// RGB over white paper of a 1-4 channel image (grey, grey + alpha, RGB, RGBA), as the segmentation sees it.
+ImageF rgb_over_white(const ImageF& image)
+{
+    const int w = image.width(), h = image.height(), c = image.channels();
+    if (c < 1 || c > 4) throw InvalidArgument("fragment image: expected 1-4 channels, got " + std::to_string(c));
+    ImageF out(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float alpha = (c == 2 || c == 4) ? std::clamp(image.at(x, y, c - 1), 0.0f, 1.0f) : 1.0f;
+            for (int k = 0; k < 3; ++k) {
+                const float v = image.at(x, y, c >= 3 ? k : 0);
+                out.at(x, y, k) = v * alpha + (1.0f - alpha);
+            }
+        }
+    return out;
+}
+
+}  // namespace
+
+ImageF fragment_image(const ImageF& image, const Segmentation& s, const Fragment& f, int scale)
+{
+    check_scale(s, f, scale);
+    if (image.width() != s.labels.width() || image.height() != s.labels.height())
+        throw InvalidArgument("fragment image: the image is " + std::to_string(image.width()) + "x" +
+                              std::to_string(image.height()) + ", the segmentation " + std::to_string(s.labels.width()) +
+                              "x" + std::to_string(s.labels.height()));
+    const ImageF rgb = rgb_over_white(image);
+    const int ss = s.supersample;
+    const int w = image.width(), h = image.height();
+    if (scale == 1) {
+        ImageF out(w, h, 4);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                int in = 0;
+                for (int dy = 0; dy < ss; ++dy)
+                    for (int dx = 0; dx < ss; ++dx) in += f.dense_mask.at(x * ss + dx, y * ss + dy);
+                if (in == 0) continue;  // transparent black
+                for (int k = 0; k < 3; ++k) out.at(x, y, k) = rgb.at(x, y, k);
+                out.at(x, y, 3) = static_cast<float>(in) / static_cast<float>(ss * ss);
+            }
+        return out;
+    }
+    // Bilinear: dense pixel centre (X + 0.5) / ss - 0.5 in input pixel-centre coordinates, clamped at the
+    // border (as the 4x LoG's upsampling).
+    const int dw = w * ss, dh = h * ss;
+    ImageF out(dw, dh, 4);
+    for (int y = 0; y < dh; ++y) {
+        const float fy = std::clamp((static_cast<float>(y) + 0.5f) / float(ss) - 0.5f, 0.0f, float(h - 1));
+        const int y0 = std::min(static_cast<int>(fy), h - 1), y1 = std::min(y0 + 1, h - 1);
+        const float ty = fy - static_cast<float>(y0);
+        for (int x = 0; x < dw; ++x) {
+            if (!f.dense_mask.at(x, y)) continue;
+            const float fx = std::clamp((static_cast<float>(x) + 0.5f) / float(ss) - 0.5f, 0.0f, float(w - 1));
+            const int x0 = std::min(static_cast<int>(fx), w - 1), x1 = std::min(x0 + 1, w - 1);
+            const float tx = fx - static_cast<float>(x0);
+            for (int k = 0; k < 3; ++k) {
+                const float top = rgb.at(x0, y0, k) * (1 - tx) + rgb.at(x1, y0, k) * tx;
+                const float bottom = rgb.at(x0, y1, k) * (1 - tx) + rgb.at(x1, y1, k) * tx;
+                out.at(x, y, k) = top * (1 - ty) + bottom * ty;
+            }
+            out.at(x, y, 3) = 1.0f;
+        }
+    }
+    return out;
+}
+
+ImageI32 fragment_regions(const Segmentation& s, const Fragment& f, int scale)
+{
+    check_scale(s, f, scale);
+    const ImageI32& dense = s.dense_labels;
+    auto id_of = [&](int x, int y) {
+        const std::int32_t l = dense.at(x, y);
+        return l == 0 ? fragment_outline_id : l;
+    };
+    if (scale == s.supersample) {
+        ImageI32 out(dense.width(), dense.height(), 1);
+        for (int y = 0; y < dense.height(); ++y)
+            for (int x = 0; x < dense.width(); ++x)
+                if (f.dense_mask.at(x, y)) out.at(x, y) = id_of(x, y);
+        return out;
+    }
+    const int ss = s.supersample, w = s.labels.width(), h = s.labels.height();
+    ImageI32 out(w, h, 1);
+    std::vector<std::pair<int, int>> votes;  // (id, count), at most ss^2 entries
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            votes.clear();
+            int in = 0;
+            for (int dy = 0; dy < ss; ++dy)
+                for (int dx = 0; dx < ss; ++dx) {
+                    if (!f.dense_mask.at(x * ss + dx, y * ss + dy)) continue;
+                    ++in;
+                    const int id = id_of(x * ss + dx, y * ss + dy);
+                    auto it = std::find_if(votes.begin(), votes.end(), [id](const auto& v) { return v.first == id; });
+                    if (it == votes.end())
+                        votes.push_back({id, 1});
+                    else
+                        ++it->second;
+                }
+            if (2 * in < ss * ss) continue;
+            // Most frequent; ties to the smaller id (region over outline).
+            std::pair<int, int> best{0, 0};
+            for (const auto& v : votes)
+                if (v.second > best.second || (v.second == best.second && v.first < best.first)) best = v;
+            out.at(x, y) = best.first;
+        }
+    return out;
+}
+
+}  // namespace celkit::segment

@@ -1,0 +1,55 @@
+// Segmentation options shared by the subcommands (see commands.hpp).
+#include <filesystem>
+
+#include "celkit/core/error.hpp"
+#include "commands.hpp"
+
+namespace celkit::cli {
+
+void SegmentChoice::add_options(CLI::App& command, bool offer_supersample)
+{
+    command.add_option("--sigma", sigma, "LoG sigma in pixels (default: fitted to the outline thickness)")
+        ->check(CLI::Range(0.3f, 20.0f));
+    if (offer_supersample)
+        command.add_option("--supersample", supersample, "outline detection grid: 4 (sub-pixel) or 1 (huge images)")
+            ->check(CLI::IsMember({1, 4}))
+            ->capture_default_str();
+    command.add_option("--bandwidth", bandwidth, "mean-shift bandwidth in CIELab units (delta E)")
+        ->check(CLI::Range(0.1f, 200.0f))
+        ->capture_default_str();
+    command.add_option("--background-area", background_area, "regions above this fraction of the image are background")
+        ->check(CLI::Range(0.0f, 1.0f))
+        ->capture_default_str();
+    command.add_option("--foreground", foreground, "region ids forced to foreground")->delimiter(',');
+    command.add_option("--background", background, "region ids forced to background")->delimiter(',');
+}
+
+segment::SegmentParams SegmentChoice::params() const
+{
+    segment::SegmentParams p;
+    p.sigma = sigma;
+    p.supersample = supersample;
+    p.colour.bandwidth = bandwidth;
+    p.classify.background_area = background_area;
+    for (int id : foreground) p.classify.overrides[id] = segment::RegionClass::foreground;
+    for (int id : background) p.classify.overrides[id] = segment::RegionClass::background;
+    return p;
+}
+
+segment::Segmentation SegmentChoice::run(const ImageF& image, const std::string& input, const ops::Exec& exec) const
+{
+    try {
+        return segment::segment(image, params(), exec);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(input + ": " + e.what());
+    }
+}
+
+void require_extension(const std::string& path, const char* ext, const char* what)
+{
+    if (path.empty()) return;
+    const std::string e = std::filesystem::path(path).extension().string();
+    if (e != ext) throw IoError(path + ": " + what + " must be a " + ext + " file");
+}
+
+}  // namespace celkit::cli
