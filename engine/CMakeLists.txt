@@ -23,6 +23,8 @@ set(CELKIT_OPS_SOURCES
   src/ops/backend.cpp
   src/ops/pack_rgba8_cpu.cpp
   src/ops/pack_rgba8_gpu.cpp
+  src/ops/morph_cpu.cpp
+  src/ops/morph_gpu.cpp
   src/ops/filter_kernels.cpp
   src/ops/separable_cpu.cpp
   src/ops/gaussian_blur_cpu.cpp
@@ -67,6 +69,8 @@ set(CELKIT_PIPELINE_SOURCES
   src/segment/segment.cpp
   src/segment/select.cpp
   src/segment/extract.cpp
+  src/compose/scribbles.cpp
+  src/compose/composition.cpp
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})
@@ -75,3 +79,14 @@ target_link_libraries(celkit
   PUBLIC Vulkan::Vulkan
   PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json
           celkit_boost_graph)
+
+# Vectorization to SVG (Sketching Cartoons by Example, section 2.6).
+target_sources(celkit PRIVATE
+  src/vector/faces.cpp
+  src/vector/boundary.cpp
+  src/vector/fit.cpp
+  src/vector/vectorize.cpp
+  src/vector/svg.cpp
+  src/vector/raster.cpp
+  src/vector/quality.cpp
+)

@@ -38,6 +38,7 @@ celkit_add_shaders(celkit_shaders
   compose_coords.comp
   pack_rgba8.comp
   pack_labels.comp
+  morph_over.comp
   registration_match.comp
   registration_fill.comp
   registration_fit.comp

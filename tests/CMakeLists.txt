@@ -29,6 +29,8 @@ add_executable(celkit_tests
   test_segment_conformance.cpp
   test_segment_cli.cpp
   test_extract.cpp
+  test_morph.cpp
+  test_compose.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
@@ -52,3 +54,6 @@ gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "C
 
 add_test(NAME cli_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:celkit_cli> ${PROJECT_SOURCE_DIR}/assets)
+
+# Vectorization (issue 10).
+target_sources(celkit_tests PRIVATE test_vector.cpp test_vector_raster.cpp test_vector_cli.cpp)

@@ -2,7 +2,8 @@
 add_executable(celkit_cli celkit.cpp backend_choice.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
   bench_animation.cpp cmd_segment.cpp bench_segment.cpp
-  segment_choice.cpp cmd_extract.cpp)
+  segment_choice.cpp cmd_extract.cpp cmd_compose.cpp
+  cmd_vectorize.cpp bench_vectorize.cpp)
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 target_link_libraries(celkit_cli PRIVATE celkit CLI11::CLI11)
 # `celkit render` without a scene renders the bundled sample of this source tree.
@@ -33,3 +34,13 @@ endif()
 add_executable(celkit_make_sample make_sample.cpp sample_textures.cpp)
 set_target_properties(celkit_make_sample PROPERTIES OUTPUT_NAME celkit-make-sample)
 target_link_libraries(celkit_make_sample PRIVATE celkit CLI11::CLI11)
+
+# Optional: potrace as a yardstick in `celkit bench vectorize` (benchmark only; Debian libpotrace-dev).
+find_path(CELKIT_POTRACE_INCLUDE potracelib.h)
+find_library(CELKIT_POTRACE_LIBRARY potrace)
+if(CELKIT_POTRACE_INCLUDE AND CELKIT_POTRACE_LIBRARY)
+  message(STATUS "celkit: potrace found, `bench vectorize` compares with it")
+  target_compile_definitions(celkit_cli PRIVATE CELKIT_HAVE_POTRACE)
+  target_include_directories(celkit_cli SYSTEM PRIVATE ${CELKIT_POTRACE_INCLUDE})
+  target_link_libraries(celkit_cli PRIVATE ${CELKIT_POTRACE_LIBRARY})
+endif()

@@ -78,6 +78,7 @@ int run_bench(const BenchOptions& o)
         if (o.what == "distance") return run_bench_distance(sizes, o.repeat);
         if (o.what == "render") return run_bench_render(sizes, o.repeat);
         if (o.what == "segment") return run_bench_segment(sizes, o.repeat);
+        if (o.what == "vectorize") return run_bench_vectorize(sizes, o.repeat);
         return run_bench_paint(sizes, o.repeat);
     }
     std::unique_ptr<gpu::Context> context;
@@ -136,9 +137,9 @@ Command add_bench_command(CLI::App& app)
 {
     auto o = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
-    cmd->add_option("what", o->what, "filters | laplace | distance | paint | render | animation | segment")
+    cmd->add_option("what", o->what, "filters | laplace | distance | paint | render | animation | segment | vectorize")
         ->required()
-        ->check(CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation", "segment"}));
+        ->check(CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation", "segment", "vectorize"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))

@@ -27,6 +27,8 @@ Command add_paint_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_segment_command(CLI::App& app);
 Command add_extract_command(CLI::App& app);
+Command add_compose_command(CLI::App& app);
+Command add_vectorize_command(CLI::App& app);
 
 // Median of benchmark samples (cmd_bench.cpp).
 double median(std::vector<double> v);
@@ -42,6 +44,8 @@ int run_bench_distance(const std::vector<std::pair<int, int>>& sizes, int repeat
 int run_bench_paint(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench segment` (bench_segment.cpp).
 int run_bench_segment(const std::vector<std::pair<int, int>>& sizes, int repeat);
+// `celkit bench vectorize` (bench_vectorize.cpp).
+int run_bench_vectorize(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench render` (bench_render.cpp).
 int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench animation` (bench_animation.cpp): frames 1..frames (>= 2) of the bundled sample (0: all).

@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libtinyexr-dev libboost-graph-dev
   libgtest-dev libgmock-dev
   libimgui-dev xvfb xauth
+  libpotrace-dev
 )
 
 sudo=""

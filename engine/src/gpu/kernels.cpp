@@ -40,6 +40,7 @@
 #include "celkit/shaders/compose_coords.spv.h"
 #include "celkit/shaders/pack_rgba8.spv.h"
 #include "celkit/shaders/pack_labels.spv.h"
+#include "celkit/shaders/morph_over.spv.h"
 
 #include "celkit/shaders/registration_corners.spv.h"
 #include "celkit/shaders/registration_deform.spv.h"
@@ -118,6 +119,7 @@ const KernelDecl rounding_weights{"rounding_weights", celkit_spirv_rounding_weig
 const KernelDecl compose_coords{"compose_coords", celkit_spirv_compose_coords, {B, B, B, B, B}, sizeof(SurfacePush), {8, 8, 1}};
 const KernelDecl pack_rgba8{"pack_rgba8", celkit_spirv_pack_rgba8, {B, BindingKind::storage_image}, sizeof(PackPush), {8, 8, 1}};
 const KernelDecl pack_labels{"pack_labels", celkit_spirv_pack_labels, {B, BindingKind::storage_image}, 16, {8, 8, 1}};
+const KernelDecl morph_over{"morph_over", celkit_spirv_morph_over, {B, B, B}, sizeof(MorphPush), {8, 8, 1}};
 
 // Registration: block matching one workgroup of 64 lanes per cell (LANES in registration_match.comp),
 // the empty-cell fill and the movement sum one workgroup of 256 (LANES in registration_movement.comp),

@@ -176,6 +176,18 @@ extern const KernelDecl normals_complete;  // labels, flags, nxy -> normals
 extern const KernelDecl rounding_weights;  // labels, flags, scale, normals -> weights
 extern const KernelDecl compose_coords;    // labels, flags, rounded, coords -> uv (mode: 1 rounded, 2 coords)
 
+// Composition (ops/morph.hpp, shaders/morph_over.comp): source, feature lines -> canvas (read-write).
+struct MorphPush {
+    std::int32_t width, height, src_width, src_height;
+    std::int32_t mode, pairs, supersample, pad0;
+    float source_scale, a, b, p;
+    float perpendicular_scale, pad1, pad2, pad3;
+    float m[6];
+    float pad4, pad5;
+};
+static_assert(sizeof(MorphPush) == 96);
+extern const KernelDecl morph_over;
+
 // Display packing (ops/pack_rgba8.hpp, shaders/pack_rgba8.comp).
 struct PackPush {
     std::int32_t width, height, channels, pad;

@@ -1,0 +1,297 @@
+// Composition files and rendering (compose/composition.hpp).
+#include "celkit/compose/composition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numbers>
+
+#include "celkit/core/error.hpp"
+#include "celkit/core/image_io.hpp"
+#include "celkit/gpu/gpu_image.hpp"
+#include "celkit/gpu/recorder.hpp"
+#include "celkit/segment/extract.hpp"
+#include "celkit/vector/svg.hpp"
+#include "celkit/vector/vectorize.hpp"
+#include "core/json_read.hpp"
+#include "segment/selection_json.hpp"
+
+namespace celkit::compose {
+
+using namespace json_read;
+
+namespace {
+
+Strip strip_at(const json& j, const std::string& path)
+{
+    Strip s = pairs_at(j, path, 2);
+    try {
+        check_strip(s, "scribble");
+    } catch (const InvalidArgument&) {
+        fail(path, "has zero length");
+    }
+    return s;
+}
+
+FragmentSpec parse_fragment(const json& j, const std::string& path, const std::filesystem::path& base_dir)
+{
+    object_at(j, path, {"source", "select", "mode", "scribbles", "transform"});
+    FragmentSpec f;
+    if (!j.contains("source")) fail(key_path(path, "source"), "missing (the cartoon to take the fragment from)");
+    f.source_name = file_at(j["source"], key_path(path, "source"));
+    const std::filesystem::path written(f.source_name);
+    f.source = written.is_absolute() ? written : base_dir / written;
+    if (!j.contains("select")) fail(key_path(path, "select"), "missing (points, scribbles or a curve)");
+    f.select = segment::selection_from_json(j["select"], key_path(path, "select"));
+    if (j.contains("mode")) {
+        const std::string& mode = string_at(j["mode"], key_path(path, "mode"));
+        if (mode == "uniform")
+            f.mode = Mode::uniform;
+        else if (mode == "warp")
+            f.mode = Mode::warp;
+        else if (mode == "rigid")
+            f.mode = Mode::rigid;
+        else
+            fail(key_path(path, "mode"), "expected \"uniform\", \"warp\" or \"rigid\", got " + quote_text(mode));
+    }
+    const std::string spath = key_path(path, "scribbles"), tpath = key_path(path, "transform");
+    if (f.mode == Mode::rigid) {
+        if (j.contains("scribbles")) fail(spath, "only for modes \"uniform\" and \"warp\" (this fragment is rigid)");
+        if (j.contains("transform")) {
+            const json& t = object_at(j["transform"], tpath, {"translate", "rotate", "scale", "flip", "mirror"});
+            if (t.contains("translate")) f.transform.translate = pair_at(t["translate"], key_path(tpath, "translate"));
+            if (t.contains("rotate")) f.transform.rotate = number_at(t["rotate"], key_path(tpath, "rotate"));
+            if (t.contains("scale")) f.transform.scale = positive_at(t["scale"], key_path(tpath, "scale"));
+            if (t.contains("flip")) f.transform.flip = bool_at(t["flip"], key_path(tpath, "flip"));
+            if (t.contains("mirror")) f.transform.mirror = bool_at(t["mirror"], key_path(tpath, "mirror"));
+        }
+        return f;
+    }
+    if (j.contains("transform")) fail(tpath, "only for mode \"rigid\"");
+    if (!j.contains("scribbles")) fail(spath, "missing (mode \"uniform\" and \"warp\" need a source and a target scribble)");
+    const json& s = object_at(j["scribbles"], spath, {"source", "target"});
+    if (!s.contains("source")) fail(key_path(spath, "source"), "missing");
+    if (!s.contains("target")) fail(key_path(spath, "target"), "missing");
+    f.scribble_source = strip_at(s["source"], key_path(spath, "source"));
+    f.scribble_target = strip_at(s["target"], key_path(spath, "target"));
+    return f;
+}
+
+}  // namespace
+
+Composition parse_composition(std::string_view json_text, const std::filesystem::path& base_dir)
+{
+    const json root = parse_text(json_text);
+    object_at(root, "", {"canvas", "fragments"});
+    Composition c;
+    if (!root.contains("canvas")) fail("canvas", "missing (its size)");
+    const json& canvas = object_at(root["canvas"], "canvas", {"size", "background"});
+    if (!canvas.contains("size")) fail("canvas.size", "missing ([width, height] in pixels)");
+    const json& size = canvas["size"];
+    if (!size.is_array() || size.size() != 2) fail("canvas.size", "expected [width, height]");
+    c.width = integer_at(size[0], "canvas.size[0]");
+    c.height = integer_at(size[1], "canvas.size[1]");
+    if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
+        fail("canvas.size", "must be 1-16384 pixels each (got " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                                ")");
+    if (canvas.contains("background")) c.background = color_at(canvas["background"], "canvas.background");
+    if (!root.contains("fragments")) fail("fragments", "missing");
+    const json& fragments = array_at(root["fragments"], "fragments", false);
+    for (std::size_t i = 0; i < fragments.size(); ++i)
+        c.fragments.push_back(parse_fragment(fragments[i], index_path("fragments", i), base_dir));
+    return c;
+}
+
+Composition load_composition(const std::filesystem::path& file)
+{
+    const std::string text = read_text_file(file, "composition file");
+    const std::filesystem::path base_dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    Composition c;
+    try {
+        c = parse_composition(text, base_dir);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(file.string() + ": " + e.what());
+    }
+    for (std::size_t i = 0; i < c.fragments.size(); ++i) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(c.fragments[i].source, ec))
+            throw IoError(file.string() + ": " + key_path(index_path("fragments", i), "source") + ": file " +
+                          quote_text(c.fragments[i].source_name) + " not found (relative to " + base_dir.string() + ")");
+    }
+    return c;
+}
+
+ops::InverseWarp fragment_warp(const FragmentSpec& f, const std::array<float, 4>& bounds, const ComposeParams& params)
+{
+    ops::InverseWarp w;
+    if (f.mode == Mode::rigid) {
+        // source = M (X - c - t) + c with M = F S^-1 R^T (F the flip/mirror signs, R clockwise on screen).
+        const RigidTransform& t = f.transform;
+        const double a = t.rotate * std::numbers::pi / 180.0;
+        const double cs = std::cos(a) / t.scale, sn = std::sin(a) / t.scale;
+        const double fx = t.mirror ? -1.0 : 1.0, fy = t.flip ? -1.0 : 1.0;
+        const double m00 = fx * cs, m01 = fx * sn, m10 = -fy * sn, m11 = fy * cs;
+        const double cx = 0.5 * (bounds[0] + bounds[2]), cy = 0.5 * (bounds[1] + bounds[3]);
+        const double ox = cx + t.translate[0], oy = cy + t.translate[1];
+        w.affine = {static_cast<float>(m00), static_cast<float>(m01), static_cast<float>(cx - m00 * ox - m01 * oy),
+                    static_cast<float>(m10), static_cast<float>(m11), static_cast<float>(cy - m10 * ox - m11 * oy)};
+        return w;
+    }
+    w.lines = true;
+    w.pairs = correspond(f.scribble_source, f.scribble_target, params.correspond);
+    if (f.mode == Mode::uniform) w.perpendicular_scale = strip_length(f.scribble_source) / strip_length(f.scribble_target);
+    return w;
+}
+
+namespace {
+
+struct Source {
+    ImageF image;
+    segment::Segmentation seg;
+};
+
+// The fragment's dense image cropped to its bounds (input-pixel aligned), premultiplied.
+ImageF premultiplied_crop(const ImageF& dense, int ss, const std::array<float, 4>& b)
+{
+    const int x0 = static_cast<int>(b[0]) * ss, y0 = static_cast<int>(b[1]) * ss;
+    const int w = (static_cast<int>(b[2]) - static_cast<int>(b[0])) * ss, h = (static_cast<int>(b[3]) - static_cast<int>(b[1])) * ss;
+    ImageF out(w, h, 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float a = dense.at(x0 + x, y0 + y, 3);
+            for (int c = 0; c < 3; ++c) out.at(x, y, c) = dense.at(x0 + x, y0 + y, c) * a;
+            out.at(x, y, 3) = a;
+        }
+    return out;
+}
+
+// A fragment's curves on the canvas: every control point through the forward map; pieces are halved
+// first under a non-affine warp so the cubic follows the bend.
+void warp_vectors(vector::VectorImage& v, const ops::InverseWarp& warp, const ops::MorphParams& params, int width,
+                  int height)
+{
+    auto map = [&](vector::Point p) {
+        const ops::Point2 q = ops::forward_map(warp, params, {static_cast<float>(p.x), static_cast<float>(p.y)});
+        return vector::Point{q[0], q[1]};
+    };
+    for (vector::Chain& chain : v.chains) {
+        std::vector<vector::Bezier> pieces;
+        for (const vector::Bezier& b : chain.pieces) {
+            if (!warp.lines) {
+                pieces.push_back({map(b.p0), map(b.p1), map(b.p2), map(b.p3), b.line});
+                continue;
+            }
+            // de Casteljau at t = 1/2.
+            const vector::Point a = 0.5 * (b.p0 + b.p1), m = 0.5 * (b.p1 + b.p2), c = 0.5 * (b.p2 + b.p3);
+            const vector::Point ab = 0.5 * (a + m), bc = 0.5 * (m + c), mid = 0.5 * (ab + bc);
+            pieces.push_back({map(b.p0), map(a), map(ab), map(mid), false});
+            pieces.push_back({map(mid), map(bc), map(c), map(b.p3), false});
+        }
+        chain.pieces = std::move(pieces);
+    }
+    v.width = width, v.height = height;
+}
+
+}  // namespace
+
+ComposeResult render_composition(const Composition& c, const segment::SegmentParams& segment_params,
+                                 const ComposeParams& params, const ops::Exec& exec)
+{
+    if (c.width < 1 || c.height < 1) throw InvalidArgument("composition: empty canvas");
+    ComposeResult result;
+    std::vector<std::unique_ptr<Source>> sources;
+    std::map<std::filesystem::path, std::size_t> source_of;
+    // Fragments over a transparent canvas, which goes over the background at the end ("over" is
+    // associative): the same picture, and the fragments' coverage as alpha.
+    ImageF canvas(c.width, c.height, 4);
+    std::vector<vector::VectorImage> vectors;
+    std::unique_ptr<gpu::Recorder> rec;
+    std::unique_ptr<gpu::GpuImage> gpu_canvas;
+    if (exec.backend == ops::Backend::gpu) {
+        rec = std::make_unique<gpu::Recorder>(*exec.context);
+        gpu_canvas = std::make_unique<gpu::GpuImage>(*exec.context, c.width, c.height, 4);
+        gpu::upload(*rec, *gpu_canvas, canvas);
+    }
+    for (std::size_t i = 0; i < c.fragments.size(); ++i) {
+        const FragmentSpec& spec = c.fragments[i];
+        const std::string path = index_path("fragments", i);
+        auto [it, added] = source_of.try_emplace(spec.source, sources.size());
+        if (added) {
+            auto s = std::make_unique<Source>();
+            s->image = io::read_image(spec.source).pixels;
+            try {
+                s->seg = segment::segment(s->image, segment_params, exec);
+            } catch (const InvalidArgument& e) {
+                throw InvalidArgument(spec.source.string() + ": " + e.what());
+            }
+            sources.push_back(std::move(s));
+            result.sources.push_back(spec.source);
+        }
+        const Source& src = *sources[it->second];
+        PlacedFragment placed;
+        placed.source_index = it->second;
+        try {
+            placed.regions = segment::select_regions(src.seg, spec.select);
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(key_path(path, "select") + ": " + e.what());
+        }
+        const segment::Fragment f = segment::extract_fragment(src.seg, placed.regions, exec);
+        const int ss = src.seg.supersample;
+        int bx0 = src.image.width(), by0 = src.image.height(), bx1 = 0, by1 = 0;
+        for (int y = 0; y < f.dense_mask.height(); ++y)
+            for (int x = 0; x < f.dense_mask.width(); ++x)
+                if (f.dense_mask.at(x, y)) {
+                    bx0 = std::min(bx0, x / ss), by0 = std::min(by0, y / ss);
+                    bx1 = std::max(bx1, x / ss + 1), by1 = std::max(by1, y / ss + 1);
+                }
+        placed.bounds = {float(bx0), float(by0), float(bx1), float(by1)};
+        placed.warp = fragment_warp(spec, placed.bounds, params);
+        // The crop's origin: source coordinates relative to it.
+        ops::InverseWarp local = placed.warp;
+        if (local.lines) {
+            for (ops::FeatureLinePair& l : local.pairs) {
+                l.source_p[0] -= placed.bounds[0], l.source_p[1] -= placed.bounds[1];
+                l.source_q[0] -= placed.bounds[0], l.source_q[1] -= placed.bounds[1];
+            }
+        } else {
+            local.affine[2] -= placed.bounds[0], local.affine[5] -= placed.bounds[1];
+        }
+        const ImageF crop = premultiplied_crop(segment::fragment_image(src.image, src.seg, f, ss), ss, placed.bounds);
+        if (rec) {
+            auto& image = rec->transient<gpu::GpuImage>(*exec.context, crop.width(), crop.height(), 4);
+            gpu::upload(*rec, image, crop);
+            ops::morph_over_gpu(*rec, image, static_cast<float>(ss), local, params.morph, *gpu_canvas);
+        } else {
+            ops::morph_over_cpu(crop, static_cast<float>(ss), local, params.morph, canvas);
+        }
+        if (params.svg) {
+            vector::VectorParams vp;
+            vp.fit = params.fit;
+            vp.regions = placed.regions;
+            vp.outline_colour = vector::outline_colour(src.seg, src.image);
+            vectors.push_back(vector::vectorize(src.seg, vp));
+            warp_vectors(vectors.back(), placed.warp, params.morph, c.width, c.height);
+        }
+        result.fragments.push_back(std::move(placed));
+    }
+    if (params.svg) result.svg = vector::to_svg(vectors, c.width, c.height, c.background);
+    if (rec) {
+        gpu::download(*rec, *gpu_canvas, canvas);
+        const auto times = rec->submit();
+        if (exec.pass_times) exec.pass_times->insert(exec.pass_times->end(), times.begin(), times.end());
+    }
+    result.image = ImageF(c.width, c.height, 3);
+    result.alpha = ImageF(c.width, c.height, 1);
+    for (int y = 0; y < c.height; ++y)
+        for (int x = 0; x < c.width; ++x) {
+            const float a = canvas.at(x, y, 3);
+            for (int k = 0; k < 3; ++k)
+                result.image.at(x, y, k) =
+                    std::clamp(canvas.at(x, y, k) + (1.0f - a) * c.background[static_cast<std::size_t>(k)], 0.0f, 1.0f);
+            result.alpha.at(x, y) = std::clamp(a, 0.0f, 1.0f);
+        }
+    return result;
+}
+
+}  // namespace celkit::compose
