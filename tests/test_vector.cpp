@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "celkit/segment/extract.hpp"
 #include "celkit/vector/quality.hpp"
 #include "celkit/vector/vectorize.hpp"
 #include "test_vector_util.hpp"
@@ -226,7 +227,8 @@ TEST(Vector, ManySmallRegionsLeaveNoGap)
 
 TEST(Vector, FragmentExportsAlone)
 {
-    // Two outlined discs; keeping the left one keeps its region and its whole outline, nothing else.
+    // Two outlined discs; keeping the left one keeps its region and its whole outline (extract's
+    // fragment mask), nothing else.
     const Drawn d = draw_shapes(64, 40,
                                 [](double x, double y) {
                                     for (double cx : {16.0, 46.0}) {
@@ -239,6 +241,8 @@ TEST(Vector, FragmentExportsAlone)
                                 {kInk, kPaper, kRed, kBlue});
     vector::VectorParams p;
     p.regions = {d.seg.labels.at(16, 20)};
+    const segment::Fragment f = segment::extract_fragment(d.seg, p.regions, ops::Exec::cpu());
+    p.fragment_mask = &f.dense_mask;
     const vector::VectorImage v = run(d, p);
     ASSERT_EQ(v.shapes.size(), 2u);
     EXPECT_EQ(v.shapes[0].region, p.regions[0]);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
 #include "celkit/vector/quality.hpp"
 #include "celkit/vector/svg.hpp"
@@ -46,12 +47,15 @@ int run_vectorize(const VectorizeOptions& o)
     vector::VectorParams params;
     params.fit.tolerance = o.tolerance;
     params.outline_colour = vector::outline_colour(s, in.pixels);
+    segment::Fragment fragment;  // cut as by celkit extract
     if (!o.select.empty()) {
         try {
             params.regions = segment::select_regions(s, selection);
         } catch (const InvalidArgument& e) {
             throw InvalidArgument(o.select + ": " + e.what());
         }
+        fragment = segment::extract_fragment(s, params.regions, exec);
+        params.fragment_mask = &fragment.dense_mask;
     }
     const auto vector_start = std::chrono::steady_clock::now();
     const vector::VectorImage v = vector::vectorize(s, params);

@@ -269,6 +269,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
             vector::VectorParams vp;
             vp.fit = params.fit;
             vp.regions = placed.regions;
+            vp.fragment_mask = &f.dense_mask;
             vp.outline_colour = vector::outline_colour(src.seg, src.image);
             vectors.push_back(vector::vectorize(src.seg, vp));
             warp_vectors(vectors.back(), placed.warp, params.morph, c.width, c.height);

@@ -106,7 +106,7 @@ VectorImage vectorize(const segment::Segmentation& s, const VectorParams& params
     out.height = s.labels.height();
     Stopwatch clock(out.times);
 
-    FaceMap faces = label_faces(s.dense_labels, count, keep, params.fragment_outlines);
+    FaceMap faces = label_faces(s.dense_labels, count, keep, params.fragment_mask);
     clock.lap("faces");
     std::vector<CrackChain> cracks = trace_boundaries(faces.faces);
     faces.faces = ImageI32();  // the largest buffer; chains hold all that is needed from here on

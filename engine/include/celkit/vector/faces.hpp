@@ -1,9 +1,8 @@
 // Faces of vectorization (vector/boundary.hpp) from a segmentation: each region is one face, and the
 // outline area (dense label 0) is split into its 4-connected components, each a filled shape of its
-// own. A fragment (a set of kept regions) keeps those regions and the outline pixels that bound them:
-// the pixels whose nearest or second-nearest region, by geodesic distance through the outline, is
-// kept (the whole width of a line between a kept and a dropped region, none of a line between two
-// dropped ones). Breadth-first walks with explicit queues.
+// own. A fragment (a set of kept regions) keeps those regions and the outline pixels of its mask (the
+// dense mask of segment::extract_fragment, so a vector fragment is cut exactly as the raster one).
+// Breadth-first walks with explicit queues.
 #pragma once
 
 #include <vector>
@@ -18,7 +17,9 @@ struct FaceMap {
 };
 
 // dense_labels: 0 outline, regions 1..region_count. keep: empty = every region; else indexed by
-// region id (size region_count + 1). outlines: whether a fragment keeps its bounding outline pixels.
-FaceMap label_faces(const ImageI32& dense_labels, int region_count, const std::vector<bool>& keep, bool outlines);
+// region id (size region_count + 1). outline_mask (with keep; dense, may be null = no outline): the
+// outline pixels the fragment keeps are those where it is non-zero.
+FaceMap label_faces(const ImageI32& dense_labels, int region_count, const std::vector<bool>& keep,
+                    const ImageU8* outline_mask);
 
 }  // namespace celkit::vector

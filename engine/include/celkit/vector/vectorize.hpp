@@ -20,8 +20,10 @@ const char* layer_name(Layer l);                       // "background" | "foregr
 struct VectorParams {
     FitParams fit;
     std::array<float, 3> outline_colour{0.0f, 0.0f, 0.0f};  // sRGB [0,1]; see outline_colour()
-    std::vector<int> regions;       // a fragment: the region ids to keep (empty: the whole image)
-    bool fragment_outlines = true;  // a fragment keeps the outline pixels bounding its regions
+    std::vector<int> regions;  // a fragment: the region ids to keep (empty: the whole image)
+    // A fragment's outline: the dense mask of segment::extract_fragment for those regions (its outline
+    // pixels are kept); null: the regions alone.
+    const ImageU8* fragment_mask = nullptr;
 };
 
 // One fitted boundary, pieces in the traced direction: `left` on their left (y down, as on screen).
