@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "celkit/core/image_io.hpp"
 #include "celkit/segment/regions.hpp"
 #include "celkit/segment/segment.hpp"
 #include "segment_test_util.hpp"
@@ -156,6 +157,52 @@ TEST(Segment, SigmaFitsTheOutlineThickness)
     EXPECT_EQ(segment::fit_sigma(ImageF(32, 32, 1, 1.0f), {}, ops::Exec::cpu()), segment::SigmaFitParams{}.fallback);
 }
 
+// A fill as dark as the ink (black hair) and a dark brown one, each bounded by an outline, beside light
+// fills: the LoG-negative band along their edges is outline, their interiors stay regions (neither
+// swallowed as outline nor merged through a rejected band), and the band goes back to them.
+TEST(Segment, DarkFillsBoundedByOutlinesStayRegions)
+{
+    const std::array<float, 3> skin{0.95f, 0.72f, 0.48f}, black{0.06f, 0.05f, 0.05f}, brown{0.30f, 0.15f, 0.03f},
+        white{0.97f, 0.97f, 0.97f}, yellow{0.95f, 0.85f, 0.20f};
+    const std::vector<sample::CartoonShape> shapes{
+        {false, 0.30f, 0.55f, 0.20f, 0.30f, skin, 3.0f},  {true, 0.30f, 0.22f, 0.17f, 0.08f, black, 3.0f},
+        {true, 0.30f, 0.08f, 0.12f, 0.05f, yellow, 2.0f}, {false, 0.72f, 0.50f, 0.20f, 0.30f, brown, 3.0f},
+        {false, 0.70f, 0.42f, 0.06f, 0.08f, white, 2.5f}, {false, 0.72f, 0.75f, 0.12f, 0.08f, yellow, 3.0f},
+        {false, 0.30f, 0.60f, 0.05f, 0.07f, black, 2.0f},
+    };
+    const sample::CartoonArt art = sample::make_cartoon({}, shapes);
+    const segment::Segmentation seg = segment::segment(art.image, {}, ops::Exec::cpu());
+    const std::vector<TruthRegion> truth = match_regions(art, seg.labels);
+    std::vector<int> seen(seg.regions.size() + 1, 0);
+    for (const TruthRegion& r : truth) {
+        if (r.area < 100) continue;
+        EXPECT_GE(r.iou, 0.9) << "shape " << r.shape << " (" << r.area << " px)";
+        ++seen[r.segment];
+    }
+    for (std::size_t id = 1; id < seen.size(); ++id) EXPECT_LE(seen[id], 1) << "segment " << id << " merges regions";
+    std::printf("dark fills: sigma %.2f, %zu segments, min IoU %.4f\n", seg.sigma, seg.regions.size(), min_iou(truth));
+}
+
+// Thin inner outlines (2 px) and thick silhouettes (8 px), with black and dark brown fills whose
+// edges are step edges, not lines: sigma fits the thin outlines (w / 2), which close the small regions;
+// the thick ones stay outline at that sigma. (The median of all ridge votes gave 4.)
+TEST(Segment, SigmaFitsTheThinOutlinesBesideThickOnes)
+{
+    std::vector<sample::CartoonShape> shapes = sample::default_cartoon_shapes();
+    for (sample::CartoonShape& s : shapes) s.outline_width = 2.0f;
+    for (int i : {0, 5, 7}) shapes[i].outline_width = 8.0f;  // body, shirt, box
+    shapes[1].colour = {0.06f, 0.05f, 0.05f};                // an eye in ink colour, the ball dark brown
+    shapes[6].colour = {0.30f, 0.15f, 0.03f};
+    const sample::CartoonArt art = sample::make_cartoon({}, shapes);
+    const float sigma = segment::fit_sigma(io::to_luminance(art.image), {}, ops::Exec::cpu());
+    EXPECT_GE(sigma, 1.0f / 1.45f);
+    EXPECT_LE(sigma, 1.0f * 1.45f);
+    const segment::Segmentation seg = segment::segment(art.image, {}, ops::Exec::cpu());
+    const std::vector<TruthRegion> truth = match_regions(art, seg.labels);
+    EXPECT_GE(min_iou(truth), 0.9);
+    std::printf("outlines 2 and 8 px: sigma %.2f, min IoU %.4f\n", sigma, min_iou(truth));
+}
+
 TEST(Segment, LabellingIsFourConnectedAndDropsSlivers)
 {
     // Outline: a diagonal staircase (8-connected only) splits the plane for 4-connected regions.
@@ -226,28 +273,40 @@ TEST(Segment, LabColourRoundTrip)
 }
 
 // 4000x4000: a serpentine of outlines makes one region 16M pixels long in fill order, the case that
-// overflows a recursive fill. Supersample 1 and a given sigma keep the test to a few seconds.
+// overflows a recursive fill. Every queue walk of the pipeline runs on it (detection, authentication,
+// labelling, trimming, the input-resolution map) at supersample 1; the per-pixel passes between them
+// (LoG, Lab conversion: plain loops, no fill) are replaced by the mask of the anti-aliased ink (the
+// LoG-negative area of a stroke reaches its half-covered edge pixels), which keeps
+// the test to about a second. The whole pipeline at this size ran 6-19 s.
 TEST(Segment, HugeImageDoesNotOverflowTheStack)
 {
     const int n = 4000;
     ImageF img(n, n, 1, 0.9f);
-    for (int y = 8; y < n - 8; y += 16)
+    std::size_t strokes = 0;
+    for (int y = 8; y < n - 8; y += 16, ++strokes)
         for (int x = 0; x < n; ++x) {
             const bool gap = (y / 16) % 2 ? x < 40 : x >= n - 40;
             if (!gap)
-                for (int t = 0; t < 3; ++t) img.at(x, y + t) = 0.05f;
+                for (int t = -1; t < 4; ++t) img.at(x, y + t) = t == -1 || t == 3 ? 0.5f : 0.05f;  // anti-aliased
         }
-    segment::SegmentParams params;
-    params.sigma = 1.0f;
-    params.supersample = 1;
     const auto t0 = std::chrono::steady_clock::now();
-    const segment::Segmentation s = segment::segment(img, params, ops::Exec::cpu());
+    segment::OutlineInputs inputs{img, img, ImageU8(n, n, 1)};
+    for (std::size_t p = 0; p < img.plane_size(); ++p) inputs.negative.data()[p] = img.data()[p] < 0.7f ? 1 : 0;
+    segment::Outlines outlines = segment::detect_outlines(inputs, {});
+    EXPECT_EQ(outlines.seeds.size(), strokes);
+    segment::authenticate_outlines(inputs, outlines);
+    segment::DenseRegions dense = segment::label_regions(outlines.mask, 1);
+    ASSERT_EQ(dense.count, 1);
+    segment::trim_outlines(dense, inputs.intensity, 0.05f, 4);
+    const segment::Regions r = segment::downsample_regions(std::move(dense), 1);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ASSERT_EQ(s.regions.size(), 1u);
-    EXPECT_GT(s.regions[0].area, n * n * 3 / 4);
-    EXPECT_EQ(s.labels.at(n / 2, 4), 1);
-    EXPECT_EQ(s.labels.at(n / 2, n - 4), 1);
-    std::printf("4000x4000 (supersample 1): %.0f ms\n", ms);
+    ASSERT_EQ(r.count, 1);
+    long long area = 0;
+    for (std::int32_t l : r.labels.data()) area += l == 1;
+    EXPECT_GT(area, static_cast<long long>(n) * n * 3 / 4);
+    EXPECT_EQ(r.labels.at(n / 2, 4), 1);
+    EXPECT_EQ(r.labels.at(n / 2, n - 4), 1);
+    std::printf("4000x4000 fills (supersample 1): %.0f ms\n", ms);
 }
 
 }  // namespace

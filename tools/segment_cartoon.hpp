@@ -18,7 +18,7 @@ struct CartoonShape {
     bool box = false;      // ellipse otherwise
     float cx, cy, rx, ry;  // in units of the image width and height
     std::array<float, 3> colour;
-    float outline_width;      // pixels
+    float outline_width;      // pixels; 0: none (a fill edge without ink)
     bool background = false;  // filled with the background texture (a hole showing the paper)
 };
 
@@ -82,7 +82,8 @@ inline CartoonArt make_cartoon(const CartoonOptions& o, const std::vector<Cartoo
                 }
                 if (d < 0.0f) id = static_cast<int>(i) + 1;
                 const float fill = std::clamp(0.5f - d, 0.0f, 1.0f);
-                const float line = std::clamp(s.outline_width / 2 + 0.5f - std::abs(d), 0.0f, 1.0f);
+                const float line =
+                    s.outline_width > 0.0f ? std::clamp(s.outline_width / 2 + 0.5f - std::abs(d), 0.0f, 1.0f) : 0.0f;
                 for (int k = 0; k < 3; ++k) {
                     c[k] = c[k] * (1 - fill) + (s.background ? paper[k] : s.colour[k]) * fill;
                     c[k] = c[k] * (1 - line) + o.ink[k] * line;

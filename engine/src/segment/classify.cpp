@@ -52,31 +52,30 @@ std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const I
     if (lab.width() != w || lab.height() != h || lab.channels() != 3)
         throw InvalidArgument("region_stats: the Lab image must match the label map");
     // Pixels grouped by region (counting sort), interior pixels first within each group.
+    const std::int32_t* lab_of = labels.data().data();
+    const std::size_t n = labels.plane_size();
+    std::vector<std::uint8_t> inside(n, 0);
     std::vector<int> start(static_cast<std::size_t>(count) + 2, 0), interior(static_cast<std::size_t>(count) + 1, 0);
-    auto is_interior = [&](int x, int y) {
-        const std::int32_t l = labels.at(x, y);
-        return x > 0 && y > 0 && x + 1 < w && y + 1 < h && labels.at(x - 1, y) == l && labels.at(x + 1, y) == l &&
-               labels.at(x, y - 1) == l && labels.at(x, y + 1) == l;
-    };
-    for (std::int32_t l : labels.data())
-        if (l > 0) ++start[l + 1];
-    for (int l = 1; l <= count + 1; ++l) start[l] += start[l - 1];
-    std::vector<int> order(static_cast<std::size_t>(start[count + 1]));
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const std::int32_t l = labels.at(x, y);
+            const std::size_t p = static_cast<std::size_t>(y) * w + x;
+            const std::int32_t l = lab_of[p];
             if (l <= 0) continue;
             if (l > count) throw InvalidArgument("region_stats: label " + std::to_string(l) + " over the count");
-            if (is_interior(x, y)) ++interior[l];
+            ++start[l + 1];
+            inside[p] = x > 0 && y > 0 && x + 1 < w && y + 1 < h && lab_of[p - 1] == l && lab_of[p + 1] == l &&
+                        lab_of[p - w] == l && lab_of[p + w] == l;
+            interior[l] += inside[p];
         }
+    for (int l = 1; l <= count + 1; ++l) start[l] += start[l - 1];
+    std::vector<int> order(static_cast<std::size_t>(start[count + 1]));
     std::vector<int> next_interior(start.begin(), start.end() - 1), next_rim(count + 1);
     for (int l = 1; l <= count; ++l) next_rim[l] = start[l] + interior[l];
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::int32_t l = labels.at(x, y);
-            if (l > 0)
-                order[static_cast<std::size_t>(is_interior(x, y) ? next_interior[l]++ : next_rim[l]++)] = y * w + x;
-        }
+    for (std::size_t p = 0; p < n; ++p) {
+        const std::int32_t l = lab_of[p];
+        if (l > 0)
+            order[static_cast<std::size_t>(inside[p] ? next_interior[l]++ : next_rim[l]++)] = static_cast<int>(p);
+    }
     std::vector<RegionStats> out(static_cast<std::size_t>(count));
     std::vector<float> values;
     for (int l = 1; l <= count; ++l) {

@@ -64,6 +64,10 @@ ImageF to_lab(const ImageF& image)
 {
     const int c = image.channels();
     ImageF out(image.width(), image.height(), 3);
+    // Cartoons are runs of equal colours: the last conversion is reused while the colour repeats
+    // (exactly the same result, a fraction of the pow/cbrt calls).
+    std::array<float, 3> last_rgb{-1.0f, -1.0f, -1.0f};
+    Lab last_lab{};
     for (std::size_t p = 0; p < image.plane_size(); ++p) {
         std::array<float, 3> rgb{};
         const bool colour = c >= 3;
@@ -72,8 +76,11 @@ ImageF to_lab(const ImageF& image)
             const float a = image.plane(c - 1)[p];
             for (float& v : rgb) v = v * a + (1.0f - a);
         }
-        const Lab lab = srgb_to_lab(rgb);
-        for (int k = 0; k < 3; ++k) out.plane(k)[p] = lab[k];
+        if (rgb != last_rgb) {
+            last_rgb = rgb;
+            last_lab = srgb_to_lab(rgb);
+        }
+        for (int k = 0; k < 3; ++k) out.plane(k)[p] = last_lab[k];
     }
     return out;
 }

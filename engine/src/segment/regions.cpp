@@ -41,7 +41,7 @@ DenseRegions label_regions(const ImageU8& outline, int min_area)
     return out;
 }
 
-void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink)
+void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink, int max_distance, float min_gap)
 {
     const int w = intensity.width(), h = intensity.height();
     if (regions.labels.width() != w || regions.labels.height() != h)
@@ -56,10 +56,14 @@ void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink)
         ++area[labels[p]];
     }
     std::vector<float> halfway(sum.size(), 0.0f);
-    for (std::size_t l = 1; l < sum.size(); ++l)
-        halfway[l] = area[l] ? 0.5f * (ink + static_cast<float>(sum[l] / area[l])) : 2.0f;
-    // Outline pixels beside a region, then the pixels each reclaimed one exposes (FIFO).
-    std::vector<int> queue;
+    for (std::size_t l = 1; l < sum.size(); ++l) {
+        const float mean = area[l] ? static_cast<float>(sum[l] / area[l]) : 2.0f;
+        // A region as dark as the ink (a black fill) cannot be told from it: it takes any pixel.
+        halfway[l] = mean - ink < min_gap ? -1.0f : 0.5f * (ink + mean);
+    }
+    // Outline pixels beside a region, then the pixels each reclaimed one exposes (FIFO: in order of
+    // distance from the regions, so the nearest region wins and max_distance is a breadth-first depth).
+    std::vector<int> queue, depth(n, 0);
     auto neighbours = [w, h](int p, auto&& f) {
         const int x = p % w, y = p / w;
         if (x > 0) f(p - 1);
@@ -71,7 +75,10 @@ void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink)
         if (labels[p] == 0) {
             bool beside = false;
             neighbours(static_cast<int>(p), [&](int q) { beside |= labels[q] > 0; });
-            if (beside) queue.push_back(static_cast<int>(p));
+            if (beside) {
+                queue.push_back(static_cast<int>(p));
+                depth[p] = 1;
+            }
         }
     for (std::size_t i = 0; i < queue.size(); ++i) {
         const int p = queue[i];
@@ -88,8 +95,11 @@ void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink)
         });
         if (!best) continue;
         labels[p] = best;
+        if (depth[p] >= max_distance) continue;
         neighbours(p, [&](int q) {
-            if (labels[q] == 0) queue.push_back(q);
+            if (labels[q] != 0) return;
+            if (!depth[q]) depth[q] = depth[p] + 1;  // the first exposure is the nearest
+            queue.push_back(q);
         });
     }
 }
@@ -102,7 +112,8 @@ Regions downsample_regions(DenseRegions dense, int supersample)
     const int w = dense.labels.width() / s, h = dense.labels.height() / s;
     Regions out{std::move(dense.labels), ImageI32(w, h, 1), 0};
     std::vector<std::int32_t> block(static_cast<std::size_t>(s) * s);
-    for (int y = 0; y < h; ++y)
+    if (s == 1) out.labels = out.dense;  // one-pixel blocks: the majority is the pixel
+    for (int y = 0; y < h && s > 1; ++y)
         for (int x = 0; x < w; ++x) {
             for (int j = 0; j < s; ++j)
                 for (int i = 0; i < s; ++i) block[j * s + i] = out.dense.at(s * x + i, s * y + j);

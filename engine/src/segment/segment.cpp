@@ -49,11 +49,17 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     clock.lap("authentication");
     const int s2 = params.supersample * params.supersample;
     DenseRegions dense = label_regions(outlines.mask, params.min_region_area > 0 ? params.min_region_area : s2);
+    // Ink level: the lower quartile of the outline's intensity (its cores; the median of the seeds let
+    // a crowd of small faint components outvote the line network).
     std::vector<float> ink;
-    for (int seed : outlines.seeds) ink.push_back(inputs.intensity.data()[seed]);
+    for (std::size_t p = 0; p < outlines.mask.plane_size(); ++p)
+        if (outlines.mask.data()[p]) ink.push_back(inputs.intensity.data()[p]);
     if (!ink.empty()) {
-        std::nth_element(ink.begin(), ink.begin() + static_cast<std::ptrdiff_t>(ink.size() / 2), ink.end());
-        trim_outlines(dense, inputs.intensity, ink[ink.size() / 2]);
+        std::nth_element(ink.begin(), ink.begin() + static_cast<std::ptrdiff_t>(ink.size() / 4), ink.end());
+        // The LoG-negative band reaches ~3 sigma past a step edge (response below the threshold).
+        const int reach =
+            static_cast<int>(std::ceil(3.0f * out.sigma * static_cast<float>(params.supersample))) + params.supersample;
+        trim_outlines(dense, inputs.intensity, ink[ink.size() / 4], reach);
     }
     Regions regions = downsample_regions(std::move(dense), params.supersample);
     if (regions.count > 65535)

@@ -8,13 +8,25 @@
 //    after upsample4x and the LoG passes) with this CPU reference.
 // 3. detect_outlines: adaptive flood fill (CPU: a queue walk over connected pixels is inherently
 //    sequential). Each 4-connected component C of the mask is grown from its darkest pixel through C
-//    while I <= T_C, T_C = median of I at the zero crossings of C (mask pixels with a 4-neighbour
-//    outside the mask), so the threshold adapts to the outline's own contrast. C counts as an outline
-//    when T_C - min I >= min_contrast and |C| >= min_area (rejects noise and faint texture).
+//    while I <= T_C, T_C = median of I at the outer zero crossings of C (mask pixels with a brighter
+//    4-neighbour outside the mask), so the threshold adapts to the outline's own contrast. Only outer
+//    ones: a stroke wider than the LoG lobe, or a dark fill beside a light one, has a second zero
+//    crossing inside the ink, and counting it drags T_C down to the ink (on real clipart the band
+//    then fails min_contrast and a black hair region merges with its neighbours). C counts as an
+//    outline when |C| >= min_area and its contrast Q_C - min I (Q_C: upper quartile of I at the outer
+//    zero crossings; an ink line between a dark fill and a light one has only part of them on the
+//    light side) is >= min_contrast, or >= min_dark_contrast and >= Q_C / 2: black ink beside a dark
+//    brown fill has little absolute contrast but a large relative one, a faint texture the opposite
+//    (rejects noise and faint texture).
 // 4. authenticate_outlines: the fill repeated on the sharpened image. Sharpening darkens the outline
 //    side of an edge and lightens the other, so a dark background across the zero crossing stays out.
-//    Keyed by inverted sharpened intensity p = 1 - S, the fill from the same seeds stops at pixels with
-//    p below the median p at the zero crossings reached by step 3; every pixel ever queued is outline.
+//    Keyed by inverted sharpened intensity p = 1 - S, the fill from each seed (the component's
+//    highest-p detected pixel) stops at pixels with p below its stop: the median p at the outer zero
+//    crossings of its component, T_C's own sample on the sharpened image. (Per component: one global
+//    median let the thin black lines on white, the majority, veto the outlines of grey or dark-fill
+//    edges. All of C's zero crossings, not only those the step-3 fill reached: those are its darker
+//    half, and their median stopped the fill inside black ink where R fades.) Every pixel ever
+//    queued is outline.
 //    A darkest-first priority queue and a FIFO queue the same set (a pixel is expanded iff it is
 //    connected through the mask to a seed by pixels with p >= stop), so the FIFO is used: linear time.
 #pragma once
@@ -29,13 +41,26 @@ namespace celkit::segment {
 
 // Scale selection (Lindeberg): the scale-normalised LoG of a dark line of width w peaks at its centre
 // at sigma = w / 2. fit_sigma evaluates the LoG at input resolution for each candidate; at every pixel
-// whose most negative response over the candidates is below -min_response and is a minimum across
-// rows or columns, strict on one side (a ridge: line centres), the candidate giving that response votes; the median
-// vote is the sigma. No ridges (a blank page): `fallback`.
+// whose most negative response R over the candidates is below -min_response and is a minimum across
+// rows or columns, strict on one side (a ridge: line centres), the candidate giving that response
+// votes, if the luminance 1.5 sigma + 1 px away on both sides of it (across the same direction) is
+// brighter by >= line_contrast * |R| (a line has paper on both sides; the peak |R| of a line is about
+// half its contrast). The sigma is the `quantile` of the votes below the largest candidate; votes at
+// the largest only bound the width from below and decide only when the others are fewer than
+// min_measured of all. No ridges (a blank page): `fallback`. One width: sigma = w / 2.
+// Why, on real clipart (outlines of 3 to 20 px in one drawing): without the two-sided test the dark
+// side of every step edge (a black or dark brown fill beside a light one) voted, and its best
+// response is the same at every scale, so it pushed the median to the largest candidate; and the
+// thin outlines decide the segmentation (they close the small regions: eyes, gaps), while a thick
+// one stays one outline at a smaller sigma (the negative band reaches ~3 sigma from each edge), so a
+// low quantile, not the median of a distribution dominated by long thick silhouettes.
 struct SigmaFitParams {
     // increasing, in input pixels
     std::vector<float> candidates{0.5f, 0.7f, 1.0f, 1.4f, 2.0f, 2.8f, 4.0f};
     float min_response = 0.1f;
+    float line_contrast = 1.0f;
+    float quantile = 0.25f;
+    float min_measured = 0.1f;
     float fallback = 1.0f;
 };
 float fit_sigma(const ImageF& luminance, const SigmaFitParams& params, const ops::Exec& exec);
@@ -61,17 +86,23 @@ void sharpen_and_mask_gpu(gpu::Recorder& recorder, const gpu::GpuImage& intensit
                           int row0, int rows, const gpu::GpuImage& sharpened, const gpu::Buffer& mask, float threshold);
 
 struct OutlineParams {
-    float min_contrast = 0.1f;  // T_C - darkest intensity of a component, intensity units
-    int min_area = 16;          // dense pixels of a component (one input pixel at 4x)
-    bool authenticate = true;   // false: the detection fill is the result (for comparisons)
+    float min_contrast = 0.1f;          // Q_C - darkest intensity of a component, intensity units
+    float min_dark_contrast = 0.05f;    // the same where it is also >= Q_C / 2
+    int min_area = 16;                  // dense pixels of a component (one input pixel at 4x)
+    float zero_crossing_step = 0.005f;  // outer zero crossing: the neighbour outside is brighter by more
+    bool authenticate = true;           // false: the detection fill is the result (for comparisons)
 };
 
 struct Outlines {
-    ImageU8 mask;                // dense: 1 = outline
-    std::vector<int> seeds;      // dense pixel index of each accepted component's darkest pixel
-    float stop_priority = 0.0f;  // median 1 - S at the detected zero crossings (authentication)
+    ImageU8 mask;  // dense: 1 = outline
+    // Per accepted component: the dense pixel of lowest S in its detected outline (where
+    // authentication starts; the darkest pixel, where detection starts, can lie where R ~ 0, inside
+    // a black fill, and stop authentication before it starts).
+    std::vector<int> seeds;
+    std::vector<float> stops;    // per seed: median 1 - S at its component's outer zero crossings
+    float stop_priority = 0.0f;  // median of the stops (a summary; authentication uses each seed's)
 };
-// Step 3 (mask = detected outlines, seeds, stop_priority for step 4).
+// Step 3 (mask = detected outlines, seeds and stops for step 4).
 Outlines detect_outlines(const OutlineInputs& inputs, const OutlineParams& params);
 // Step 4: replaces detected.mask with the authenticated outlines.
 void authenticate_outlines(const OutlineInputs& inputs, Outlines& detected);

@@ -21,8 +21,12 @@ DenseRegions label_regions(const ImageU8& outline, int min_area);
 // area (and the outline) runs on into the dark area. The true edge of a stroke is where the intensity
 // is halfway between ink and paint (also the sub-pixel edge of an anti-aliased stroke): outline pixels
 // at least halfway from `ink` to the mean dense intensity of an adjacent region are given to that
-// region, growing from the regions inward. Regions only gain pixels, so none merge.
-void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink);
+// region, growing from the regions inward (the nearest region first), at most max_distance dense pixels
+// deep. A region whose mean is within min_gap of the ink (a black fill) cannot be told from the ink by
+// intensity: it takes any outline pixel within max_distance, the LoG-negative band along its own edge
+// (about 3 sigma wide) that detection made outline. (A halfway level at the ink itself let a black
+// region flood every outline of the image.) Regions only gain pixels, so none merge.
+void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink, int max_distance, float min_gap = 0.05f);
 
 // Input-resolution labels: each input pixel takes the most frequent dense label of its
 // supersample x supersample block (outline 0 included; ties to the smaller label). Regions that win no

@@ -1,0 +1,313 @@
+#!/usr/bin/env python3
+# Evaluation of `celkit segment` against SVG ground truth (dev only, never run by CI or tests).
+#
+# Usage:
+#   python3 tools/eval_segment.py [--celkit build/dev/tools/celkit] [--data ../shared/data/clipart]
+#                                 [--keep DIR] [NAME ...] [-- extra celkit segment options]
+#   e.g. python3 tools/eval_segment.py --celkit build/helperA/tools/celkit -- --sigma 2
+# Needs rsvg-convert and numpy (Debian: librsvg2-bin, python3-numpy; run with the system python3 if
+# another python3 on PATH lacks numpy). NAMEs default to the coloured clipart of the data folder.
+#
+# Ground truth: every painted SVG element is re-filled with a unique id colour (opacity 1, gradients
+# dropped, strokes in a reserved outline colour) and rendered with shape-rendering crispEdges at the
+# PNG's size; gradients fading to transparency (highlight overlays) draw nothing. Adjacent elements of
+# one original fill colour are one region (they look like one). The outline is every stroke pixel plus
+# the thin ink: pixels of near-black solid fills (each channel <= 64/255) that a morphological opening
+# with a disk of radius --ink-radius removes (clipart draws outlines as black filled shapes; black
+# areas wider than the disk, such as hair, stay regions), grown by one pixel for the anti-aliased
+# fringe. GT regions are the 4-connected components of equal region id among the non-outline pixels;
+# each is matched to the segment of highest IoU over non-outline pixels (segment 0, celkit's outline,
+# never matches), as tests/segment_test_util.hpp scores the synthetic cartoons.
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+import zlib
+
+import numpy as np
+
+COLOURED = ["beethoveo_ganson", "card_figure_king_nicu_r", "new_penguin_charles_mcco_01",
+            "rana01_architetto_france_01", "sailor_monkey_nicu_bucul_01"]
+SHAPES = {"path", "rect", "circle", "ellipse", "polygon", "polyline", "line"}
+SKIP = {"defs", "clipPath", "mask", "symbol", "pattern", "linearGradient", "radialGradient", "metadata", "marker"}
+OUTLINE_ID = 0xFFFFFF
+
+
+# --- PNG reading (8/16-bit grey, grey+alpha, RGB, RGBA; no interlace) --------------------------------
+def read_png(path):
+    data = open(path, "rb").read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        raise ValueError(path + ": not a PNG")
+    pos, idat, hdr = 8, [], None
+    while pos < len(data):
+        n = int.from_bytes(data[pos:pos + 4], "big")
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+        if kind == b"IHDR":
+            hdr = body
+        elif kind == b"IDAT":
+            idat.append(body)
+        elif kind == b"IEND":
+            break
+    w, h = int.from_bytes(hdr[0:4], "big"), int.from_bytes(hdr[4:8], "big")
+    depth, ctype, interlace = hdr[8], hdr[9], hdr[12]
+    if interlace or ctype == 3:
+        raise ValueError(path + ": interlaced or palette PNG not supported")
+    ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
+    bpp = ch * depth // 8
+    stride = w * bpp
+    raw = zlib.decompress(b"".join(idat))
+    out = bytearray(h * stride)
+    prev = bytearray(stride)
+    for y in range(h):
+        f, cur = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        if f == 1:
+            for x in range(bpp, stride):
+                cur[x] = (cur[x] + cur[x - bpp]) & 255
+        elif f == 2:
+            cur = bytearray(((np.frombuffer(cur, np.uint8).astype(np.uint16) + np.frombuffer(prev, np.uint8)) & 255)
+                            .astype(np.uint8).tobytes())
+        elif f == 3:
+            for x in range(stride):
+                a = cur[x - bpp] if x >= bpp else 0
+                cur[x] = (cur[x] + ((a + prev[x]) >> 1)) & 255
+        elif f == 4:
+            for x in range(stride):
+                a = cur[x - bpp] if x >= bpp else 0
+                b, c = prev[x], prev[x - bpp] if x >= bpp else 0
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                cur[x] = (cur[x] + (a if pa <= pb and pa <= pc else (b if pb <= pc else c))) & 255
+        elif f != 0:
+            raise ValueError(path + ": bad filter")
+        out[y * stride:(y + 1) * stride] = cur
+        prev = cur
+    out = np.frombuffer(bytes(out), np.uint8).reshape(h, stride)
+    if depth == 16:
+        px = out.reshape(h, w * ch, 2).astype(np.uint32)
+        return ((px[..., 0] << 8) | px[..., 1]).reshape(h, w, ch)
+    return out.reshape(h, w, ch).astype(np.uint32)
+
+
+# --- ground truth --------------------------------------------------------------------------------------
+def parse_style(s):
+    out = {}
+    for item in (s or "").split(";"):
+        if ":" in item:
+            k, v = item.split(":", 1)
+            out[k.strip()] = v.strip()
+    return out
+
+
+def local(tag):
+    return tag.rsplit("}", 1)[-1]
+
+
+def id_svg(svg_path):
+    """The SVG with each painted element re-coloured by id; returns (svg bytes, colour key per id)."""
+    ET.register_namespace("", "http://www.w3.org/2000/svg")
+    tree = ET.parse(svg_path)
+    root = tree.getroot()
+    root.set("shape-rendering", "crispEdges")
+    keys = [None]
+    # Gradients that fade to transparency are shading overlays (a highlight over shapes drawn before):
+    # they draw no region of their own.
+    grads = {el.get("id"): el for el in root.iter() if local(el.tag) in ("linearGradient", "radialGradient")}
+    href = "{http://www.w3.org/1999/xlink}href"
+
+    def translucent(url):
+        el, seen = grads.get(url[5:-1] if url.startswith("url(#") else None), 0
+        while el is not None and seen < 8:
+            stops = [s for s in el if local(s.tag) == "stop"]
+            if stops:
+                return any(float(parse_style(st.get("style")).get("stop-opacity", st.get("stop-opacity", "1"))) < 1
+                           for st in stops)
+            el, seen = grads.get((el.get(href) or el.get("href") or "#")[1:]), seen + 1
+        return False
+
+    def walk(el, inherited):
+        tag = local(el.tag)
+        if tag in SKIP:
+            return
+        props = dict(inherited)
+        for k in ("fill", "stroke", "stroke-width", "fill-opacity", "opacity", "display", "visibility"):
+            if el.get(k) is not None:
+                props[k] = el.get(k)
+        props.update(parse_style(el.get("style")))
+        if tag == "g" or tag == "svg":
+            el.set("style", (el.get("style") or "") + ";opacity:1")
+        if tag in SHAPES and props.get("display") != "none" and props.get("visibility") != "hidden":
+            fill = props.get("fill", "#000000")  # SVG's initial fill is black
+            stroke = props.get("stroke", "none")
+            width = props.get("stroke-width", "1")
+            has_stroke = stroke != "none" and float(re.sub(r"[a-z%]+$", "", width) or 1) > 0
+            style = el.get("style") or ""
+            for k in ("fill", "stroke", "fill-opacity", "stroke-opacity", "opacity"):
+                if k in el.attrib:
+                    del el.attrib[k]
+            add = ";opacity:1;fill-opacity:1;stroke-opacity:1;shape-rendering:crispEdges"
+            if fill.startswith("url(") and translucent(fill):
+                fill = "none"
+            if fill != "none":
+                keys.append(fill.lower())
+                k = len(keys) - 1
+                add += ";fill:#%06x" % k
+            else:
+                add += ";fill:none"
+            add += (";stroke:#%06x" % OUTLINE_ID) if has_stroke else ";stroke:none"
+            el.set("style", style + add)
+        for child in el:
+            walk(child, {k: v for k, v in props.items() if k not in ("opacity", "display")})
+
+    walk(root, {})
+    return ET.tostring(root), keys
+
+
+def is_ink(colour):
+    """A solid fill near black (each channel <= 0.25): outline ink when thin."""
+    m = re.fullmatch(r"#([0-9a-f]{3}|[0-9a-f]{6})", colour)
+    if not m:
+        return colour == "black"
+    h = m.group(1)
+    if len(h) == 3:
+        h = "".join(c * 2 for c in h)
+    return all(int(h[i:i + 2], 16) <= 64 for i in (0, 2, 4))
+
+
+def disk_offsets(r):
+    return [(dy, dx) for dy in range(-r, r + 1) for dx in range(-r, r + 1) if dy * dy + dx * dx <= r * r]
+
+
+def erode(mask, r):
+    out = mask.copy()
+    p = np.pad(mask, r, constant_values=False)
+    h, w = mask.shape
+    for dy, dx in disk_offsets(r):
+        out &= p[r + dy:r + dy + h, r + dx:r + dx + w]
+    return out
+
+
+def dilate(mask, r):
+    out = mask.copy()
+    p = np.pad(mask, r, constant_values=False)
+    h, w = mask.shape
+    for dy, dx in disk_offsets(r):
+        out |= p[r + dy:r + dy + h, r + dx:r + dx + w]
+    return out
+
+
+def components(ids, valid):
+    """4-connected components of equal `ids` among `valid` pixels (label 0 elsewhere)."""
+    h, w = ids.shape
+    labels = np.zeros((h, w), np.int32)
+    flat_ids, flat_valid, flat = ids.ravel(), valid.ravel(), labels.ravel()
+    count = 0
+    for start in np.flatnonzero(flat_valid):
+        if flat[start]:
+            continue
+        count += 1
+        flat[start] = count
+        stack, v = [start], flat_ids[start]
+        while stack:
+            p = stack.pop()
+            y, x = divmod(p, w)
+            for q, ok in ((p - 1, x > 0), (p + 1, x + 1 < w), (p - w, y > 0), (p + w, y + 1 < h)):
+                if ok and not flat[q] and flat_valid[q] and flat_ids[q] == v:
+                    flat[q] = count
+                    stack.append(q)
+    return labels, count
+
+
+def ground_truth(svg_path, png, ink_radius, tmp):
+    h, w = png.shape[:2]
+    svg, keys = id_svg(svg_path)
+    src = os.path.join(tmp, "ids.svg")
+    out = os.path.join(tmp, "ids.png")
+    open(src, "wb").write(svg)
+    subprocess.run(["rsvg-convert", "-w", str(w), "-h", str(h), "-o", out, src], check=True)
+    rgba = read_png(out)
+    ids = (rgba[..., 0] << 16) | (rgba[..., 1] << 8) | rgba[..., 2]
+    ids = ids.astype(np.int64)
+    ids[rgba[..., 3] < 128] = 0  # the page
+    stroke = ids == OUTLINE_ID
+    # One region id per original fill colour; the page is its own.
+    key_index = {}
+    region_of_id = np.zeros(len(keys), np.int64)
+    for i, k in enumerate(keys[1:], 1):
+        region_of_id[i] = key_index.setdefault(k, len(key_index) + 1)
+    regions = np.where(stroke | (ids >= len(keys)), 0, region_of_id[np.minimum(ids, len(keys) - 1)])
+    ink_key = np.zeros(len(key_index) + 1, bool)
+    for k, r in key_index.items():
+        ink_key[r] = is_ink(k)
+    ink = ink_key[regions] & (regions > 0)
+    thin_ink = ink & ~dilate(erode(ink, ink_radius), ink_radius)
+    outline = dilate(stroke | thin_ink, 1)
+    labels, count = components(regions, ~outline)
+    return labels, count, outline
+
+
+def score(gt, count, outline, seg, min_area):
+    valid = ~outline
+    g, s = gt[valid].astype(np.int64), seg[valid].astype(np.int64)
+    gt_area = np.bincount(g, minlength=count + 1)
+    seg_area = np.bincount(s)
+    pair = g * (int(s.max()) + 1) + s
+    uniq, inter = np.unique(pair, return_counts=True)
+    best = np.zeros(count + 1)
+    for key, n in zip(uniq, inter):
+        t, sid = divmod(int(key), int(s.max()) + 1)
+        if t == 0 or sid == 0:
+            continue
+        iou = n / (gt_area[t] + seg_area[sid] - n)
+        best[t] = max(best[t], iou)
+    big = [t for t in range(1, count + 1) if gt_area[t] >= min_area]
+    ious = [best[t] for t in big]
+    return len(big), sum(1 for v in ious if v >= 0.9), float(np.mean(ious)) if ious else 0.0
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, extra = argv[:i], argv[i + 1:]
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description="score celkit segment against SVG ground truth")
+    ap.add_argument("names", nargs="*", default=COLOURED)
+    ap.add_argument("--celkit", default=os.path.join(here, "..", "build", "dev", "tools", "celkit"))
+    ap.add_argument("--data", default=os.path.join(here, "..", "..", "shared", "data", "clipart"))
+    ap.add_argument("--min-area", type=int, default=100)
+    ap.add_argument("--ink-radius", type=int, default=8)
+    ap.add_argument("--keep", help="folder to keep the ground-truth and label maps in (.npy)")
+    a = ap.parse_args(argv)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in a.names:
+            png_path = os.path.join(a.data, name + ".png")
+            png = read_png(png_path)
+            gt, count, outline = ground_truth(os.path.join(a.data, name + ".svg"), png, a.ink_radius, tmp)
+            labels_path = os.path.join(tmp, name + ".labels.png")
+            run = subprocess.run([a.celkit, "segment", png_path, "--labels", labels_path] + extra,
+                                 check=True, capture_output=True, text=True)
+            m = re.search(r"sigma ([0-9.]+), (\d+) regions", run.stdout)
+            seg = read_png(labels_path)[..., 0].astype(np.int64)
+            n, matched, mean_iou = score(gt, count, outline, seg, a.min_area)
+            rows.append((name, n, matched, mean_iou, m.group(1) if m else "?", m.group(2) if m else "?"))
+            if a.keep:
+                os.makedirs(a.keep, exist_ok=True)
+                np.save(os.path.join(a.keep, name + ".gt.npy"), gt)
+                np.save(os.path.join(a.keep, name + ".outline.npy"), outline)
+                np.save(os.path.join(a.keep, name + ".seg.npy"), seg)
+    print("%-30s %6s %8s %9s %6s %8s" % ("image", "GT>=%d" % a.min_area, "IoU>=.9", "mean IoU", "sigma", "segments"))
+    for name, n, matched, mean_iou, sigma, segs in rows:
+        print("%-30s %6d %8d %9.3f %6s %8s" % (name, n, matched, mean_iou, sigma, segs))
+    tot_n, tot_m = sum(r[1] for r in rows), sum(r[2] for r in rows)
+    mean_all = sum(r[3] * r[1] for r in rows) / max(tot_n, 1)
+    print("%-30s %6d %8d %9.3f" % ("total (mean weighted by GT)", tot_n, tot_m, mean_all))
+
+
+if __name__ == "__main__":
+    main()
