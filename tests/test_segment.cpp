@@ -140,6 +140,37 @@ TEST(Segment, BackgroundRegionsAreBackground)
 }
 
 // Vertical dark lines of one width on white: sigma = width / 2 (nearest candidate).
+TEST(Segment, PaperSplitByTheDrawingIsBackground)
+{
+    // White paper cut into four parts (12-14 % of the frame each, under the area limit) by three boxes
+    // running off the top and bottom (16 % each); a white eye inside the middle box has the paper's
+    // colour but does not touch the border.
+    sample::CartoonOptions o;
+    o.paper_a = o.paper_b = {0.98f, 0.98f, 0.98f};
+    const std::array<float, 3> blue{0.3f, 0.5f, 0.9f};
+    const std::vector<sample::CartoonShape> shapes{
+        {true, 0.2f, 0.5f, 0.08f, 0.6f, blue, 3.0f},
+        {true, 0.5f, 0.5f, 0.08f, 0.6f, blue, 3.0f},
+        {true, 0.8f, 0.5f, 0.08f, 0.6f, blue, 3.0f},
+        {false, 0.5f, 0.5f, 0.05f, 0.07f, {0.98f, 0.98f, 0.98f}, 2.0f},
+    };
+    const sample::CartoonArt art = sample::make_cartoon(o, shapes);
+    const segment::Segmentation seg = segment::segment(art.image, {}, ops::Exec::cpu());
+    auto class_at = [&](int x, int y) {
+        const int id = seg.labels.at(x, y);
+        EXPECT_GT(id, 0) << x << "," << y;
+        return id > 0 ? seg.regions[id - 1].region_class : RegionClass::foreground;
+    };
+    EXPECT_NE(seg.labels.at(10, 120), seg.labels.at(300, 120));  // separate paper regions
+    for (const int x : {10, 110, 210, 305}) EXPECT_EQ(class_at(x, 120), RegionClass::background) << x;
+    EXPECT_EQ(class_at(160, 120), RegionClass::foreground);  // the eye
+    EXPECT_EQ(class_at(160, 40), RegionClass::foreground);   // the box
+    segment::SegmentParams area_only;
+    area_only.classify.paper_from_border = false;
+    const segment::Segmentation a = segment::segment(art.image, area_only, ops::Exec::cpu());
+    EXPECT_EQ(a.regions[a.labels.at(10, 120) - 1].region_class, RegionClass::foreground);
+}
+
 TEST(Segment, SigmaFitsTheOutlineThickness)
 {
     for (float width : {1.5f, 2.0f, 4.0f, 8.0f}) {

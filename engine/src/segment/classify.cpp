@@ -94,13 +94,37 @@ std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const I
     return out;
 }
 
-std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
-                                          const ClassifyParams& params)
+std::vector<bool> paper_regions(const ImageI32& labels, const std::vector<int>& cluster)
 {
+    const int w = labels.width(), h = labels.height();
+    std::vector<long long> border_of_region(cluster.size() + 1, 0);
+    auto count = [&](int x, int y) { ++border_of_region[static_cast<std::size_t>(labels.at(x, y))]; };
+    for (int x = 0; x < w; ++x) count(x, 0), count(x, h - 1);
+    for (int y = 1; y + 1 < h; ++y) count(0, y), count(w - 1, y);
+    int clusters = 0;
+    for (const int c : cluster) clusters = std::max(clusters, c + 1);
+    std::vector<long long> border_of_cluster(static_cast<std::size_t>(clusters), 0);
+    for (std::size_t i = 0; i < cluster.size(); ++i)
+        border_of_cluster[static_cast<std::size_t>(cluster[i])] += border_of_region[i + 1];
+    std::vector<bool> out(cluster.size(), false);
+    if (clusters == 0) return out;
+    const auto paper = std::max_element(border_of_cluster.begin(), border_of_cluster.end()) - border_of_cluster.begin();
+    if (border_of_cluster[static_cast<std::size_t>(paper)] == 0) return out;  // only outline on the border
+    for (std::size_t i = 0; i < cluster.size(); ++i)
+        out[i] = cluster[i] == paper && border_of_region[i + 1] > 0;
+    return out;
+}
+
+std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
+                                          const ClassifyParams& params, const std::vector<bool>& paper)
+{
+    if (!paper.empty() && paper.size() != stats.size()) throw InvalidArgument("classify_regions: paper flags per region");
     std::vector<RegionClass> out(stats.size());
     const double limit = params.background_area * static_cast<double>(image_area);
-    for (std::size_t i = 0; i < stats.size(); ++i)
-        out[i] = stats[i].area > limit || stats[i].textured ? RegionClass::background : RegionClass::foreground;
+    for (std::size_t i = 0; i < stats.size(); ++i) {
+        const bool is_paper = params.paper_from_border && !paper.empty() && paper[i];
+        out[i] = stats[i].area > limit || stats[i].textured || is_paper ? RegionClass::background : RegionClass::foreground;
+    }
     for (const auto& [id, c] : params.overrides) {
         if (id < 1 || id > static_cast<int>(stats.size()))
             throw InvalidArgument("class override: no region " + std::to_string(id) + " (regions are 1.." +

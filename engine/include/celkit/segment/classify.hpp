@@ -38,13 +38,24 @@ std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const I
 
 // Regions larger than background_area * image area are background (the paper's area rule; 0.25: a
 // character's largest part, its body, stays below a quarter of the frame); smaller ones are
-// foreground unless textured. overrides (region id -> class) win over both rules.
+// foreground unless textured or paper (below). overrides (region id -> class) win over every rule.
+//
+// Paper: a character drawn on plain paper often cuts the paper into several regions, each under the
+// area limit (the paper left and right of a head whose hair reaches the top edge). The colour cluster
+// that holds the most pixels along the image border is the paper's colour; its regions that touch the
+// border are background (paper_from_border). Same-coloured regions inside the drawing (eye whites, a
+// collar) do not touch the border and stay foreground.
 struct ClassifyParams {
     float background_area = 0.25f;
+    bool paper_from_border = true;
     HomogeneityParams homogeneity;
     std::map<int, RegionClass> overrides;
 };
+// labels: input resolution, 0 outline; cluster: per region (index id - 1) its colour cluster. Per region:
+// whether it is paper by the rule above.
+std::vector<bool> paper_regions(const ImageI32& labels, const std::vector<int>& cluster);
+// paper: per region (may be empty: none).
 std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
-                                          const ClassifyParams& params);
+                                          const ClassifyParams& params, const std::vector<bool>& paper = {});
 
 }  // namespace celkit::segment
