@@ -68,9 +68,6 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     clock.lap("labelling, trimming");
     const std::vector<RegionStats> stats =
         region_stats(regions.labels, regions.count, to_lab(image), params.classify.homogeneity);
-    const std::vector<RegionClass> classes =
-        classify_regions(stats, static_cast<long long>(image.width()) * image.height(), params.classify);
-    clock.lap("classification");
     std::vector<Lab> points(stats.size());
     std::vector<float> weights(stats.size());
     for (std::size_t i = 0; i < stats.size(); ++i) {
@@ -78,6 +75,12 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
         weights[i] = static_cast<float>(stats[i].area);
     }
     const Clusters clusters = mean_shift(points, weights, params.colour);
+    clock.lap("colour clustering");
+    // Paper by colour needs the clusters; the area and texture rules do not.
+    const std::vector<RegionClass> classes =
+        classify_regions(stats, static_cast<long long>(image.width()) * image.height(), params.classify,
+                         paper_regions(regions.labels, clusters.of_point));
+    clock.lap("classification");
     out.regions.resize(stats.size());
     for (std::size_t i = 0; i < stats.size(); ++i) {
         Region& r = out.regions[i];
@@ -89,7 +92,6 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
         r.colour = lab_to_srgb(clusters.modes[r.cluster]);
     }
     out.palette = clusters.modes;
-    clock.lap("colour clustering");
     out.labels = std::move(regions.labels);
     out.dense_labels = std::move(regions.dense);
     out.dense_outline = ImageU8(out.dense_labels.width(), out.dense_labels.height(), 1);
