@@ -167,12 +167,13 @@ int run_bench_vectorize(const std::vector<std::pair<int, int>>& sizes, int repea
             "gap pixels %ld\n",
             100.0 * q.raster_error, q.gap_pixels);
 
-        // Outline layer alone: ours (at the default and a tighter tolerance) against potrace on the same mask.
+        // Outline layer alone: ours (the default and tighter tolerances, for a row at potrace's node count)
+        // against potrace on the same mask.
         const ImageF reference = outline_coverage(s);
         std::printf(
             "  outline layer vs the dense outline mask: pixels off by > 0.2 coverage, and area between\n"
             "  the layers per unit of outline area:\n");
-        for (double tolerance : {0.5, 0.25}) {
+        for (double tolerance : {0.5, 0.25, 0.15, 0.1}) {
             vector::VectorParams p = params;
             p.fit.tolerance = tolerance;
             const vector::VectorImage ours = tolerance == 0.5 ? v : vector::vectorize(s, p);
