@@ -122,7 +122,7 @@ TEST(Select, PointsPickTheRegionUnderThemAndSnapFromOutlines)
     s.points = {{128.0f, 150.0f}};  // the body, below the eyes
     EXPECT_EQ(segment::select_regions(c.seg, s), c.segments_of({body}));
     // On the ball's 2.5 px outline, 0.5 px outside its fill and 2 px from the paper: snaps to the ball.
-    const auto& ball_shape = sample::default_cartoon_shapes()[ball - 1];
+    const sample::CartoonShape ball_shape = sample::default_cartoon_shapes()[ball - 1];
     const float rim = ball_shape.cx * 320.0f + ball_shape.rx * 320.0f;
     ASSERT_EQ(c.seg.labels.at(static_cast<int>(rim - 1.2f), 60), 0) << "not on the outline";
     s.points = {{rim - 1.2f, 60.0f}};
