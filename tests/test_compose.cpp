@@ -18,6 +18,7 @@
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/segment/extract.hpp"
+#include "cli_test_util.hpp"
 #include "gpu_test.hpp"
 #include "segment_test_util.hpp"
 #include "test_vector_util.hpp"
@@ -383,20 +384,6 @@ TEST(CompositionFile, RejectsBadCompositionsNamingThePath)
               std::string::npos);
     EXPECT_NE(parse_error(doc(R"("select": {"points": [[1, 2]]}, )" + scribbles)).find("fragments[0].source: missing"),
               std::string::npos);
-}
-
-fs::path fresh_dir(const char* name)
-{
-    const fs::path dir = fs::path(::testing::TempDir()) / (std::string(name) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string read_text(const fs::path& p)
-{
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TEST(ComposeCli, WritesTheCompositionOrFailsCleanly)

@@ -18,6 +18,7 @@
 #include "celkit/core/image_io.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
+#include "cli_test_util.hpp"
 #include "gpu_test.hpp"
 #include "segment_test_util.hpp"
 
@@ -278,20 +279,6 @@ TEST_F(ExtractConformance, GpuDistanceFieldsGiveTheCpuFragment)
     std::size_t differ = 0;
     for (std::size_t p = 0; p < cpu.dense_mask.plane_size(); ++p) differ += cpu.dense_mask.data()[p] != gpu.dense_mask.data()[p];
     EXPECT_EQ(differ, 0u);
-}
-
-fs::path fresh_dir(const char* name)
-{
-    const fs::path dir = fs::path(::testing::TempDir()) / (std::string(name) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string read_text(const fs::path& p)
-{
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TEST(ExtractCli, WritesTheFragmentAndItsRegionMap)

@@ -10,26 +10,13 @@
 
 #include "../tools/segment_cartoon.hpp"
 #include "celkit/core/image_io.hpp"
+#include "cli_test_util.hpp"
 #include "test_vector_util.hpp"
 
 namespace celkit::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const char* name)
-{
-    const fs::path dir = fs::path(::testing::TempDir()) / (std::string(name) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string read_text(const fs::path& p)
-{
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 int run(const std::string& args, const fs::path& log)
 {
