@@ -149,6 +149,7 @@ namespace {
 struct Source {
     ImageF image;
     segment::Segmentation seg;
+    std::array<float, 3> outline_colour{};  // with ComposeParams::svg: once per source, not per fragment
 };
 
 // The fragment's dense image cropped to its bounds (input-pixel aligned), premultiplied.
@@ -225,6 +226,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
             } catch (const InvalidArgument& e) {
                 throw InvalidArgument(spec.source.string() + ": " + e.what());
             }
+            if (params.svg) s->outline_colour = vector::outline_colour(s->seg, s->image);
             sources.push_back(std::move(s));
             result.sources.push_back(spec.source);
         }
@@ -270,7 +272,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
             vp.fit = params.fit;
             vp.regions = placed.regions;
             vp.fragment_mask = &f.dense_mask;
-            vp.outline_colour = vector::outline_colour(src.seg, src.image);
+            vp.outline_colour = src.outline_colour;
             vectors.push_back(vector::vectorize(src.seg, vp));
             warp_vectors(vectors.back(), placed.warp, params.morph, c.width, c.height);
         }
