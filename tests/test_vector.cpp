@@ -66,7 +66,7 @@ TEST(Vector, CircleNeedsAFewSmoothPieces)
             const Point p = b.at(i / 32.0);
             worst = std::max(worst, std::abs(std::hypot(p.x - cx, p.y - cy) - r));
         }
-    EXPECT_LE(worst, 0.5) << "tolerance 0.5 px";
+    EXPECT_LE(worst, vector::FitParams{}.tolerance) << "the default tolerance";
     for (std::size_t i = 0; i < pieces.size(); ++i)  // G1 everywhere: a circle has no corner
         EXPECT_LT(turn_degrees(pieces[i], pieces[(i + 1) % pieces.size()]), 2.0) << "joint " << i;
 }
@@ -144,7 +144,7 @@ TEST(Vector, ThinAndThickOutlinesBecomeFilledRings)
         const vector::Quality q = vector::measure_quality(v, d.image);
         EXPECT_EQ(q.gap_pixels, 0);
         // Pixels off by > 0.15 lie on edges the fit moved by more than ~0.17 px: within the default
-        // tolerance (0.5 px) some do; a tight tolerance brings nearly all edges back.
+        // tolerance (0.25 px) some do; a tight tolerance brings nearly all edges back.
         EXPECT_LT(q.raster_error, 0.03) << "width " << width;
         vector::VectorParams tight;
         tight.fit.tolerance = 0.15;
@@ -259,6 +259,32 @@ TEST(Vector, FragmentExportsAlone)
             }
         }
     EXPECT_THROW(vector::vectorize(d.seg, {.regions = {99}}), InvalidArgument);
+}
+
+// The staircase of the dense grid is noise at the scale of a dense pixel: a tolerance below it must
+// follow the circle, not the steps, so the piece count stays small and the curve stays on the circle.
+TEST(Vector, TightToleranceFollowsTheShapeNotTheStaircase)
+{
+    const double cx = 32.3, cy = 31.7, r = 20.0;
+    const Drawn d = draw_shapes(64, 64, [&](double x, double y) { return std::hypot(x - cx, y - cy) < r ? 2 : 1; },
+                                {kInk, kPaper, kRed});
+    for (double tolerance : {0.1, 0.05}) {
+        vector::VectorParams p;
+        p.fit.tolerance = tolerance;
+        const vector::VectorImage v = run(d, p);
+        const vector::Shape* disc = shape_of_region(v, d.seg, cx, cy);
+        ASSERT_NE(disc, nullptr);
+        const std::vector<Bezier> pieces = pieces_of(v, *disc);
+        double worst = 0.0;
+        for (const Bezier& b : pieces)
+            for (int i = 0; i <= 32; ++i) {
+                const Point q = b.at(i / 32.0);
+                worst = std::max(worst, std::abs(std::hypot(q.x - cx, q.y - cy) - r));
+            }
+        // Measured: 4 and 7 pieces, 0.06 px from the circle; without the low-pass, 33 and 115 pieces.
+        EXPECT_LE(pieces.size(), 8u) << "tolerance " << tolerance;
+        EXPECT_LE(worst, 0.1) << "tolerance " << tolerance;
+    }
 }
 
 }  // namespace

@@ -3,12 +3,14 @@
 // configure time, potrace traces the same binarized outline layer (the dense outline mask of the same
 // segmentation) in the same run, and both outline layers are rasterized by the same rasterizer and
 // compared with that mask.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
 
+#include "celkit/core/image_io.hpp"
 #include "celkit/vector/quality.hpp"
 #include "celkit/vector/svg.hpp"
 #include "commands.hpp"
@@ -114,88 +116,146 @@ PotraceResult run_potrace(const segment::Segmentation& s)
 
 }  // namespace
 
-int run_bench_vectorize(const std::vector<std::pair<int, int>>& sizes, int repeat)
+namespace {
+
+struct OutlineRow {
+    double tolerance = 0.0;
+    long nodes = 0;
+    CoverageError error;
+};
+
+// celkit's outline layer at one tolerance: nodes and error against the mask.
+OutlineRow outline_row(const segment::Segmentation& s, const vector::VectorParams& params, double tolerance,
+                       const ImageF& reference)
+{
+    vector::VectorParams p = params;
+    p.fit.tolerance = tolerance;
+    const vector::VectorImage v = vector::vectorize(s, p);
+    OutlineRow row{tolerance, 0, {}};
+    for (const vector::Shape& shape : v.shapes)
+        if (shape.layer == vector::Layer::outline)
+            for (const auto& sub : vector::subpaths(v, shape)) row.nodes += static_cast<long>(sub.size());
+    const vector::Raster raster =
+        vector::rasterize(vector::filled_paths(v, true), reference.width(), reference.height(), {});
+    row.error = coverage_error(raster.coverage, reference);
+    return row;
+}
+
+void print_row(const char* name, const OutlineRow& r)
+{
+    std::printf("    %-34s nodes %8ld  pixels %.3f%%  area %.4f\n", name, r.nodes, 100.0 * r.error.pixels,
+                r.error.area);
+}
+
+void bench_one(const std::string& title, const ImageF& image, const ops::Exec& exec, int repeat)
+{
+    const int w = image.width(), h = image.height();
+    const segment::Segmentation s = segment::segment(image, {}, exec);
+    double segment_ms = 0.0;
+    for (const auto& t : s.times) segment_ms += t.ms;
+    vector::VectorParams params;
+    params.outline_colour = vector::outline_colour(s, image);
+
+    std::vector<std::string> names;
+    std::map<std::string, std::vector<double>> ms;
+    vector::VectorImage v;
+    for (int r = 0; r < repeat; ++r) {
+        v = vector::vectorize(s, params);
+        double total = 0.0;
+        names.clear();
+        for (const auto& t : v.times) {
+            names.push_back(t.name);
+            ms[t.name].push_back(t.ms);
+            total += t.ms;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::string svg = vector::to_svg(v);
+        ms["svg writing"].push_back(ms_since(t0));
+        ms["total"].push_back(total + ms["svg writing"].back());
+    }
+    names.push_back("svg writing");
+    names.push_back("total");
+    const auto t0 = std::chrono::steady_clock::now();
+    const vector::Quality q = vector::measure_quality(v, image);
+    const double raster_ms = ms_since(t0);
+    const vector::VectorCounts n = vector::count(v);
+
+    std::printf("\n%s: %dx%d (dense %dx%d), %zu regions, segmentation %.1f ms\n", title.c_str(), w, h,
+                s.supersample * w, s.supersample * h, s.regions.size(), segment_ms);
+    for (const std::string& name : names) std::printf("  %-20s %10.1f\n", name.c_str(), median(ms[name]));
+    std::printf("  %-20s %10.1f\n", "rasterize (measure)", raster_ms);
+    std::printf("  paths %ld, Bezier segments %ld (fitted %ld), nodes %ld, corners %d (tolerance %.2f)\n", n.paths,
+                n.segments, n.fitted, n.nodes, v.corners, params.fit.tolerance);
+    std::printf("  raster error vs input %.2f%% (pixels off by > 0.15), gap pixels %ld\n", 100.0 * q.raster_error,
+                q.gap_pixels);
+
+    // Outline layer alone, ours at several tolerances against potrace on the same mask.
+    const ImageF reference = outline_coverage(s);
+    std::printf(
+        "  outline layer vs the dense outline mask: pixels off by > 0.2 coverage, and area between\n"
+        "  the layers per unit of outline area:\n");
+    std::vector<OutlineRow> rows;
+    for (double tolerance : {0.5, 0.25, 0.15, 0.1}) {
+        rows.push_back(outline_row(s, params, tolerance, reference));
+        char name[48];
+        std::snprintf(name, sizeof name, "celkit (tolerance %.2f)", tolerance);
+        print_row(name, rows.back());
+    }
+#ifdef CELKIT_HAVE_POTRACE
+    const PotraceResult pr = run_potrace(s);
+    const CoverageError e = coverage_error(vector::rasterize(pr.paths, w, h, {}).coverage, reference);
+    std::printf("    %-34s nodes %8ld  pixels %.3f%%  area %.4f  (%.1f ms)\n", "potrace (defaults)", pr.nodes,
+                100.0 * e.pixels, e.area, pr.ms);
+    // The comparison at equal node count: the tolerance that gives potrace's node count (within 2 %),
+    // bracketed and then bisected in log(tolerance).
+    auto close_enough = [&](const OutlineRow& r) { return std::abs(r.nodes - pr.nodes) <= std::max(2L, pr.nodes / 50); };
+    OutlineRow coarse = rows.front(), fine = rows.back();  // fewer, more nodes than potrace
+    for (const OutlineRow& r : rows) {
+        if (r.nodes <= pr.nodes && r.tolerance < coarse.tolerance) coarse = r;
+        if (r.nodes >= pr.nodes && (fine.nodes < pr.nodes || r.tolerance > fine.tolerance)) fine = r;
+    }
+    while (fine.nodes < pr.nodes && fine.tolerance > 0.01) {
+        coarse = fine;
+        fine = outline_row(s, params, 0.5 * fine.tolerance, reference);
+        rows.push_back(fine);
+    }
+    for (int step = 0; step < 8 && coarse.nodes <= pr.nodes && fine.nodes >= pr.nodes; ++step) {
+        if (close_enough(coarse) || close_enough(fine)) break;
+        const OutlineRow mid = outline_row(s, params, std::sqrt(coarse.tolerance * fine.tolerance), reference);
+        rows.push_back(mid);
+        (mid.nodes < pr.nodes ? coarse : fine) = mid;
+    }
+    const OutlineRow* match = nullptr;
+    for (const OutlineRow& r : rows)
+        if (!match || std::abs(r.nodes - pr.nodes) < std::abs(match->nodes - pr.nodes)) match = &r;
+    char name[48];
+    std::snprintf(name, sizeof name, "celkit, potrace's nodes (tol %.3f)", match->tolerance);
+    print_row(name, *match);
+    std::printf("    at that node count, area error celkit / potrace = %.2f\n",
+                e.area > 0.0 ? match->error.area / e.area : 0.0);
+#else
+    std::printf("    potrace: not found at configure time (install libpotrace-dev)\n");
+#endif
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int run_bench_vectorize(const std::vector<std::string>& images, const std::vector<std::pair<int, int>>& sizes,
+                        int repeat)
 {
     std::unique_ptr<gpu::Context> context;
     BackendChoice choice;
     const ops::Exec exec = choice.resolve(context);
     std::printf("segmentation on %s; vectorization CPU single-threaded; medians of %d run(s), ms per stage\n",
                 exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", repeat);
+    for (const std::string& path : images) bench_one(path, io::read_image(path).pixels, exec, repeat);
     for (auto [w, h] : sizes) {
         sample::CartoonOptions options;
         options.width = w;
         options.height = h;
-        const ImageF image = sample::make_cartoon(options, sample::default_cartoon_shapes()).image;
-        const segment::Segmentation s = segment::segment(image, {}, exec);
-        double segment_ms = 0.0;
-        for (const auto& t : s.times) segment_ms += t.ms;
-        vector::VectorParams params;
-        params.outline_colour = vector::outline_colour(s, image);
-
-        std::vector<std::string> names;
-        std::map<std::string, std::vector<double>> ms;
-        vector::VectorImage v;
-        for (int r = 0; r < repeat; ++r) {
-            v = vector::vectorize(s, params);
-            double total = 0.0;
-            names.clear();
-            for (const auto& t : v.times) {
-                names.push_back(t.name);
-                ms[t.name].push_back(t.ms);
-                total += t.ms;
-            }
-            const auto t0 = std::chrono::steady_clock::now();
-            const std::string svg = vector::to_svg(v);
-            ms["svg writing"].push_back(ms_since(t0));
-            ms["total"].push_back(total + ms["svg writing"].back());
-        }
-        names.push_back("svg writing");
-        names.push_back("total");
-        const auto t0 = std::chrono::steady_clock::now();
-        const vector::Quality q = vector::measure_quality(v, image);
-        const double raster_ms = ms_since(t0);
-        const vector::VectorCounts n = vector::count(v);
-
-        std::printf("\n%dx%d (dense %dx%d), %zu regions, segmentation %.1f ms\n", w, h, s.supersample * w,
-                    s.supersample * h, s.regions.size(), segment_ms);
-        for (const std::string& name : names) std::printf("  %-20s %10.1f\n", name.c_str(), median(ms[name]));
-        std::printf("  %-20s %10.1f\n", "rasterize (measure)", raster_ms);
-        std::printf("  paths %ld, Bezier segments %ld (fitted %ld), nodes %ld, corners %d\n", n.paths, n.segments,
-                    n.fitted, n.nodes, v.corners);
-        std::printf(
-            "  raster error vs input %.2f%% (pixels off by > 0.15; the textured paper is one flat colour), "
-            "gap pixels %ld\n",
-            100.0 * q.raster_error, q.gap_pixels);
-
-        // Outline layer alone: ours (the default and tighter tolerances, for a row at potrace's node count)
-        // against potrace on the same mask.
-        const ImageF reference = outline_coverage(s);
-        std::printf(
-            "  outline layer vs the dense outline mask: pixels off by > 0.2 coverage, and area between\n"
-            "  the layers per unit of outline area:\n");
-        for (double tolerance : {0.5, 0.25, 0.15, 0.1}) {
-            vector::VectorParams p = params;
-            p.fit.tolerance = tolerance;
-            const vector::VectorImage ours = tolerance == 0.5 ? v : vector::vectorize(s, p);
-            long nodes = 0;
-            for (const vector::Shape& shape : ours.shapes)
-                if (shape.layer == vector::Layer::outline)
-                    for (const auto& sub : vector::subpaths(ours, shape)) nodes += static_cast<long>(sub.size());
-            const vector::Raster raster = vector::rasterize(vector::filled_paths(ours, true), w, h, {});
-            const CoverageError e = coverage_error(raster.coverage, reference);
-            char name[32];
-            std::snprintf(name, sizeof name, "celkit (tolerance %.2f)", tolerance);
-            std::printf("    %-24s nodes %8ld  pixels %.3f%%  area %.4f\n", name, nodes, 100.0 * e.pixels, e.area);
-        }
-#ifdef CELKIT_HAVE_POTRACE
-        const PotraceResult pr = run_potrace(s);
-        const CoverageError e = coverage_error(vector::rasterize(pr.paths, w, h, {}).coverage, reference);
-        std::printf("    %-24s nodes %8ld  pixels %.3f%%  area %.4f  (%.1f ms)\n", "potrace (defaults)", pr.nodes,
-                    100.0 * e.pixels, e.area, pr.ms);
-#else
-        std::printf("    potrace: not found at configure time (install libpotrace-dev)\n");
-#endif
-        std::fflush(stdout);
+        bench_one("generated cartoon", sample::make_cartoon(options, sample::default_cartoon_shapes()).image, exec,
+                  repeat);
     }
     return 0;
 }

@@ -31,6 +31,7 @@ struct BenchOptions {
     float sigma = 2.0f;
     std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
     int frames = 0;  // animation: frames 1..N of the sample; 0 = all
+    std::vector<std::string> images{CELKIT_SAMPLE_CARTOON};  // vectorize: before the generated sizes
     BackendChoice backend;
 };
 
@@ -78,7 +79,12 @@ int run_bench(const BenchOptions& o)
         if (o.what == "distance") return run_bench_distance(sizes, o.repeat);
         if (o.what == "render") return run_bench_render(sizes, o.repeat);
         if (o.what == "segment") return run_bench_segment(sizes, o.repeat);
-        if (o.what == "vectorize") return run_bench_vectorize(sizes, o.repeat);
+        if (o.what == "vectorize") {
+            std::vector<std::string> images;
+            for (const std::string& i : o.images)
+                if (i != "none") images.push_back(i);
+            return run_bench_vectorize(images, sizes, o.repeat);
+        }
         return run_bench_paint(sizes, o.repeat);
     }
     std::unique_ptr<gpu::Context> context;
@@ -151,6 +157,9 @@ Command add_bench_command(CLI::App& app)
         ->capture_default_str();
     cmd->add_option("--frames", o->frames, "animation: frames 1..N of the bundled sample, N >= 2 (default: all)")
         ->check(CLI::Range(2, 100000));
+    cmd->add_option("--images", o->images, "vectorize: cartoon images benched before the generated sizes (none: no image)")
+        ->delimiter(',')
+        ->capture_default_str();
     o->backend.name = "gpu";
     return {cmd, [o] { return run_bench(*o); }};
 }

@@ -20,7 +20,7 @@ namespace {
 
 struct VectorizeOptions {
     std::string input, output, select;
-    double tolerance = 0.5;
+    double tolerance = 0.25;
     bool stats = false;
     SegmentChoice segmentation;
     BackendChoice backend;

@@ -45,7 +45,8 @@ int run_bench_paint(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench segment` (bench_segment.cpp).
 int run_bench_segment(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench vectorize` (bench_vectorize.cpp).
-int run_bench_vectorize(const std::vector<std::pair<int, int>>& sizes, int repeat);
+int run_bench_vectorize(const std::vector<std::string>& images, const std::vector<std::pair<int, int>>& sizes,
+                        int repeat);
 // `celkit bench render` (bench_render.cpp).
 int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench animation` (bench_animation.cpp): frames 1..frames (>= 2) of the bundled sample (0: all).

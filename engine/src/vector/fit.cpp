@@ -41,89 +41,149 @@ std::vector<long> find_corners(const std::vector<LatticePoint>& v, bool closed, 
     return corners;
 }
 
+// A piece of the fit and the points [first, last] it approximates.
+struct Piece {
+    Bezier bezier;
+    int first = 0, last = 0;
+};
+
+Point start_direction(const Bezier& b)
+{
+    const Point t = normalized(b.p1 - b.p0);
+    return t == Point{} ? normalized(b.p3 - b.p0) : t;
+}
+Point end_direction(const Bezier& b)
+{
+    const Point t = normalized(b.p2 - b.p3);
+    return t == Point{} ? normalized(b.p0 - b.p3) : t;
+}
+
+// Solves the small symmetric system a x = b (n <= 4) by Gaussian elimination with partial pivoting.
+bool solve(double a[4][4], double b[4], int n)
+{
+    for (int c = 0; c < n; ++c) {
+        int pivot = c;
+        for (int r = c + 1; r < n; ++r)
+            if (std::abs(a[r][c]) > std::abs(a[pivot][c])) pivot = r;
+        if (std::abs(a[pivot][c]) < 1e-12) return false;
+        std::swap(a[c], a[pivot]);
+        std::swap(b[c], b[pivot]);
+        for (int r = c + 1; r < n; ++r) {
+            const double f = a[r][c] / a[c][c];
+            for (int k = c; k < n; ++k) a[r][k] -= f * a[c][k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int c = n - 1; c >= 0; --c) {
+        for (int k = c + 1; k < n; ++k) b[c] -= a[c][k] * b[k];
+        b[c] /= a[c][c];
+    }
+    return true;
+}
+
+// Schneider's algorithm on a run of points, with three changes that spend the tolerance on fewer,
+// longer pieces: a handle at a fixed end (corner, junction) is free, as no neighbour shares its
+// tangent; the tangent at a split comes from a window of the points, not the two nearest; and a last
+// pass joins neighbours whose union still fits, as potrace's curve optimisation does.
 class Fitter {
 public:
-    Fitter(const std::vector<Point>& points, double tolerance, std::vector<Bezier>& out)
-        : p_(points), tol2_(tolerance * tolerance), out_(out)
+    Fitter(const std::vector<Point>& points, double tolerance, int tangent_window)
+        : p_(points), tol2_(tolerance * tolerance), window_(tangent_window)
     {
     }
 
     // Tangents: t1 leaves points[first] into the curve, t2 leaves points[last] backwards; a zero
-    // vector is free (estimated from the points, straight pieces allowed).
-    void fit(int first, int last, Point t1, Point t2)
+    // vector is free (the fit chooses the handle; straight pieces allowed).
+    std::vector<Piece> fit(int first, int last, Point t1, Point t2) const
     {
         struct Task {
             int first, last;
             Point t1, t2;
         };
+        std::vector<Piece> out;
         std::vector<Task> stack{{first, last, t1, t2}};
         while (!stack.empty()) {
             const Task t = stack.back();
             stack.pop_back();
-            if (t.last - t.first >= 2 && p_[t.first] == p_[t.last]) {  // a loop: split at its middle first
-                const int mid = (t.first + t.last) / 2;
-                const Point c = centre_tangent(mid, t.first, t.last);
-                stack.push_back({mid, t.last, -1.0 * c, t.t2});
-                stack.push_back({t.first, mid, t.t1, c});
+            int split = (t.first + t.last) / 2;
+            Piece piece;
+            // A loop is split at its middle first: its chord is empty.
+            const bool loop = t.last - t.first >= 2 && p_[t.first] == p_[t.last];
+            if (!loop && fit_piece(t.first, t.last, t.t1, t.t2, piece, &split)) {
+                out.push_back(piece);
                 continue;
             }
-            int split = 0;
-            if (fit_piece(t.first, t.last, t.t1, t.t2, split)) continue;
             const Point c = centre_tangent(split, t.first, t.last);
             stack.push_back({split, t.last, -1.0 * c, t.t2});
             stack.push_back({t.first, split, t.t1, c});
         }
+        join(out, t1, t2);
+        return out;
     }
 
 private:
+    // One greedy pass: each piece is joined to the one before it while their union fits with the
+    // pair's outer tangents, which keeps G1 with the pieces beside them.
+    void join(std::vector<Piece>& pieces, Point t1, Point t2) const
+    {
+        if (pieces.size() < 2) return;
+        const int run_first = pieces.front().first, run_last = pieces.back().last;
+        std::vector<Piece> out{pieces.front()};
+        for (std::size_t k = 1; k < pieces.size(); ++k) {
+            const Piece& a = out.back();
+            const Piece& b = pieces[k];
+            const Point s = a.first == run_first ? t1 : start_direction(a.bezier);
+            const Point e = b.last == run_last ? t2 : end_direction(b.bezier);
+            Piece joined;
+            if (!(p_[a.first] == p_[b.last]) && fit_piece(a.first, b.last, s, e, joined, nullptr))
+                out.back() = joined;
+            else
+                out.push_back(b);
+        }
+        pieces = std::move(out);
+    }
+
     Point centre_tangent(int i, int first, int last) const
     {
-        const int q = std::min({2, i - first, last - i});
+        const int q = std::min({window_, i - first, last - i});
         Point c = normalized(p_[i - q] - p_[i + q]);
         if (c == Point{}) c = normalized(p_[first] - p_[last]);
         return c;
     }
-    Point end_tangent(int from, int towards) const
-    {
-        const int step = towards > from ? 1 : -1;
-        const int q = std::min(3, std::abs(towards - from));
-        Point t = normalized(p_[from + step * q] - p_[from]);
-        return t == Point{} ? normalized(p_[towards] - p_[from]) : t;
-    }
 
-    // Emits a piece for points [first, last] when one fits, else returns false and the split point.
-    bool fit_piece(int first, int last, Point t1, Point t2, int& split)
+    // A piece for points [first, last] when one fits; else false and, when asked, the split point.
+    bool fit_piece(int first, int last, Point t1, Point t2, Piece& out, int* split) const
     {
         const Point a = p_[first], b = p_[last];
-        if (last - first == 1) {
-            out_.push_back(line_piece(a, b));
+        out.first = first;
+        out.last = last;
+        if (last - first == 1 || straight(first, last, t1, t2)) {
+            out.bezier = line_piece(a, b);
             return true;
         }
-        if (straight(first, last, t1, t2)) {
-            out_.push_back(line_piece(a, b));
-            return true;
-        }
-        if (t1 == Point{}) t1 = end_tangent(first, last);
-        if (t2 == Point{}) t2 = end_tangent(last, first);
         std::vector<double> u = chord_parameters(first, last);
         Bezier bez = generate(first, last, u, t1, t2);
-        double err = max_error(first, last, u, bez, split);
+        int worst_at = 0;
+        double err = max_error(first, last, u, bez, worst_at);
+        // Newton steps while they help; far from the tolerance they rarely do.
+        for (int iter = 0; iter < 12 && err >= tol2_ && err < 16.0 * tol2_; ++iter) {
+            reparameterize(first, last, u, bez);
+            const Bezier next = generate(first, last, u, t1, t2);
+            int next_at = 0;
+            const double e = max_error(first, last, u, next, next_at);
+            if (e > 0.99 * err) {
+                if (e < err) bez = next, err = e, worst_at = next_at;
+                break;
+            }
+            bez = next;
+            err = e;
+            worst_at = next_at;
+        }
         if (err < tol2_) {
-            out_.push_back(bez);
+            out.bezier = bez;
             return true;
         }
-        if (err < 4.0 * tol2_) {
-            for (int iter = 0; iter < 8; ++iter) {
-                reparameterize(first, last, u, bez);
-                bez = generate(first, last, u, t1, t2);
-                err = max_error(first, last, u, bez, split);
-                if (err < tol2_) {
-                    out_.push_back(bez);
-                    return true;
-                }
-            }
-        }
-        split = std::clamp(split, first + 1, last - 1);
+        if (split) *split = std::clamp(worst_at, first + 1, last - 1);
         return false;
     }
 
@@ -158,33 +218,66 @@ private:
         return u;
     }
 
-    // Least-squares inner control points along the given tangents (Schneider's generateBezier).
+    // Least-squares inner control points: along a set tangent the handle length is the unknown, at a
+    // free end both coordinates of the control point are. Runaway or backward handles fall back to
+    // Schneider's third of the chord along the points' own end directions.
     Bezier generate(int first, int last, const std::vector<double>& u, Point t1, Point t2) const
     {
         const Point a = p_[first], b = p_[last];
-        double c00 = 0, c01 = 0, c11 = 0, x0 = 0, x1 = 0;
+        const bool free1 = t1 == Point{}, free2 = t2 == Point{};
+        const int n1 = free1 ? 2 : 1, n = n1 + (free2 ? 2 : 1);
+        double m[4][4] = {}, r[4] = {};
         for (int i = first; i <= last; ++i) {
             const double t = u[static_cast<std::size_t>(i - first)], s = 1.0 - t;
             const double b0 = s * s * s, b1 = 3 * s * s * t, b2 = 3 * s * t * t, b3 = t * t * t;
-            const Point a0 = b1 * t1, a1 = b2 * t2;
-            c00 += dot(a0, a0);
-            c01 += dot(a0, a1);
-            c11 += dot(a1, a1);
-            const Point rest = p_[i] - ((b0 + b1) * a + (b2 + b3) * b);
-            x0 += dot(a0, rest);
-            x1 += dot(a1, rest);
+            // B(t) = base + sum_k x_k col_k
+            Point col[4];
+            Point base = b0 * a + b3 * b;
+            if (free1) {
+                col[0] = {b1, 0.0};
+                col[1] = {0.0, b1};
+            } else {
+                base = base + b1 * a;
+                col[0] = b1 * t1;
+            }
+            if (free2) {
+                col[n1] = {b2, 0.0};
+                col[n1 + 1] = {0.0, b2};
+            } else {
+                base = base + b2 * b;
+                col[n1] = b2 * t2;
+            }
+            const Point rest = p_[i] - base;
+            for (int k = 0; k < n; ++k) {
+                for (int l = 0; l < n; ++l) m[k][l] += dot(col[k], col[l]);
+                r[k] += dot(col[k], rest);
+            }
         }
-        const double det = c00 * c11 - c01 * c01;
         const double seg = length(b - a);
-        double al = 0.0, ar = 0.0;
-        if (std::abs(det) > 1e-12) {
-            al = (x0 * c11 - x1 * c01) / det;
-            ar = (c00 * x1 - c01 * x0) / det;
+        Point p1 = a + (seg / 3.0) * (free1 ? end_tangent(first, last) : t1);
+        Point p2 = b + (seg / 3.0) * (free2 ? end_tangent(last, first) : t2);
+        if (solve(m, r, n)) {
+            const Point q1 = free1 ? Point{r[0], r[1]} : a + r[0] * t1;
+            const Point q2 = free2 ? Point{r[n1], r[n1 + 1]} : b + r[n1] * t2;
+            const Point h1 = q1 - a, h2 = q2 - b, chord = b - a;
+            const double l1 = length(h1), l2 = length(h2), eps = 1e-6 * seg;
+            const bool sane = l1 > eps && l2 > eps && l1 < 2.0 * seg && l2 < 2.0 * seg &&
+                              (free1 ? dot(h1, chord) > 0.0 : r[0] > 0.0) &&
+                              (free2 ? dot(h2, chord) < 0.0 : r[n1] > 0.0);
+            if (sane) {
+                p1 = q1;
+                p2 = q2;
+            }
         }
-        // Degenerate or runaway handles: Schneider's fallback, a third of the chord.
-        const double eps = 1e-6 * seg;
-        if (al < eps || ar < eps || al > 2.0 * seg || ar > 2.0 * seg) al = ar = seg / 3.0;
-        return {a, a + al * t1, b + ar * t2, b, false};
+        return {a, p1, p2, b, false};
+    }
+
+    Point end_tangent(int from, int towards) const
+    {
+        const int step = towards > from ? 1 : -1;
+        const int q = std::min(window_, std::abs(towards - from));
+        const Point t = normalized(p_[from + step * q] - p_[from]);
+        return t == Point{} ? normalized(p_[towards] - p_[from]) : t;
     }
 
     double max_error(int first, int last, const std::vector<double>& u, const Bezier& bez, int& split) const
@@ -220,22 +313,36 @@ private:
 
     const std::vector<Point>& p_;
     double tol2_;
-    std::vector<Bezier>& out_;
+    int window_;
 };
 
-void smooth(std::vector<Point>& p, int passes, bool cyclic)
+// [1 2 1] passes, twiced (Tukey): the points become S p + S (p - S p), which keeps the low-pass of S
+// but not its first-order shrinking of tight curves (small dots, the round ends of strokes).
+void binomial(std::vector<Point>& p, int passes, bool cyclic)
 {
     const std::size_t n = p.size();
-    if (n < 3) return;
     std::vector<Point> q(n);
     for (int pass = 0; pass < passes; ++pass) {
         q = p;
-        for (std::size_t i = cyclic ? 0 : 1; i < (cyclic ? n : n - 1); ++i) {
-            const Point& prev = q[(i + n - 1) % n];
-            const Point& next = q[(i + 1) % n];
-            p[i] = 0.25 * (prev + 2.0 * q[i] + next);
-        }
+        for (std::size_t i = cyclic ? 0 : 1; i < (cyclic ? n : n - 1); ++i)
+            p[i] = 0.25 * (q[(i + n - 1) % n] + 2.0 * q[i] + q[(i + 1) % n]);
     }
+}
+// At most `passes`, and few enough on a short run of n points that its lowest mode (the size of a
+// small dot) keeps about 98 % of its amplitude: k passes damp a loop's by k pi^2 / n^2, twicing squares
+// that. Open runs (the sides of a dot split at its corners) get the same bound: their quarter-size
+// damping in theory did shrink 1-px dots by a third in practice.
+void smooth(std::vector<Point>& p, int passes, bool cyclic)
+{
+    const double n = static_cast<double>(p.size());
+    passes = std::min(passes, static_cast<int>(n * n / 70.0));
+    if (p.size() < 3 || passes < 1) return;
+    std::vector<Point> s = p;
+    binomial(s, passes, cyclic);
+    std::vector<Point> rest(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) rest[i] = p[i] - s[i];
+    binomial(rest, passes, cyclic);
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = s[i] + rest[i];
 }
 
 }  // namespace
@@ -262,7 +369,10 @@ std::vector<Bezier> fit_chain(const CrackChain& chain, int scale, const FitParam
     const double tolerance = params.tolerance * scale;  // fitting runs in lattice units
     std::vector<Bezier> pieces;
     std::vector<Point> points;
-    Fitter fitter(points, tolerance, pieces);
+    const Fitter fitter(points, tolerance, std::max(2, scale));
+    auto emit = [&](const std::vector<Piece>& run) {
+        for (const Piece& p : run) pieces.push_back(p.bezier);
+    };
     if (chain.closed && corners.empty()) {
         // A smooth loop: cyclic smoothing, one tangent at the (arbitrary) start for both ends.
         for (long j = 0; j < n; ++j) points.push_back(midpoint(j));
@@ -270,7 +380,7 @@ std::vector<Bezier> fit_chain(const CrackChain& chain, int scale, const FitParam
         const std::size_t m = points.size();
         const Point t = normalized(points[1 % m] - points[m - 1]);
         points.push_back(points[0]);
-        fitter.fit(0, static_cast<int>(m), t, -1.0 * t);
+        emit(fitter.fit(0, static_cast<int>(m), t, -1.0 * t));
     } else {
         std::vector<long> fixed;
         if (!chain.closed) fixed.push_back(0);
@@ -286,7 +396,7 @@ std::vector<Bezier> fit_chain(const CrackChain& chain, int scale, const FitParam
             for (long j = a; j < b; ++j) points.push_back(midpoint(j));
             points.push_back(vertex(b));
             smooth(points, params.smoothing, false);
-            fitter.fit(0, static_cast<int>(points.size()) - 1, {}, {});
+            emit(fitter.fit(0, static_cast<int>(points.size()) - 1, {}, {}));
         }
     }
     const double inv = 1.0 / scale;

@@ -5,12 +5,18 @@
 //    `corner_window` before and after it; a local maximum of the turn above `corner_angle` is a
 //    corner. Corners and the chain's ends (junctions) are fixed points, kept exactly.
 // 2. Between fixed points the staircase of the lattice is replaced by the midpoints of its cracks,
-//    smoothed by `smoothing` [1 2 1] passes (the fixed points stay), so the fit is not wobbly.
+//    low-passed by `smoothing` [1 2 1] passes, twiced (S p + S (p - S p)) so that curves do not
+//    shrink, and fewer on short runs so that small dots keep their size. Corners and ends stay.
+//    The staircase is noise at the scale of the dense pixel; the low-pass is what lets a tight
+//    tolerance follow the shape instead of the steps.
 // 3. Schneider's algorithm ("An algorithm for automatically fitting digitized curves", Graphics Gems,
-//    1990) on each run: least-squares cubic for given end tangents, Newton reparameterisation, split at
-//    the point of maximum error with one tangent shared by both halves (G1). Runs whose points lie
+//    1990) on each run: least-squares cubic, Newton reparameterisation, split at the point of maximum
+//    error with one tangent shared by both halves (G1), taken from the points one input pixel
+//    either side.
+//    Handles at fixed points are free (no neighbour shares their tangent). Runs whose points lie
 //    within the tolerance of their chord (and whose tangents, where set by a split, agree with it)
-//    become straight pieces. An explicit stack replaces the recursion.
+//    become straight pieces. A last pass joins neighbouring pieces whose union fits with the pair's
+//    outer tangents (potrace's curve optimisation). An explicit stack replaces the recursion.
 #pragma once
 
 #include <vector>
@@ -21,10 +27,10 @@
 namespace celkit::vector {
 
 struct FitParams {
-    double tolerance = 0.5;       // input pixels: largest distance of a boundary point from its curve
+    double tolerance = 0.25;      // input pixels: largest distance of a boundary point from its curve
     double corner_angle = 50.0;   // degrees
     double corner_window = 1.25;  // input pixels of boundary on each side of a vertex
-    int smoothing = 2;
+    int smoothing = 48;           // passes of the low-pass, in dense pixels of boundary
 };
 
 // The pieces of one chain in input pixels (lattice coordinates / scale, scale = supersample), each
