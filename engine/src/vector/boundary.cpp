@@ -112,18 +112,35 @@ std::vector<CrackChain> trace_boundaries(const ImageI32& faces)
 {
     Lattice lattice(faces);
     const int w = lattice.width(), h = lattice.height();
+    const std::int32_t* f = faces.data().data();
     std::vector<CrackChain> chains;
-    // Junction to junction first, so that no chain starts in the middle of a boundary.
-    for (int y = 0; y <= h; ++y)
+    // Junction to junction first, so that no chain starts in the middle of a boundary. Inside the
+    // image a vertex is on a boundary only where its four pixels are not one face: most are skipped
+    // on a row-pointer test.
+    for (int y = 0; y <= h; ++y) {
+        const bool inner_row = y > 0 && y < h;
+        const std::int32_t* up = inner_row ? f + static_cast<std::size_t>(y - 1) * w : nullptr;
+        const std::int32_t* down = inner_row ? up + w : nullptr;
         for (int x = 0; x <= w; ++x) {
-            if (lattice.degree(x, y) < 3) continue;
+            if (inner_row && x > 0 && x < w) {
+                const std::int32_t a = up[x - 1], b = up[x], c = down[x - 1], d = down[x];
+                if ((a != b) + (b != d) + (d != c) + (c != a) < 3) continue;
+            } else if (lattice.degree(x, y) < 3) {
+                continue;
+            }
             for (int d = 0; d < 4; ++d)
                 if (lattice.edge(x, y, d) && !lattice.visited(x, y, d)) chains.push_back(lattice.walk(x, y, d));
         }
+    }
     // What is left are loops through degree-2 vertices only; each has a horizontal crack.
-    for (int y = 0; y <= h; ++y)
-        for (int x = 0; x < w; ++x)
-            if (lattice.edge(x, y, 0) && !lattice.visited(x, y, 0)) chains.push_back(lattice.walk(x, y, 0));
+    for (int y = 0; y <= h; ++y) {
+        const std::int32_t* up = y > 0 ? f + static_cast<std::size_t>(y - 1) * w : nullptr;
+        const std::int32_t* down = y < h ? f + static_cast<std::size_t>(y) * w : nullptr;
+        for (int x = 0; x < w; ++x) {
+            const std::int32_t a = up ? up[x] : -1, b = down ? down[x] : -1;
+            if (a != b && !lattice.visited(x, y, 0)) chains.push_back(lattice.walk(x, y, 0));
+        }
+    }
     return chains;
 }
 

@@ -1,5 +1,7 @@
 // Faces of vectorization (vector/faces.hpp): regions, outline components and fragment masks.
 
+#include <algorithm>
+
 #include "celkit/vector/faces.hpp"
 
 namespace celkit::vector {
@@ -24,26 +26,54 @@ FaceMap label_faces(const ImageI32& dense_labels, int region_count, const std::v
 
     if (!keep.empty() && !outline_mask) return out;
     const std::uint8_t* kept = keep.empty() ? nullptr : outline_mask->data().data();
-    std::vector<int> queue;
-    for (std::size_t start = 0; start < n; ++start) {
-        if (l[start] != 0 || f[start] != -1 || (kept && !kept[start])) continue;
-        const auto id = static_cast<std::int32_t>(out.region.size());
-        out.region.push_back(0);
-        f[start] = id;
-        queue.assign(1, static_cast<int>(start));
-        for (std::size_t i = 0; i < queue.size(); ++i) {
-            const int p = queue[i], x = p % w, y = p / w;
-            auto visit = [&](int q) {
-                if (l[q] == 0 && f[q] == -1 && (!kept || kept[q])) {
-                    f[q] = id;
-                    queue.push_back(q);
-                }
-            };
-            if (x > 0) visit(p - 1);
-            if (x + 1 < w) visit(p + 1);
-            if (y > 0) visit(p - w);
-            if (y + 1 < h) visit(p + w);
+    // Outline components by union-find over the row runs of outline pixels (4-connected: runs of
+    // consecutive rows that share a column), numbered in raster order of their first pixel.
+    struct Run {
+        int y, x0, x1;  // pixels [x0, x1) of row y
+    };
+    std::vector<Run> runs;
+    std::vector<int> parent;
+    auto find = [&](int i) {
+        while (parent[static_cast<std::size_t>(i)] != i) {
+            const int up = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+            parent[static_cast<std::size_t>(i)] = up;  // path halving
+            i = up;
         }
+        return i;
+    };
+    std::size_t above = 0, above_end = 0;  // runs of the row above
+    for (int y = 0; y < h; ++y) {
+        const std::int32_t* row = l + static_cast<std::size_t>(y) * w;
+        const std::uint8_t* krow = kept ? kept + static_cast<std::size_t>(y) * w : nullptr;
+        const std::size_t first = runs.size();
+        for (int x = 0; x < w;) {
+            if (row[x] != 0 || (krow && !krow[x])) {
+                ++x;
+                continue;
+            }
+            const int x0 = x;
+            while (x < w && row[x] == 0 && (!krow || krow[x])) ++x;
+            const int id = static_cast<int>(runs.size());
+            runs.push_back({y, x0, x});
+            parent.push_back(id);
+            while (above < above_end && runs[above].x1 <= x0) ++above;
+            for (std::size_t a = above; a < above_end && runs[a].x0 < x; ++a) {
+                const int ra = find(static_cast<int>(a)), rb = find(id);
+                if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+            }
+        }
+        above = first;
+        above_end = runs.size();
+    }
+    std::vector<std::int32_t> face(runs.size(), -1);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const auto root = static_cast<std::size_t>(find(static_cast<int>(i)));
+        if (face[root] < 0) {
+            face[root] = static_cast<std::int32_t>(out.region.size());
+            out.region.push_back(0);
+        }
+        const Run& r = runs[i];
+        std::fill(f + static_cast<std::size_t>(r.y) * w + r.x0, f + static_cast<std::size_t>(r.y) * w + r.x1, face[root]);
     }
     return out;
 }

@@ -2,7 +2,7 @@
 // outline area (dense label 0) is split into its 4-connected components, each a filled shape of its
 // own. A fragment (a set of kept regions) keeps those regions and the outline pixels of its mask (the
 // dense mask of segment::extract_fragment, so a vector fragment is cut exactly as the raster one).
-// Breadth-first walks with explicit queues.
+// Outline components by union-find over row runs (no recursion, no per-pixel queue).
 #pragma once
 
 #include <vector>
