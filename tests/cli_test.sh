@@ -156,6 +156,10 @@ blank="$assets/samples/diffuse_transparent.png"  # all transparent: white paper,
 "$celkit" distance --help >"$work/help" 2>&1
 check "distance help lists --method" grep -q -- "--method" "$work/help"
 check "bench distance runs" "$celkit" bench distance --sizes 33x21 --repeat 1 >/dev/null
+"$celkit" bench vectorize --sizes 97x81 --images none --repeat 1 >"$work/bench" 2>&1
+check "bench vectorize runs" test $? -eq 0
+check "bench vectorize compares with potrace (or says it cannot)" grep -q "potrace" "$work/bench"
+expect_fail "bench vectorize of a missing image" "" "nope.png: no such file" bench vectorize --images "$work/nope.png" --sizes 8x8
 "$celkit" distance --backend cpu "$sample" "$work/dist.exr" >"$work/stdout" 2>"$work/stderr"
 check "distance cpu writes an EXR" test -s "$work/dist.exr"
 check "distance cpu: summary names method and backend" grep -q "exact on cpu" "$work/stdout"

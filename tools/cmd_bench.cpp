@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <sstream>
 
@@ -81,8 +82,14 @@ int run_bench(const BenchOptions& o)
         if (o.what == "segment") return run_bench_segment(sizes, o.repeat);
         if (o.what == "vectorize") {
             std::vector<std::string> images;
-            for (const std::string& i : o.images)
+            for (const std::string& i : o.images) {
+                // The default is the bundled cartoon of the source tree, which a moved binary may lack.
+                if (i == CELKIT_SAMPLE_CARTOON && !std::filesystem::exists(i)) {
+                    std::printf("(bundled cartoon %s not found: skipped)\n", i.c_str());
+                    continue;
+                }
                 if (i != "none") images.push_back(i);
+            }
             return run_bench_vectorize(images, sizes, o.repeat);
         }
         return run_bench_paint(sizes, o.repeat);
