@@ -335,7 +335,8 @@ TEST(Faces, OutlineComponentsMatchAFloodFill)
         ASSERT_EQ(f.region.size(), static_cast<std::size_t>(next)) << "trial " << trial;
         for (int id = regions; id < next; ++id) EXPECT_EQ(f.region[static_cast<std::size_t>(id)], 0);
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) ASSERT_EQ(f.faces.at(x, y), want.at(x, y)) << "trial " << trial << " at " << x << "," << y;
+            for (int x = 0; x < w; ++x)
+                ASSERT_EQ(f.faces.at(x, y), want.at(x, y)) << "trial " << trial << " at " << x << "," << y;
     }
 }
 

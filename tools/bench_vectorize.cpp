@@ -208,7 +208,9 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
                 100.0 * e.pixels, e.area, pr.ms);
     // The comparison at equal node count: the tolerance that gives potrace's node count (within 2 %),
     // bracketed and then bisected in log(tolerance).
-    auto close_enough = [&](const OutlineRow& r) { return std::abs(r.nodes - pr.nodes) <= std::max(2L, pr.nodes / 50); };
+    auto close_enough = [&](const OutlineRow& r) {
+        return std::abs(r.nodes - pr.nodes) <= std::max(2L, pr.nodes / 50);
+    };
     OutlineRow coarse = rows.front(), fine = rows.back();  // fewer, more nodes than potrace
     for (const OutlineRow& r : rows) {
         if (r.nodes <= pr.nodes && r.tolerance < coarse.tolerance) coarse = r;

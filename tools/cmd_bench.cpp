@@ -31,7 +31,7 @@ struct BenchOptions {
     int repeat = 5;
     float sigma = 2.0f;
     std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
-    int frames = 0;  // animation: frames 1..N of the sample; 0 = all
+    int frames = 0;                                          // animation: frames 1..N of the sample; 0 = all
     std::vector<std::string> images{CELKIT_SAMPLE_CARTOON};  // vectorize: before the generated sizes
     BackendChoice backend;
 };
@@ -111,8 +111,14 @@ int run_bench(const BenchOptions& o)
     const float s = o.sigma;
     const std::vector<Op> ops_list{
         {"gaussian", s, [s](const ImageF& i, const ops::Exec& e) { return ops::gaussian_blur(i, {s}, e); }},
-        {"log", s, [s](const ImageF& i, const ops::Exec& e) { return ops::log_filter(i, {s, 1}, e); }},
-        {"log4x", s / 2, [s](const ImageF& i, const ops::Exec& e) { return ops::log_filter(i, {s / 2, 4}, e); }},
+        {"log", s,
+         [s](const ImageF& i, const ops::Exec& e) {
+             return ops::log_filter(i, {s, 1}, e);
+         }},
+        {"log4x", s / 2,
+         [s](const ImageF& i, const ops::Exec& e) {
+             return ops::log_filter(i, {s / 2, 4}, e);
+         }},
     };
     for (const std::string& size : o.sizes) {
         const auto [w, h] = parse_size(size);
@@ -152,7 +158,8 @@ Command add_bench_command(CLI::App& app)
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
     cmd->add_option("what", o->what, "filters | laplace | distance | paint | render | animation | segment | vectorize")
         ->required()
-        ->check(CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation", "segment", "vectorize"}));
+        ->check(
+            CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation", "segment", "vectorize"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))
@@ -164,7 +171,8 @@ Command add_bench_command(CLI::App& app)
         ->capture_default_str();
     cmd->add_option("--frames", o->frames, "animation: frames 1..N of the bundled sample, N >= 2 (default: all)")
         ->check(CLI::Range(2, 100000));
-    cmd->add_option("--images", o->images, "vectorize: cartoon images benched before the generated sizes (none: no image)")
+    cmd->add_option("--images", o->images,
+                    "vectorize: cartoon images benched before the generated sizes (none: no image)")
         ->delimiter(',')
         ->capture_default_str();
     o->backend.name = "gpu";

@@ -11,7 +11,8 @@ FaceMap label_faces(const ImageI32& dense_labels, int region_count, const std::v
 {
     if (!keep.empty() && keep.size() != static_cast<std::size_t>(region_count) + 1)
         throw InvalidArgument("label_faces: keep must have one entry per region id 0.." + std::to_string(region_count));
-    if (outline_mask && (outline_mask->width() != dense_labels.width() || outline_mask->height() != dense_labels.height()))
+    if (outline_mask &&
+        (outline_mask->width() != dense_labels.width() || outline_mask->height() != dense_labels.height()))
         throw InvalidArgument("label_faces: the fragment mask is not the size of the dense labels");
     const int w = dense_labels.width(), h = dense_labels.height();
     const std::size_t n = dense_labels.plane_size();
@@ -73,7 +74,8 @@ FaceMap label_faces(const ImageI32& dense_labels, int region_count, const std::v
             out.region.push_back(0);
         }
         const Run& r = runs[i];
-        std::fill(f + static_cast<std::size_t>(r.y) * w + r.x0, f + static_cast<std::size_t>(r.y) * w + r.x1, face[root]);
+        std::fill(f + static_cast<std::size_t>(r.y) * w + r.x0, f + static_cast<std::size_t>(r.y) * w + r.x1,
+                  face[root]);
     }
     return out;
 }

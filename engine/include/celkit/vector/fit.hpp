@@ -30,7 +30,7 @@ struct FitParams {
     double tolerance = 0.25;      // input pixels: largest distance of a boundary point from its curve
     double corner_angle = 50.0;   // degrees
     double corner_window = 1.25;  // input pixels of boundary on each side of a vertex
-    int smoothing = 48;           // passes of the low-pass, in dense pixels of boundary
+    int smoothing = 48;           // low-pass passes, in lattice points (the same on a 1x grid: measured better)
 };
 
 // The pieces of one chain in input pixels (lattice coordinates / scale, scale = supersample), each
