@@ -51,6 +51,18 @@ double turn_degrees(const Bezier& a, const Bezier& b)
     return std::acos(std::clamp(vector::dot(t0, t1), -1.0, 1.0)) * 180.0 / std::numbers::pi;
 }
 
+// The largest distance of the pieces (33 samples each) from the circle.
+double distance_from_circle(const std::vector<Bezier>& pieces, double cx, double cy, double r)
+{
+    double worst = 0.0;
+    for (const Bezier& b : pieces)
+        for (int i = 0; i <= 32; ++i) {
+            const Point p = b.at(i / 32.0);
+            worst = std::max(worst, std::abs(std::hypot(p.x - cx, p.y - cy) - r));
+        }
+    return worst;
+}
+
 TEST(Vector, CircleNeedsAFewSmoothPieces)
 {
     const double cx = 32.3, cy = 31.7, r = 20.0;
@@ -63,13 +75,7 @@ TEST(Vector, CircleNeedsAFewSmoothPieces)
     const std::vector<Bezier> pieces = pieces_of(v, *disc);
     EXPECT_LE(pieces.size(), 8u);
     EXPECT_GE(pieces.size(), 2u);
-    double worst = 0.0;
-    for (const Bezier& b : pieces)
-        for (int i = 0; i <= 32; ++i) {
-            const Point p = b.at(i / 32.0);
-            worst = std::max(worst, std::abs(std::hypot(p.x - cx, p.y - cy) - r));
-        }
-    EXPECT_LE(worst, vector::FitParams{}.tolerance) << "the default tolerance";
+    EXPECT_LE(distance_from_circle(pieces, cx, cy, r), vector::FitParams{}.tolerance) << "the default tolerance";
     for (std::size_t i = 0; i < pieces.size(); ++i)  // G1 everywhere: a circle has no corner
         EXPECT_LT(turn_degrees(pieces[i], pieces[(i + 1) % pieces.size()]), 2.0) << "joint " << i;
 }
@@ -278,12 +284,7 @@ TEST(Vector, TightToleranceFollowsTheShapeNotTheStaircase)
         const vector::Shape* disc = shape_of_region(v, d.seg, cx, cy);
         ASSERT_NE(disc, nullptr);
         const std::vector<Bezier> pieces = pieces_of(v, *disc);
-        double worst = 0.0;
-        for (const Bezier& b : pieces)
-            for (int i = 0; i <= 32; ++i) {
-                const Point q = b.at(i / 32.0);
-                worst = std::max(worst, std::abs(std::hypot(q.x - cx, q.y - cy) - r));
-            }
+        const double worst = distance_from_circle(pieces, cx, cy, r);
         // Measured: 4 and 7 pieces, 0.06 px from the circle; without the low-pass, 33 and 115 pieces.
         EXPECT_LE(pieces.size(), 8u) << "tolerance " << tolerance;
         EXPECT_LE(worst, 0.1) << "tolerance " << tolerance;
