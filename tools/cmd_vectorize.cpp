@@ -99,7 +99,7 @@ Command add_vectorize_command(CLI::App& app)
         app.add_subcommand("vectorize", "Vectorize a cartoon to SVG: shared region boundaries, Bezier curves");
     cmd->add_option("input", o->input, "the cartoon (.png, .jpg, .exr, .pfm)")->required();
     cmd->add_option("-o,--output", o->output, "the SVG file")->required();
-    cmd->add_option("--tolerance", o->tolerance, "largest distance of a curve from the boundary, input pixels")
+    cmd->add_option("--tolerance", o->tolerance, "largest distance of a curve from the smoothed boundary, input pixels")
         ->check(CLI::Range(0.01, 10.0))
         ->capture_default_str();
     cmd->add_option("--select", o->select, "selection JSON (as celkit extract): export only that fragment");
