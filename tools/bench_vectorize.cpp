@@ -125,12 +125,13 @@ struct OutlineRow {
 };
 
 // celkit's outline layer at one tolerance: nodes and error against the mask.
+// `done`: the vectorization at params' own tolerance, reused rather than run again.
 OutlineRow outline_row(const segment::Segmentation& s, const vector::VectorParams& params, double tolerance,
-                       const ImageF& reference)
+                       const ImageF& reference, const vector::VectorImage& done)
 {
     vector::VectorParams p = params;
     p.fit.tolerance = tolerance;
-    const vector::VectorImage v = vector::vectorize(s, p);
+    const vector::VectorImage v = tolerance == params.fit.tolerance ? done : vector::vectorize(s, p);
     OutlineRow row{tolerance, 0, {}};
     for (const vector::Shape& shape : v.shapes)
         if (shape.layer == vector::Layer::outline)
@@ -196,7 +197,7 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
         "  the layers per unit of outline area:\n");
     std::vector<OutlineRow> rows;
     for (double tolerance : {0.5, 0.25, 0.15, 0.1}) {
-        rows.push_back(outline_row(s, params, tolerance, reference));
+        rows.push_back(outline_row(s, params, tolerance, reference, v));
         char name[48];
         std::snprintf(name, sizeof name, "celkit (tolerance %.2f)", tolerance);
         print_row(name, rows.back());
@@ -218,12 +219,12 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
     }
     while (fine.nodes < pr.nodes && fine.tolerance > 0.01) {
         coarse = fine;
-        fine = outline_row(s, params, 0.5 * fine.tolerance, reference);
+        fine = outline_row(s, params, 0.5 * fine.tolerance, reference, v);
         rows.push_back(fine);
     }
     for (int step = 0; step < 8 && coarse.nodes <= pr.nodes && fine.nodes >= pr.nodes; ++step) {
         if (close_enough(coarse) || close_enough(fine)) break;
-        const OutlineRow mid = outline_row(s, params, std::sqrt(coarse.tolerance * fine.tolerance), reference);
+        const OutlineRow mid = outline_row(s, params, std::sqrt(coarse.tolerance * fine.tolerance), reference, v);
         rows.push_back(mid);
         (mid.nodes < pr.nodes ? coarse : fine) = mid;
     }
