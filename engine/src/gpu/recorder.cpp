@@ -34,21 +34,29 @@ Recorder::Recorder(Context& context, std::uint32_t max_timed_passes) : context_(
         CELKIT_VK_CHECK(vkAllocateCommandBuffers(device, &alloc, &cmd_));
         VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         CELKIT_VK_CHECK(vkCreateFence(device, &fence, nullptr, &fence_));
-        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-        begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        CELKIT_VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
         if (context.caps().timestamps && max_timed_passes > 0) {
             max_queries_ = max_timed_passes + 1;
             VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
             q.queryType = VK_QUERY_TYPE_TIMESTAMP;
             q.queryCount = max_queries_;
             CELKIT_VK_CHECK(vkCreateQueryPool(device, &q, nullptr, &queries_));
-            vkCmdResetQueryPool(cmd_, queries_, 0, max_queries_);
         }
+        begin_recording();
     } catch (...) {
         destroy();
         throw;
     }
+}
+
+void Recorder::begin_recording()
+{
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    CELKIT_VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
+    if (queries_) vkCmdResetQueryPool(cmd_, queries_, 0, max_queries_);
+    query_count_ = 0;
+    timed_names_.clear();
+    recording_ = true;
 }
 
 Recorder::~Recorder() { destroy(); }
@@ -56,7 +64,7 @@ Recorder::~Recorder() { destroy(); }
 void Recorder::destroy()
 {
     VkDevice device = context_.device();
-    if (cmd_ && !submitted_) vkEndCommandBuffer(cmd_);
+    if (cmd_ && recording_) vkEndCommandBuffer(cmd_);
     for (VkDescriptorPool p : descriptor_pools_) vkDestroyDescriptorPool(device, p, nullptr);
     descriptor_pools_.clear();
     if (queries_) vkDestroyQueryPool(device, queries_, nullptr);
@@ -99,9 +107,10 @@ void Recorder::sync_uses(std::span<const Use> uses)
         VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
         mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
         mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                           VK_ACCESS_TRANSFER_WRITE_BIT;
+                           VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
         const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-        vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+        vkCmdPipelineBarrier(cmd_, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &mb, 0, nullptr, 0,
+                             nullptr);
         written_.clear();
         read_.clear();
         ++barriers_;
@@ -159,6 +168,32 @@ VkDescriptorSet Recorder::allocate_set(VkDescriptorSetLayout layout)
 void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> bindings, const void* push,
                         std::size_t push_size, std::array<std::uint32_t, 3> groups, const char* pass_name)
 {
+    dispatch_impl(decl, bindings, push, push_size, groups, nullptr, 0, pass_name);
+}
+
+namespace {
+
+VkDeviceSize texel_bytes(VkFormat format)
+{
+    switch (format) {
+        case VK_FORMAT_R32G32B32A32_SFLOAT:
+            return 16;
+        case VK_FORMAT_R32G32_SFLOAT:
+        case VK_FORMAT_R16G16B16A16_SFLOAT:
+            return 8;
+        case VK_FORMAT_R8_UNORM:
+            return 1;
+        default:
+            return 4;  // R32F, RGBA8 and the like
+    }
+}
+
+}  // namespace
+
+void Recorder::dispatch_impl(const KernelDecl& decl, std::initializer_list<Binding> bindings, const void* push,
+                             std::size_t push_size, std::array<std::uint32_t, 3> groups, const Buffer* indirect,
+                             VkDeviceSize indirect_offset, const char* pass_name)
+{
     if (submitted_) throw Error("recorder: dispatch after submit");
     if (bindings.size() != decl.bindings.size())
         throw Error(std::string("kernel ") + decl.name + ": " + std::to_string(bindings.size()) +
@@ -172,7 +207,8 @@ void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> b
 
     const Kernel& kernel = context_.kernel(decl);
     std::vector<Use> uses;
-    uses.reserve(bindings.size());
+    uses.reserve(bindings.size() + 1);
+    std::uint64_t bytes_read = 0, bytes_written = 0;
     std::vector<VkDescriptorBufferInfo> buffer_infos(bindings.size());
     std::vector<VkDescriptorImageInfo> image_infos(bindings.size());
     std::vector<VkWriteDescriptorSet> descriptor_writes;
@@ -192,6 +228,9 @@ void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> b
                             std::to_string(span) + " bytes, over the device's maxStorageBufferRange of " +
                             std::to_string(context_.caps().max_storage_buffer_range));
             buffer_infos[i] = {b.buf->handle(), b.offset, b.range};
+            const VkDeviceSize moved = b.traffic == VK_WHOLE_SIZE ? span : b.traffic;
+            if (reads(b.access)) bytes_read += moved;
+            if (writes(b.access)) bytes_written += moved;
             w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             w.pBufferInfo = &buffer_infos[i];
             uses.push_back({b.buf->handle(), b.access});
@@ -201,6 +240,11 @@ void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> b
             if (sampled && !b.sampler) throw Error(std::string("kernel ") + decl.name + ": sampled binding needs a sampler");
             touch_image_layout(*b.image);
             image_infos[i] = {sampled ? b.sampler->handle() : VK_NULL_HANDLE, b.image->view(), VK_IMAGE_LAYOUT_GENERAL};
+            const VkDeviceSize moved = b.traffic == VK_WHOLE_SIZE
+                                           ? VkDeviceSize{b.image->width()} * b.image->height() * texel_bytes(b.image->format())
+                                           : b.traffic;
+            if (reads(b.access)) bytes_read += moved;
+            if (writes(b.access)) bytes_written += moved;
             w.descriptorType = sampled ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
             w.pImageInfo = &image_infos[i];
             uses.push_back({b.image->handle(), b.access});
@@ -211,6 +255,7 @@ void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> b
     vkUpdateDescriptorSets(context_.device(), static_cast<std::uint32_t>(descriptor_writes.size()),
                            descriptor_writes.data(), 0, nullptr);
 
+    if (indirect) uses.push_back({indirect->handle(), Access::read});
     sync_uses(uses);
 
     begin_pass();
@@ -218,8 +263,12 @@ void Recorder::dispatch(const KernelDecl& decl, std::initializer_list<Binding> b
     vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0, 1, &set, 0, nullptr);
     if (push_size)
         vkCmdPushConstants(cmd_, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, static_cast<std::uint32_t>(push_size), push);
-    vkCmdDispatch(cmd_, groups[0], groups[1], groups[2]);
+    if (indirect)
+        vkCmdDispatchIndirect(cmd_, indirect->handle(), indirect_offset);
+    else
+        vkCmdDispatch(cmd_, groups[0], groups[1], groups[2]);
     end_pass(pass_name);
+    context_.traffic().add_dispatch(bytes_read, bytes_written);
 }
 
 void Recorder::upload(const Buffer& dst, std::span<const std::byte> data, VkDeviceSize dst_offset)
@@ -235,6 +284,7 @@ void Recorder::upload(const Buffer& dst, std::span<const std::byte> data, VkDevi
     const VkBufferCopy region{0, dst_offset, data.size()};
     vkCmdCopyBuffer(cmd_, staging.handle(), dst.handle(), 1, &region);
     end_pass("upload");
+    context_.traffic().add_upload(data.size());
 }
 
 void Recorder::download(const Buffer& src, std::span<std::byte> dst, VkDeviceSize src_offset)
@@ -249,6 +299,7 @@ void Recorder::download(const Buffer& src, std::span<std::byte> dst, VkDeviceSiz
     vkCmdCopyBuffer(cmd_, src.handle(), staging.handle(), 1, &region);
     end_pass("download");
     readbacks_.push_back({staging_.size() - 1, dst});
+    context_.traffic().add_download(dst.size());
 }
 
 void Recorder::fill(const Buffer& dst, std::uint32_t value)
@@ -326,6 +377,32 @@ std::vector<PassTime> Recorder::submit()
 {
     if (submitted_) throw Error("recorder: submitted twice");
     submitted_ = true;
+    std::vector<PassTime> times = execute();
+    transients_.clear();
+    return times;
+}
+
+std::vector<PassTime> Recorder::flush()
+{
+    if (submitted_) throw Error("recorder: flush after submit");
+    std::vector<PassTime> times = execute();
+    CELKIT_VK_CHECK(vkResetFences(context_.device(), 1, &fence_));
+    CELKIT_VK_CHECK(vkResetCommandPool(context_.device(), pool_, 0));
+    for (VkDescriptorPool p : descriptor_pools_) CELKIT_VK_CHECK(vkResetDescriptorPool(context_.device(), p, 0));
+    if (!descriptor_pools_.empty()) {  // reuse the first pool, drop the others
+        for (std::size_t k = 1; k < descriptor_pools_.size(); ++k)
+            vkDestroyDescriptorPool(context_.device(), descriptor_pools_[k], nullptr);
+        descriptor_pools_.resize(1);
+    }
+    sets_in_pool_ = 0;
+    written_.clear();
+    read_.clear();
+    begin_recording();
+    return times;
+}
+
+std::vector<PassTime> Recorder::execute()
+{
     if (!readbacks_.empty()) {  // make the staging copies visible to the host after the fence
         VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
         mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
@@ -333,6 +410,7 @@ std::vector<PassTime> Recorder::submit()
         vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr,
                              0, nullptr);
     }
+    recording_ = false;
     CELKIT_VK_CHECK(vkEndCommandBuffer(cmd_));
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
@@ -341,6 +419,8 @@ std::vector<PassTime> Recorder::submit()
         std::lock_guard lock(context_.queue_mutex());
         CELKIT_VK_CHECK(vkQueueSubmit(context_.queue(), 1, &submit, fence_));
     }
+    ++submits_;
+    context_.traffic().add_submit();
     CELKIT_VK_CHECK(vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
 
     for (const Readback& r : readbacks_) {
@@ -350,7 +430,6 @@ std::vector<PassTime> Recorder::submit()
     }
     readbacks_.clear();
     staging_.clear();
-    transients_.clear();
 
     std::vector<PassTime> times;
     if (queries_ && query_count_ > 1) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "celkit/gpu/check.hpp"
+#include "celkit/gpu/traffic.hpp"
 
 namespace celkit::gpu {
 
@@ -87,6 +88,8 @@ public:
     std::uint32_t device_index() const { return device_index_; }
     const DeviceCaps& caps() const { return caps_; }
     Allocator& allocator() { return *allocator_; }
+    // Dispatches, submits and bytes recorded on this context (gpu/traffic.hpp).
+    TrafficCounters& traffic() { return traffic_; }
 
     const std::vector<DeviceInfo>& devices() const { return devices_; }
     bool validation_enabled() const { return validation_; }
@@ -127,6 +130,7 @@ private:
     std::mutex kernel_mutex_;
     std::unordered_map<const KernelDecl*, std::unique_ptr<Kernel>> kernels_;
     std::atomic<std::uint32_t> validation_errors_{0};
+    TrafficCounters traffic_;
     mutable std::mutex message_mutex_;
     std::string last_message_;
 };

@@ -1,7 +1,9 @@
 // Records a frame's passes (dispatches, uploads, readbacks) into one command buffer, inserts a barrier
 // only where a pass depends on an earlier one (read-after-write, write-after-write, write-after-read
 // on the same buffer or image), submits once, waits on a fence and reports per-pass GPU times from
-// timestamps when the device has them.
+// timestamps when the device has them. flush() submits what is recorded and goes on recording in the
+// same recorder (a solver that must read a scalar back mid-frame), so callers never hand recorders
+// around. Every dispatch, submit and copy is counted in the context's traffic counters (traffic.hpp).
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -36,6 +38,14 @@ struct Binding {
     }
     static Binding storage_image(Image2D& i, Access a) { return {nullptr, &i, nullptr, a, 0, 0}; }
     static Binding sampled_image(Image2D& i, const Sampler& s) { return {nullptr, &i, &s, Access::read, 0, 0}; }
+    // The bytes the dispatch moves through this binding, for the traffic model, when it touches only
+    // part of what is bound (default: the bound range, twice for read_write).
+    Binding moving(VkDeviceSize bytes) const
+    {
+        Binding b = *this;
+        b.traffic = bytes;
+        return b;
+    }
 
     const Buffer* buf;
     Image2D* image;
@@ -43,6 +53,7 @@ struct Binding {
     Access access;
     VkDeviceSize offset;
     VkDeviceSize range;
+    VkDeviceSize traffic = VK_WHOLE_SIZE;
 };
 
 struct PassTime {
@@ -67,6 +78,17 @@ public:
     {
         static_assert(std::is_trivially_copyable_v<Push>);
         dispatch(kernel, bindings, &push, sizeof(Push), groups, pass_name);
+    }
+
+    // As dispatch(), with the workgroup counts read on the device from `args` at `offset` (a
+    // VkDispatchIndirectCommand written by an earlier pass; zero counts skip the work). `args` needs
+    // VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT.
+    template <typename Push>
+    void dispatch_indirect(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const Push& push,
+                           const Buffer& args, VkDeviceSize offset, const char* pass_name)
+    {
+        static_assert(std::is_trivially_copyable_v<Push>);
+        dispatch_impl(kernel, bindings, &push, sizeof(Push), {1, 1, 1}, &args, offset, pass_name);
     }
 
     // Host data -> buffer through a staging buffer owned by the recorder until submit().
@@ -96,6 +118,9 @@ public:
 
     // Ends recording, submits once, waits, completes downloads; returns one entry per timed pass.
     std::vector<PassTime> submit();
+    // submit(), then recording goes on in this recorder (transients stay alive until the final submit).
+    std::vector<PassTime> flush();
+    std::size_t submits() const { return submits_; }
     std::size_t barrier_count() const { return barriers_; }
 
 private:
@@ -104,6 +129,11 @@ private:
         Access access;
     };
     void destroy();
+    void begin_recording();
+    std::vector<PassTime> execute();
+    void dispatch_impl(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const void* push,
+                       std::size_t push_size, std::array<std::uint32_t, 3> groups, const Buffer* indirect,
+                       VkDeviceSize indirect_offset, const char* pass_name);
     void sync(std::initializer_list<Use> uses);
     void sync_uses(std::span<const Use> uses);
     void begin_pass();
@@ -131,7 +161,9 @@ private:
     std::unordered_set<const void*> written_;  // resources written since the last barrier
     std::unordered_set<const void*> read_;     // resources read since the last barrier
     std::size_t barriers_ = 0;
+    std::size_t submits_ = 0;
     bool submitted_ = false;
+    bool recording_ = false;
 };
 
 }  // namespace celkit::gpu
