@@ -33,6 +33,8 @@ set(CELKIT_OPS_SOURCES
   src/ops/log_filter_gpu.cpp
   src/ops/laplace_problem.cpp
   src/ops/laplace_cpu.cpp
+  src/ops/laplace_kernels.cpp
+  src/ops/laplace_multigrid.cpp
   src/ops/laplace_gpu.cpp
   src/ops/distance_cpu.cpp
   src/ops/distance_gpu.cpp
@@ -74,7 +76,8 @@ set(CELKIT_PIPELINE_SOURCES
 )
 
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})
-target_include_directories(celkit PUBLIC include PRIVATE src)
+# shaders/: the .glsl headers shared with C++ (laplace_modes.glsl).
+target_include_directories(celkit PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(celkit
   PUBLIC Vulkan::Vulkan
   PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json

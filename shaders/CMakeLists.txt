@@ -8,29 +8,31 @@ celkit_add_shaders(celkit_shaders
   log_negative_mask.comp
   segment_outline_inputs.comp
   copy_vec4.comp
+  noop.comp
   distance_columns.comp
   distance_rows.comp
   distance_jfa.comp
   distance_signed.comp
-  laplace_setup.comp
-  laplace_unpad.comp
-  laplace_aggregate.comp
-  laplace_attach.comp
-  laplace_coarsen.comp
-  laplace_rbgs.comp
-  laplace_jacobi.comp
-  laplace_prolong.comp
+laplace_pack.comp
+  laplace_pweights0.comp
+  laplace_pweights9.comp
+  laplace_galerkin0.comp
+  laplace_galerkin9.comp
+  laplace_coarse.comp
+  laplace_smooth0.comp
+  laplace_smooth9.comp
+  laplace_residual0.comp
+  laplace_residual0_f64.comp
+  laplace_residual0_x64.comp
+  laplace_residual9.comp
   laplace_restrict.comp
-  laplace_coarse_solve.comp
-  laplace_residual.comp
-  laplace_residual_f64.comp
-  laplace_residual_x64.comp
-  laplace_apply.comp
-  laplace_dot.comp
+  laplace_prolong.comp
+  laplace_apply0.comp
   laplace_update.comp
-  laplace_add.comp
   laplace_refine.comp
   laplace_scalars.comp
+  laplace_jacobi0.comp
+  laplace_unpad.comp
   texture_sample.comp
   composite.comp
   normals_complete.comp

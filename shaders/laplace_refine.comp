@@ -1,9 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The fp64 solution of mixed-precision iterative refinement (e is 0 where not free):
-//   mode 0: x64 = x (every cell: Dirichlet values included)
-//   mode 1: x64 += e
-//   mode 2: x = float(x64)
+//   VectorMode_x64_copy: x64 = x (every cell: Dirichlet values included)
+//   VectorMode_x64_add:  x64 += e
+//   VectorMode_x64_round: x = float(x64)
 #include "laplace_common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer E { vec4 e[]; };
@@ -20,8 +20,8 @@ void main()
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
             const int k = c * plane + row + q;
-            if (pc.mode == 0) x64[k] = dvec4(xv[k]);
-            else if (pc.mode == 1) x64[k] += dvec4(e[k]);
+            if (pc.mode == VectorMode_x64_copy) x64[k] = dvec4(xv[k]);
+            else if (pc.mode == VectorMode_x64_add) x64[k] += dvec4(e[k]);
             else xv[k] = vec4(x64[k]);
         }
 }

@@ -1,40 +1,35 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The fine residual (laplace_residual.comp, mode 0) restricted to the next coarser level, P^T r: each
-// coarse cell sums the residuals of the fine cells whose parent it is (laplace_attach.comp): the
-// cells of its block and orphans of the ring around it. pc.width/height: fine grid. One invocation per
-// padded coarse cell (padding: 0).
+// b_coarse = P^T s: each coarse cell (I, J) sums the residual s of the fine cells whose prolongation
+// weights reach it, the 3 x 3 fine cells around (2I, 2J), times those weights (laplace_pweights*.comp).
+// One invocation per padded coarse cell (padding: 0).
 #include "laplace_common.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer R { float r[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Parent { int parent[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer CoarseB { float bc[]; };
-
-float acc[4] = float[4](0.0, 0.0, 0.0, 0.0);
-
-void gather(int x, int y, int ci, int s)
-{
-    if (x < 0 || y < 0 || x >= pc.width || y >= pc.height) return;
-    const int i = cell_index(x, y, pc.width);
-    if (parent[i] != ci) return;
-    [[unroll]] for (int c = 0; c < 4; ++c)
-        if (c < pc.channels) acc[c] += r[c * s + i];
-}
+layout(std430, set = 0, binding = 0) readonly buffer S { float s[]; };
+layout(std430, set = 0, binding = 1) readonly buffer P { uvec2 pw[]; };
+layout(std430, set = 0, binding = 2) writeonly buffer BC { float bc[]; };
 
 void main()
 {
     const int cx = int(gl_GlobalInvocationID.x), cy = int(gl_GlobalInvocationID.y);
-    if (cx >= 4 * quads_per_row(pc.coarse_width) || cy >= pc.coarse_height) return;
-    const int s = plane_cells(pc.width, pc.height), cs = plane_cells(pc.coarse_width, pc.coarse_height);
-    const int ci = cell_index(cx, cy, pc.coarse_width);
-    if (cx < pc.coarse_width) {
-        const int x0 = 2 * cx, y0 = 2 * cy;
-        for (int k = 0; k < 4; ++k) gather(x0 + (k & 1), y0 + (k >> 1), ci, s);
-        for (int k = 0; k < 2; ++k) {
-            gather(x0 - 1, y0 + k, ci, s);
-            gather(x0 + 2, y0 + k, ci, s);
-            gather(x0 + k, y0 - 1, ci, s);
-            gather(x0 + k, y0 + 2, ci, s);
+    if (cx >= 4 * quads_per_row(pc.cwidth) || cy >= pc.cheight) return;
+    const int fs = plane_cells(pc.width, pc.height), cs = plane_cells(pc.cwidth, pc.cheight);
+    const int ci = cell_index(cx, cy, pc.cwidth);
+    float acc[4] = float[4](0.0, 0.0, 0.0, 0.0);
+    if (cx < pc.cwidth) {
+        for (int dy = -1; dy <= 1; ++dy) {
+            const int fy = 2 * cy + dy;
+            if (fy < 0 || fy >= pc.height) continue;
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int fx = 2 * cx + dx;
+                if (fx < 0 || fx >= pc.width) continue;
+                const int fi = cell_index(fx, fy, pc.width);
+                const int corner = (cx - (fx >> 1)) + 2 * (cy - (fy >> 1));  // 0..3 by construction
+                const float w = unpack_pweights(pw[fi])[corner];
+                if (w == 0.0) continue;
+                [[unroll]] for (int c = 0; c < 4; ++c)
+                    if (c < pc.channels) acc[c] += w * s[c * fs + fi];
+            }
         }
     }
     [[unroll]] for (int c = 0; c < 4; ++c)

@@ -14,6 +14,7 @@
 
 layout(local_size_x = 256) in;
 
+#include "laplace_modes.glsl"
 #include "laplace_state.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Partials { vec4 partials[]; };
@@ -48,25 +49,25 @@ void main()
         s1 += sum_b[s];
     }
     bvec4 used = bvec4(pc.channels > 0, pc.channels > 1, pc.channels > 2, pc.channels > 3);
-    if (pc.mode == 0) {
+    if (pc.mode == ScalarsMode_cnorm) {
         state.cnorm = s0;
-    } else if (pc.mode == 1) {
+    } else if (pc.mode == ScalarsMode_rr0) {
         state.rr0 = s0;
         state.rr = s0;
-    } else if (pc.mode == 2) {
+    } else if (pc.mode == ScalarsMode_init) {
         state.rr = s0;
         state.rz = s1;
         const vec4 base = mix(state.cnorm, vec4(1.0), equal(state.cnorm, vec4(0.0)));
         state.threshold = max(pc.tol2 * base, pc.floor2 * state.rr0);
         state.running = uvec4(used) * uvec4(greaterThan(s0, state.threshold)) * uint(pc.max_iterations > 0);
         state.counters = uvec4(0);
-    } else if (pc.mode == 3) {
+    } else if (pc.mode == ScalarsMode_alpha) {
         const bvec4 ok = bvec4(state.running);
         vec4 alpha = vec4(0.0);
         for (int c = 0; c < 4; ++c)
             if (ok[c] && s0[c] > 0.0) alpha[c] = state.rz[c] / s0[c];
         state.alpha = alpha;
-    } else if (pc.mode == 4) {
+    } else if (pc.mode == ScalarsMode_beta) {
         const bool any_running = any(bvec4(state.running));
         vec4 beta = vec4(0.0);
         for (int c = 0; c < 4; ++c)

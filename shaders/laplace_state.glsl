@@ -1,4 +1,4 @@
-// The scalar state of the GPU conjugate-gradient iteration (LaplaceState in kernels.hpp).
+// The scalar state of the GPU conjugate-gradient iteration (LaplaceState in laplace_kernels.hpp).
 struct LaplaceState {
     vec4 rz;         // r . z of the current conjugate-gradient iteration, per channel
     vec4 alpha, beta;

@@ -1,14 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Conjugate-gradient vector updates on level 0, per channel with the scalars of the state buffer
-// (vectors are 0 at cells that are not free, so no mask is needed):
-//   mode 0: e += alpha p, r -= alpha q   (a = p, b = q, e, r)
-//   mode 1: p = z + beta p               (a = z, e = p; b and r unused)
-//   mode 2: p = z                        (first iteration)
+// Vector updates on level 0, per channel with the scalars of the state buffer (vectors are 0 at cells
+// that are not free, so no mask is needed):
+//   VectorMode_p_first:   e = a              (p = z, the first direction)
+//   VectorMode_p_update:  e = a + beta e     (p = z + beta p)
+//   VectorMode_cg_update: e += alpha a, r -= alpha b   (a = p, b = q)
+//   VectorMode_add:       e += a             (x += correction)
 #include "laplace_common.glsl"
+#include "laplace_state.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer State { LaplaceState state; };
-layout(std430, set = 0, binding = 1) readonly buffer A { vec4 a[]; };
+layout(std430, set = 0, binding = 1) readonly buffer Av { vec4 av[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Bv { vec4 bv[]; };
 layout(std430, set = 0, binding = 3) buffer E { vec4 e[]; };
 layout(std430, set = 0, binding = 4) buffer R { vec4 r[]; };
@@ -23,14 +25,16 @@ void main()
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
             const int k = c * plane + row + q;
-            if (pc.mode == 0) {
+            if (pc.mode == VectorMode_p_first) {
+                e[k] = av[k];
+            } else if (pc.mode == VectorMode_p_update) {
+                e[k] = av[k] + state.beta[c] * e[k];
+            } else if (pc.mode == VectorMode_cg_update) {
                 const float alpha = state.alpha[c];
-                e[k] += alpha * a[k];
+                e[k] += alpha * av[k];
                 r[k] -= alpha * bv[k];
-            } else if (pc.mode == 1) {
-                e[k] = a[k] + state.beta[c] * e[k];
             } else {
-                e[k] = a[k];
+                e[k] += av[k];
             }
         }
     }

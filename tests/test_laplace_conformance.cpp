@@ -151,14 +151,12 @@ TEST_F(LaplaceGpu, MixedPrecisionReachesTighterTolerance)
     EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-5);
 }
 
-TEST_F(LaplaceGpu, JacobiSmootherAndSweepCounts)
+TEST_F(LaplaceGpu, SweepCounts)
 {
     const LaplaceProblem p = cartoon_problem(120, 81, 1, 11);
     const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
-    for (auto [smoother, pre, post] :
-         {std::tuple{ops::Smoother::jacobi, 2, 2}, std::tuple{ops::Smoother::red_black_gauss_seidel, 2, 1}}) {
+    for (auto [pre, post] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{3, 3}}) {
         LaplaceParams params;
-        params.smoother = smoother;
         params.pre_smooth = pre;
         params.post_smooth = post;
         const auto mg = ops::solve_laplace_gpu(p, params, context());
@@ -289,7 +287,7 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
     auto rec = std::make_unique<gpu::Recorder>(context());
     gpu::upload(*rec, weights, p.weights);
     gpu::upload(*rec, solution, sentinel);
-    const ops::LaplaceReport report = ops::solve_laplace_gpu(pattern, {}, rec, {&weights, nullptr, &solution});
+    const ops::LaplaceReport report = ops::solve_laplace_gpu(pattern, {}, *rec, {&weights, nullptr, &solution});
     ImageF got;
     gpu::download(*rec, solution, got);
     rec->submit();
@@ -307,7 +305,7 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
     gpu::GpuImage initial(context(), w, h, 3);
     rec = std::make_unique<gpu::Recorder>(context());
     gpu::upload(*rec, initial, host.solution);
-    const ops::LaplaceReport warm = ops::solve_laplace_gpu(pattern, {}, rec, {&weights, &initial, &solution});
+    const ops::LaplaceReport warm = ops::solve_laplace_gpu(pattern, {}, *rec, {&weights, &initial, &solution});
     gpu::download(*rec, solution, got);
     rec->submit();
     EXPECT_LE(warm.iterations, 1);
@@ -321,7 +319,7 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
     gpu::GpuImage one(context(), w, h, 1);
     rec = std::make_unique<gpu::Recorder>(context());
     gpu::upload(*rec, one, ImageF(w, h, 1, 1.0f));
-    EXPECT_TRUE(ops::solve_laplace_gpu(only, {}, rec, {nullptr, nullptr, &one}).converged);
+    EXPECT_TRUE(ops::solve_laplace_gpu(only, {}, *rec, {nullptr, nullptr, &one}).converged);
     gpu::download(*rec, one, got);
     rec->submit();
     for (int y = 0; y < h; ++y)
@@ -329,8 +327,8 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
     // Refused: a solution image of the wrong size, weights with one channel.
     gpu::GpuImage small(context(), w - 1, h, 4);
     rec = std::make_unique<gpu::Recorder>(context());
-    EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, rec, {&weights, nullptr, &small}), InvalidArgument);
-    EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, rec, {&one, nullptr, &solution}), InvalidArgument);
+    EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, *rec, {&weights, nullptr, &small}), InvalidArgument);
+    EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, *rec, {&one, nullptr, &solution}), InvalidArgument);
 }
 
 TEST_F(LaplaceGpu, TightToleranceWithoutFloat64IsRefusedOrMet)

@@ -1,13 +1,16 @@
 // `celkit bench laplace`: the Laplace solvers side by side on a cartoon-like domain (overlapping
 // regions in depth order; silhouette pixels Dirichlet with the 2D outward normal as in Lumo, occluded
 // borders cut, background outside; 2 channels like a normal field): Eigen direct, Eigen CG, GPU
-// Jacobi (capped), GPU multigrid cold and warm (from the previous frame's solution, the regions moved
-// by one pixel). Medians of --repeat runs; the device's copy bandwidth (a compute copy kernel) from
-// the same run is the yardstick for the full-resolution passes.
+// Jacobi (capped), GPU multigrid cold, with the hierarchy cached (same operator, new values: the second
+// channel, a light change) and warm (from the previous frame's solution, the regions moved by one
+// pixel). Medians of --repeat runs. The traffic model (bench_model.hpp) prints each GPU solve's
+// dispatches, submits and bytes with its modelled time here and on an H100-class card; the device's
+// copy bandwidth from the same run is the yardstick for the full-resolution passes.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -16,6 +19,7 @@
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/laplace.hpp"
+#include "bench_model.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -78,6 +82,15 @@ struct Row {
     int iterations = 0;
     double residual = 0.0;
     bool converged = false;
+    bool gpu = false;
+    gpu::TrafficSnapshot traffic;  // of the last run
+};
+
+// Per pass name: total GPU ms and bytes over one solve, and how many dispatches.
+struct PassSum {
+    double ms = 0.0;
+    double bytes = 0.0;
+    int count = 0;
 };
 
 }  // namespace
@@ -95,111 +108,87 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
         const auto gauged = ops::apply_gauge(frame0, nullptr);
         std::printf("\n%dx%d: %d free pixels, %d gauge components\n", w, h, gauged.free_pixels,
                     gauged.gauge_components);
-
-        // Copy bandwidth, 16 bytes per cell: vkCmdCopyBuffer, and the compute copy kernel that is the
-        // yardstick for the solver's passes (same access pattern: one vec4 per invocation).
-        const VkDeviceSize bytes = VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 16;
-        std::vector<double> copy_ms, kernel_ms;
-        {
-            const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-            gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local),
-                b(context, bytes, usage, gpu::MemoryUsage::device_local);
-            const auto count = static_cast<std::uint32_t>(bytes / 16), row = 4096u;
-            const gpu::kernels::CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
-            for (int r = 0; r < repeat + 1; ++r) {
-                gpu::Recorder rec(context);
-                rec.fill(a, 0);
-                rec.copy(a, 0, b, 0, bytes);
-                rec.dispatch(gpu::kernels::copy_vec4,
-                             {gpu::Binding::buffer(a, gpu::Access::read), gpu::Binding::buffer(b, gpu::Access::write)},
-                             push, gpu::groups_for(gpu::kernels::copy_vec4, row, (count + row - 1) / row), "copy_vec4");
-                const auto t = rec.submit();
-                if (r > 0 && t.size() == 3) {
-                    copy_ms.push_back(t[1].gpu_ms);
-                    kernel_ms.push_back(t[2].gpu_ms);
-                }
-            }
-        }
-        auto gbs_of = [&](const std::vector<double>& ms) {
-            return ms.empty() ? 0.0 : 2.0 * static_cast<double>(bytes) / (median(ms) * 1e6);
-        };
-        const double copy_gbs = gbs_of(kernel_ms), transfer_gbs = gbs_of(copy_ms);
+        const MeasuredDevice device = measure_device(context, VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 16, repeat);
 
         std::vector<Row> rows;
-        auto measure = [&](const std::string& name, const std::function<ops::LaplaceResult()>& solve) {
+        auto measure = [&](const std::string& name, bool on_gpu, const std::function<ops::LaplaceResult()>& solve) {
             std::vector<double> ms;
             ops::LaplaceResult last;
+            gpu::TrafficSnapshot traffic;
             for (int r = 0; r < repeat; ++r) {
+                const gpu::TrafficSnapshot before = context.traffic().snapshot();
                 const auto t0 = std::chrono::steady_clock::now();
                 last = solve();
                 ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                traffic = context.traffic().snapshot() - before;
             }
-            rows.push_back(
-                {name, median(ms), last.report.iterations, last.report.relative_residual, last.report.converged});
+            rows.push_back({name, median(ms), last.report.iterations, last.report.relative_residual, last.report.converged,
+                            on_gpu, traffic});
             std::fflush(stdout);
         };
-        std::map<std::string, std::vector<double>> pass_ms;
+        std::map<std::string, std::vector<PassSum>> passes;  // per pass name, one entry per cold run
         ops::LaplaceResult cold;
         if (wants("multigrid")) {
-            measure("gpu multigrid (cold)", [&] {
+            measure("gpu multigrid (cold)", true, [&] {
                 std::vector<gpu::PassTime> times;
                 cold = ops::solve_laplace_gpu(frame0, {}, context, &times);
-                std::map<std::string, double> sum;
-                for (const auto& t : times) sum[t.name] += t.gpu_ms;
-                for (const auto& [n, v] : sum) pass_ms[n].push_back(v);
-                pass_ms["#cycles"].push_back(cold.report.iterations);
+                std::map<std::string, PassSum> sum;
+                for (const auto& t : times) {
+                    PassSum& s = sum[t.name];
+                    s.ms += t.gpu_ms;
+                    s.bytes += static_cast<double>(t.bytes);
+                    ++s.count;
+                }
+                for (const auto& [n, v] : sum) passes[n].push_back(v);
                 return cold;
             });
-            measure("gpu multigrid (warm)",
+            ops::LaplaceGpuCache cache;
+            (void)ops::solve_laplace_gpu(frame0, {}, context, nullptr, &cache);
+            ops::LaplaceProblem relit = frame0;  // same operator, new Dirichlet values
+            for (float& v : relit.values.data()) v = -v;
+            measure("gpu multigrid (cached)", true, [&] { return ops::solve_laplace_gpu(relit, {}, context, nullptr, &cache); });
+            measure("gpu multigrid (warm)", true,
                     [&] { return ops::solve_laplace_gpu(frame1, {.initial = &cold.solution}, context); });
         }
         if (wants("jacobi"))
-            measure("gpu jacobi (capped 2000)", [&] {
+            measure("gpu jacobi (capped 2000)", true, [&] {
                 return ops::solve_laplace_gpu(frame0, {.method = ops::LaplaceMethod::jacobi, .max_iterations = 2000},
                                               context);
             });
         if (wants("direct"))
-            measure("eigen direct (LDLT)",
+            measure("eigen direct (LDLT)", false,
                     [&] { return ops::solve_laplace_cpu(frame0, {.method = ops::LaplaceMethod::direct}); });
         if (wants("cg"))
-            measure("eigen cg (capped 2000)", [&] {
+            measure("eigen cg (capped 2000)", false, [&] {
                 return ops::solve_laplace_cpu(frame0, {.method = ops::LaplaceMethod::cg, .max_iterations = 2000});
             });
 
-        const double ref = rows.empty() ? 1.0 : rows.front().ms;
-        std::printf("%-26s %12s %8s %12s %10s %14s\n", "method", "time ms", "iters", "residual", "converged",
-                    "time / mg cold");
+        double direct_ms = 0.0;
         for (const Row& r : rows)
-            std::printf("%-26s %12.1f %8d %12.2e %10s %13.1fx\n", r.name.c_str(), r.ms, r.iterations, r.residual,
-                        r.converged ? "yes" : "no", r.ms / ref);
-        if (!pass_ms.empty() && caps.timestamps) {
-            const double cycles = std::max(1.0, median(pass_ms["#cycles"]));
-            std::printf(
-                "multigrid GPU time by pass (cold, median, per solve); copy bandwidth: %.1f GB/s by the copy "
-                "kernel (the yardstick below), %.1f GB/s by vkCmdCopyBuffer\n",
-                copy_gbs, transfer_gbs);
-            const double n = static_cast<double>(w) * h;
-            // Bytes a pass must move at least (2 channels, 4 B per value): the five coefficient
-            // planes (20 B per cell) and each vector it reads or writes once; a red-black half sweep
-            // stores half of x.
-            const std::map<std::string, double> pass_bytes{{"mg_smooth_l0", n * (20 + 2 * (4 + 4 + 2))},
-                                                           {"pcg_apply", n * (20 + 2 * 8)},
-                                                           {"mg_residual_l0", n * (20 + 2 * 12)}};
-            for (const auto& [name, v] : pass_ms) {
-                if (name[0] == '#') continue;
-                const double ms = median(v);
-                std::printf("  %-18s %10.2f ms", name.c_str(), ms);
-                const auto it = pass_bytes.find(name);
-                if (it != pass_bytes.end() && ms > 0.0) {
-                    // mg_smooth_l0 runs 2 (pre + post) x sweeps x 2 half sweeps per cycle, the others once.
-                    const ops::LaplaceParams defaults;
-                    const double per_cycle =
-                        name == "mg_smooth_l0" ? 2.0 * (defaults.pre_smooth + defaults.post_smooth) : 1.0;
-                    const double per_pass = ms / (cycles * per_cycle);
-                    const double gbs = it->second / (per_pass * 1e6);
-                    std::printf("  %.2f ms/pass, %.1f GB/s = %.0f%% of copy", per_pass, gbs, 100.0 * gbs / copy_gbs);
-                }
+            if (r.name.rfind("eigen direct", 0) == 0) direct_ms = r.ms;
+        std::printf("%-26s %12s %8s %12s %10s %14s\n", "method", "time ms", "iters", "residual", "converged",
+                    direct_ms > 0.0 ? "time / direct" : "");
+        for (const Row& r : rows) {
+            std::printf("%-26s %12.1f %8d %12.2e %10s", r.name.c_str(), r.ms, r.iterations, r.residual, r.converged ? "yes" : "no");
+            if (direct_ms > 0.0) std::printf(" %13.2fx", r.ms / direct_ms);
+            std::printf("\n");
+        }
+        std::printf("\ncopy bandwidth %.1f GB/s (compute copy kernel; vkCmdCopyBuffer %.1f GB/s), %.1f us per dependent "
+                    "dispatch; model = bytes / bandwidth + dispatches x overhead\n",
+                    device.model.bandwidth_gbs, device.transfer_gbs, device.model.dispatch_us);
+        print_traffic_header();
+        for (const Row& r : rows)
+            if (r.gpu) print_traffic_row(r.name, r.traffic, r.ms, device.model);
+        if (!passes.empty() && caps.timestamps) {
+            std::printf("multigrid GPU time by pass (cold, medians per solve)\n%-20s %10s %8s %10s %10s %8s\n", "pass",
+                        "ms", "count", "MB", "GB/s", "of copy");
+            for (const auto& [name, runs] : passes) {
+                std::vector<double> ms, mb;
+                for (const PassSum& p : runs) ms.push_back(p.ms), mb.push_back(p.bytes / 1e6);
+                const double t = median(ms), m = median(mb);
+                const double gbs = t > 0.0 ? m / t : 0.0;  // MB / ms = GB/s
+                std::printf("%-20s %10.2f %8d %10.1f", name.c_str(), t, runs.front().count, m);
+                if (m > 0.0) std::printf(" %10.2f %7.0f%%", gbs, 100.0 * gbs / device.model.bandwidth_gbs);
                 std::printf("\n");
             }
         }

@@ -8,25 +8,6 @@
 #include "celkit/shaders/distance_rows.spv.h"
 #include "celkit/shaders/distance_signed.spv.h"
 #include "celkit/shaders/conv_rows.spv.h"
-#include "celkit/shaders/laplace_add.spv.h"
-#include "celkit/shaders/laplace_aggregate.spv.h"
-#include "celkit/shaders/laplace_attach.spv.h"
-#include "celkit/shaders/laplace_apply.spv.h"
-#include "celkit/shaders/laplace_coarse_solve.spv.h"
-#include "celkit/shaders/laplace_coarsen.spv.h"
-#include "celkit/shaders/laplace_dot.spv.h"
-#include "celkit/shaders/laplace_jacobi.spv.h"
-#include "celkit/shaders/laplace_prolong.spv.h"
-#include "celkit/shaders/laplace_rbgs.spv.h"
-#include "celkit/shaders/laplace_refine.spv.h"
-#include "celkit/shaders/laplace_residual.spv.h"
-#include "celkit/shaders/laplace_residual_f64.spv.h"
-#include "celkit/shaders/laplace_residual_x64.spv.h"
-#include "celkit/shaders/laplace_restrict.spv.h"
-#include "celkit/shaders/laplace_scalars.spv.h"
-#include "celkit/shaders/laplace_setup.spv.h"
-#include "celkit/shaders/laplace_unpad.spv.h"
-#include "celkit/shaders/laplace_update.spv.h"
 #include "celkit/shaders/log_cols.spv.h"
 #include "celkit/shaders/log_negative_mask.spv.h"
 #include "celkit/shaders/log_rows.spv.h"
@@ -77,34 +58,6 @@ const KernelDecl distance_rows{"distance_rows", celkit_spirv_distance_rows, {B, 
 const KernelDecl distance_jfa{"distance_jfa", celkit_spirv_distance_jfa, {B, B, B, B, B}, sizeof(JfaPush), {8, 8, 1}};
 const KernelDecl distance_signed{"distance_signed", celkit_spirv_distance_signed, {B, B, B, B, B}, sizeof(DistancePush), {8, 8, 1}};
 
-// Laplace quad kernels: 8 x 8 lanes, each over kLaplaceBlock quads (4 cells) of a row, so a workgroup
-// covers 128 x 8 cells; the setup-time kernels one (padded) cell per lane, 64 along x. The dot-product
-// kernels' workgroup sums assume at most 64 lanes (laplace_reduce.glsl).
-namespace {
-constexpr std::uint32_t kLaplacePush = sizeof(LaplacePush);
-constexpr std::array<std::uint32_t, 3> kRow{64, 1, 1};
-constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
-}  // namespace
-const KernelDecl laplace_setup{"laplace_setup", celkit_spirv_laplace_setup, {B, B, B, B, B, B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_unpad{"laplace_unpad", celkit_spirv_laplace_unpad, {B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_aggregate{"laplace_aggregate", celkit_spirv_laplace_aggregate, {B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_attach{"laplace_attach", celkit_spirv_laplace_attach, {B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_coarsen{"laplace_coarsen", celkit_spirv_laplace_coarsen, {B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_restrict{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B}, kLaplacePush, kRow};
-const KernelDecl laplace_coarse_solve{"laplace_coarse_solve", celkit_spirv_laplace_coarse_solve, {B, B, B}, kLaplacePush,
-                                      {static_cast<std::uint32_t>(kLaplaceCoarseCells), 1, 1}};
-const KernelDecl laplace_rbgs{"laplace_rbgs", celkit_spirv_laplace_rbgs, {B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_jacobi{"laplace_jacobi", celkit_spirv_laplace_jacobi, {B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_prolong{"laplace_prolong", celkit_spirv_laplace_prolong, {B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_residual{"laplace_residual", celkit_spirv_laplace_residual, {B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_residual_f64{"laplace_residual_f64", celkit_spirv_laplace_residual_f64, {B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_residual_x64{"laplace_residual_x64", celkit_spirv_laplace_residual_x64, {B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_apply{"laplace_apply", celkit_spirv_laplace_apply, {B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_dot{"laplace_dot", celkit_spirv_laplace_dot, {B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_update{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_add{"laplace_add", celkit_spirv_laplace_add, {B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_refine{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kLaplacePush, kTile};
-const KernelDecl laplace_scalars{"laplace_scalars", celkit_spirv_laplace_scalars, {B, B}, sizeof(LaplaceScalarsPush), {256, 1, 1}};
 
 // Texture sampling: 8 x 8 lanes of kTextureSampleBlock pixels each, a 32 x 8 tile (on lavapipe within
 // noise of 16 x 4 and of 4-row column blocks; blocks of 8 pixels were slower).

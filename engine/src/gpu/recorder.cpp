@@ -56,6 +56,7 @@ void Recorder::begin_recording()
     if (queries_) vkCmdResetQueryPool(cmd_, queries_, 0, max_queries_);
     query_count_ = 0;
     timed_names_.clear();
+    timed_bytes_.clear();
     recording_ = true;
 }
 
@@ -129,13 +130,15 @@ void Recorder::begin_pass()
     }
 }
 
-void Recorder::end_pass(const char* name)
+void Recorder::end_pass(const char* name, std::uint64_t bytes)
 {
     if (!queries_) {
         timed_names_.emplace_back(name);
+        timed_bytes_.push_back(bytes);
     } else if (query_count_ < max_queries_) {
         vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, query_count_++);
         timed_names_.emplace_back(name);
+        timed_bytes_.push_back(bytes);
     }
 }
 
@@ -267,7 +270,7 @@ void Recorder::dispatch_impl(const KernelDecl& decl, std::initializer_list<Bindi
         vkCmdDispatchIndirect(cmd_, indirect->handle(), indirect_offset);
     else
         vkCmdDispatch(cmd_, groups[0], groups[1], groups[2]);
-    end_pass(pass_name);
+    end_pass(pass_name, bytes_read + bytes_written);
     context_.traffic().add_dispatch(bytes_read, bytes_written);
 }
 
@@ -442,10 +445,10 @@ std::vector<PassTime> Recorder::execute()
         const double ns = context_.caps().timestamp_period_ns;
         for (std::uint32_t i = 1; i < query_count_; ++i) {
             const std::uint64_t dt = ((ticks[i] & mask) - (ticks[i - 1] & mask)) & mask;  // wrap-safe
-            times.push_back({timed_names_[i - 1], static_cast<double>(dt) * ns * 1e-6});
+            times.push_back({timed_names_[i - 1], static_cast<double>(dt) * ns * 1e-6, timed_bytes_[i - 1]});
         }
     } else {
-        for (const std::string& n : timed_names_) times.push_back({n, -1.0});
+        for (std::size_t i = 0; i < timed_names_.size(); ++i) times.push_back({timed_names_[i], -1.0, timed_bytes_[i]});
     }
     return times;
 }

@@ -36,15 +36,19 @@ std::string number_text(float v)
     return s;
 }
 
-// Every sample finite (and >= 0 for weights); the message names the field, channel and pixel.
-void check_samples(const ImageF& image, const char* field, bool non_negative)
+constexpr float kMaxWeight = 65504.0f;  // the largest fp16 value
+
+// Every sample finite (and a weight in [0, 65504]); the message names the field, channel and pixel.
+void check_samples(const ImageF& image, const char* field, bool weight)
 {
     for (int c = 0; c < image.channels(); ++c)
         for (int y = 0; y < image.height(); ++y)
             for (int x = 0; x < image.width(); ++x) {
                 const float v = image.at(x, y, c);
-                const char* what =
-                    !std::isfinite(v) ? "is not finite" : (non_negative && v < 0.0f ? "is negative" : nullptr);
+                const char* what = !std::isfinite(v)         ? "is not finite"
+                                   : weight && v < 0.0f       ? "is negative"
+                                   : weight && v > kMaxWeight ? "is above 65504 (weights are stored as fp16)"
+                                                              : nullptr;
                 if (what)
                     throw InvalidArgument(std::string("laplace problem: ") + field + " channel " + std::to_string(c) +
                                           " at " + at_text(x, y) + " " + what + " (" + number_text(v) + ")");
@@ -66,6 +70,16 @@ void check_initial(const LaplaceProblem& problem, const ImageF& initial)
 }
 
 }  // namespace
+
+float quantize_weight(float w)
+{
+    if (!(w > 0.0f)) return w;
+    // fp16 keeps 11 significant bits down to 2^-14 and a spacing of 2^-24 below (subnormals).
+    int e = 0;
+    (void)std::frexp(w, &e);  // w = m 2^e, m in [0.5, 1)
+    const float spacing = std::ldexp(1.0f, std::max(e - 11, -24));
+    return std::nearbyint(w / spacing) * spacing;  // round half to even (the default rounding mode)
+}
 
 LaplaceProblem make_laplace_problem(int width, int height, int channels)
 {
@@ -135,6 +149,7 @@ GaugedProblem apply_gauge(const LaplaceProblem& problem, const ImageF* initial)
 
     GaugedProblem out{problem, 0, 0};
     LaplaceProblem& g = out.problem;
+    for (float& w : g.weights.data()) w = quantize_weight(w);
     const detail::LaplaceGrid grid(g);
     const std::size_t n = grid.size();
     const int channels = g.channels();

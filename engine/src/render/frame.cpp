@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numeric>
 
@@ -37,6 +38,9 @@ struct FrameRenderer::GpuResident {
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
     std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
     ImageF ink_host, normals_host, uv_host;                  // what the device holds, as last read back
+    // The solvers' hierarchies: a solve of the same operator skips the multigrid setup.
+    ops::LaplaceGpuCache normals_solver, rounding_solver, gradient_solver;
+    std::uint64_t surface_generation = 0;  // changes with the surface (names the rounding weights' contents)
 };
 
 FrameRenderer::~FrameRenderer() = default;
@@ -300,6 +304,7 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
         if (!resident) {
             // Until the final submit succeeds nothing resident is trusted.
             const bool warm_nxy = same_frame && g.nxy_valid, warm_rounded = same_frame && g.rounded_valid;
+            if (!same_surface) ++g.surface_generation;
             g.valid = g.nxy_valid = g.rounded_valid = g.gradient_valid = false;
             if (!same_ink) gpu::upload(*rec, *g.ink, expand_to_rgb(ink));
             gpu::upload(*rec, *g.depth, out.depth);
@@ -309,8 +314,9 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
             if (!reuse_normals) {
                 ops::LaplaceParams np = params;
                 np.initial = nullptr;
-                st.normals = ops::solve_laplace_gpu(normal_problem(layers, labels_), np, rec,
-                                                    {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get()}, &times);
+                st.normals = ops::solve_laplace_gpu(normal_problem(layers, labels_), np, *rec,
+                                                    {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(), &g.normals_solver},
+                                                    &times);
             }
             complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
             finish("normals", t0);
@@ -323,8 +329,13 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
                 const ImageF flat = identity_coords(w, h);
                 ops::LaplaceParams rp = params;
                 rp.initial = warm_rounded ? nullptr : &flat;
-                st.rounding = ops::solve_laplace_gpu(domain.problem, rp, rec,
-                                                     {g.weights.get(), warm_rounded ? g.rounded.get() : nullptr, g.rounded.get()},
+                // The weights are a function of the surface and the strength: that pair names them.
+                std::uint32_t strength_bits = 0;
+                std::memcpy(&strength_bits, &strength, sizeof strength_bits);
+                const std::uint64_t key = (g.surface_generation << 32) ^ strength_bits ^ 0x9e3779b97f4a7c15ull;
+                st.rounding = ops::solve_laplace_gpu(domain.problem, rp, *rec,
+                                                     {g.weights.get(), warm_rounded ? g.rounded.get() : nullptr,
+                                                      g.rounded.get(), &g.rounding_solver, key},
                                                      &times);
             }
             if (coords) gpu::upload(*rec, *g.coords, *coords);
@@ -337,7 +348,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
                 if (!reuse_gradient) {
                     // The labels' own colours where no stop reaches, then the solve on top.
                     gpu::upload(*rec, *g.gradient, gradient_base(layers, labels_, gp, ImageF(w, h, 3, 0.0f)));
-                    (void)ops::solve_laplace_gpu(gp, gparams, rec, {nullptr, nullptr, g.gradient.get()}, &times);
+                    (void)ops::solve_laplace_gpu(gp, gparams, *rec, {nullptr, nullptr, g.gradient.get(), &g.gradient_solver},
+                                                 &times);
                 }
                 rec->copy(g.gradient->buffer(), 0, g.base->buffer(), 0, g.base->buffer().size());
                 finish("gradients", t0);

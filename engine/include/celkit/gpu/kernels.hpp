@@ -67,45 +67,6 @@ struct JfaPush {
 };
 static_assert(sizeof(JfaPush) == 32);
 
-// Laplace solver (ops/laplace.hpp, shaders/laplace_*.comp). Grid kernels share one push block;
-// `mode` selects a variant per kernel (see each shader's header comment).
-struct LaplacePush {
-    std::int32_t width, height, channels, mode;
-    std::int32_t coarse_width, coarse_height;
-    float omega;
-    std::int32_t parity;
-};
-static_assert(sizeof(LaplacePush) == 32);
-
-// laplace_setup and laplace_unpad: the level-0 box (width x height) at (in_x0, in_y0) in full-frame
-// input/output images of in_width x in_height pixels.
-struct LaplaceWindowPush {
-    std::int32_t width, height, channels, mode;
-    std::int32_t in_x0, in_y0, in_width, in_height;
-};
-static_assert(sizeof(LaplaceWindowPush) == 32);
-
-struct LaplaceScalarsPush {
-    std::int32_t mode, groups, channels, max_iterations;
-    float tol2, floor2;
-    std::int32_t pad0, pad1;
-};
-static_assert(sizeof(LaplaceScalarsPush) == 32);
-
-// Mirrors shaders/laplace_state.glsl (std430).
-struct LaplaceState {
-    float rz[4], alpha[4], beta[4], rr[4], rr0[4], cnorm[4], threshold[4];
-    std::uint32_t running[4], counters[4];
-};
-static_assert(sizeof(LaplaceState) == 144);
-
-// Quads (4 cells of a row) per invocation of the quad kernels (BLOCK in laplace_common.glsl). Levels
-// are stored with rows padded to whole quads (see laplace_common.glsl).
-inline constexpr std::uint32_t kLaplaceBlock = 4;
-
-// Largest coarsest level the one-workgroup dense solve takes (MAX_CELLS in laplace_coarse_solve.comp).
-inline constexpr int kLaplaceCoarseCells = 64;
-
 extern const KernelDecl conv_rows;          // src, dst, weights[2r+1]
 extern const KernelDecl conv_cols;          // src, dst, weights[2r+1]
 extern const KernelDecl log_rows;           // src, smooth, second, weights[2(2r+1)]
@@ -118,25 +79,6 @@ extern const KernelDecl distance_columns;       // features -> nearest feature r
 extern const KernelDecl distance_rows;          // near rows, scratch v, z -> distance, nearest (1 lane/row)
 extern const KernelDecl distance_jfa;           // features, seeds in -> seeds out | distance, nearest
 extern const KernelDecl distance_signed;        // features, inside distance/nearest -> signed (in place)
-extern const KernelDecl laplace_setup;          // kind, weights, values, rhs, initial -> coef, c, x
-extern const KernelDecl laplace_unpad;          // kind, x -> full-frame solution (free and Dirichlet pixels)
-extern const KernelDecl laplace_aggregate;      // coef -> member
-extern const KernelDecl laplace_attach;         // coef, member -> parent
-extern const KernelDecl laplace_coarsen;        // fine coef, parent -> coarse coef
-extern const KernelDecl laplace_restrict;       // fine r, parent -> coarse b
-extern const KernelDecl laplace_coarse_solve;   // coef, b -> x (one workgroup)
-extern const KernelDecl laplace_rbgs;           // coef, b, x (in place)
-extern const KernelDecl laplace_jacobi;         // coef, b, x in, x out
-extern const KernelDecl laplace_prolong;        // parent, coarse x, x
-extern const KernelDecl laplace_residual;       // coef, c, x -> r, partials (fp32)
-extern const KernelDecl laplace_residual_f64;   // same, fp64 arithmetic
-extern const KernelDecl laplace_residual_x64;   // same, fp64 x
-extern const KernelDecl laplace_apply;          // coef, p -> q, partials
-extern const KernelDecl laplace_dot;            // coef, r, z -> partials
-extern const KernelDecl laplace_update;         // state, a, b, e, r
-extern const KernelDecl laplace_add;            // e, x
-extern const KernelDecl laplace_refine;         // e, x, x64
-extern const KernelDecl laplace_scalars;        // partials, state
 
 // Texture sampling (ops/texture_sample.hpp, shaders/texture_sample.comp).
 struct TextureSamplePush {

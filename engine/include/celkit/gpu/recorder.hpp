@@ -58,7 +58,8 @@ struct Binding {
 
 struct PassTime {
     std::string name;
-    double gpu_ms;  // from timestamps; negative when the device has none
+    double gpu_ms;            // from timestamps; negative when the device has none
+    std::uint64_t bytes = 0;  // what a dispatch's bindings move (traffic.hpp); 0 for copies
 };
 
 class Recorder {
@@ -137,7 +138,7 @@ private:
     void sync(std::initializer_list<Use> uses);
     void sync_uses(std::span<const Use> uses);
     void begin_pass();
-    void end_pass(const char* name);
+    void end_pass(const char* name, std::uint64_t bytes = 0);
     void touch_image_layout(Image2D& image);
     VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
 
@@ -149,6 +150,7 @@ private:
     std::uint32_t max_queries_ = 0;
     std::uint32_t query_count_ = 0;
     std::vector<std::string> timed_names_;
+    std::vector<std::uint64_t> timed_bytes_;
     std::vector<VkDescriptorPool> descriptor_pools_;
     std::uint32_t sets_in_pool_ = 0;
     std::vector<Buffer> staging_;

@@ -15,6 +15,11 @@
 // Residual: with Dirichlet values and anchors moved to the right-hand side the free pixels solve
 // A f = c (A symmetric positive definite). The relative residual of a channel is ||c - A f||_2 / ||c||_2
 // over free pixels (the absolute ||c - A f||_2 when c = 0), reported as the maximum over channels.
+//
+// Edge weights are half precision: the GPU packs a pixel's kind and its two edge weights into one
+// 32-bit word, so both backends first round every weight to the nearest fp16 value (11 significant
+// bits; apply_gauge() does it) and solve that same problem. Weights above 65504 are refused; weights
+// below 2^-24 become 0, a cut.
 #pragma once
 
 #include <cstdint>
@@ -47,30 +52,31 @@ struct LaplaceProblem {
 // All pixels free, unit weights, zero values and no right-hand side.
 LaplaceProblem make_laplace_problem(int width, int height, int channels);
 
-// InvalidArgument naming the field when shapes disagree, a kind is unknown, or a weight is negative
-// or not finite (values and rhs must be finite too).
+// InvalidArgument naming the field when shapes disagree, a kind is unknown, or a weight is negative,
+// not finite or above the fp16 range (65504) (values and rhs must be finite too).
 void validate(const LaplaceProblem& problem);
+
+// The nearest half-precision value of a weight (round to nearest even), as a float.
+float quantize_weight(float w);
 
 enum class LaplaceMethod {
     direct,     // CPU: Eigen SimplicialLDLT on the assembled system (the reference)
     cg,         // CPU: Eigen ConjugateGradient (diagonal preconditioner)
-    multigrid,  // GPU: conjugate gradients preconditioned by a geometric multigrid V-cycle
+    multigrid,  // GPU: conjugate gradients preconditioned by a black-box multigrid V-cycle
     jacobi,     // GPU: damped Jacobi iteration (baseline; slow, capped by max_iterations)
 };
 LaplaceMethod parse_laplace_method(const std::string& name);
 const char* laplace_method_name(LaplaceMethod method);
 
-enum class Smoother { red_black_gauss_seidel, jacobi };
-
 struct LaplaceParams {
     LaplaceMethod method = LaplaceMethod::multigrid;  // the CPU backend maps multigrid -> direct
     double tolerance = 1e-5;                          // relative residual target (see above); ignored by `direct`
     int max_iterations = 0;                           // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
-    Smoother smoother = Smoother::red_black_gauss_seidel;
-    // Sweeps per level (red-black: one sweep = red + black). 2 + 2: 20 cycles and 22% less time than
-    // 1 + 1 (31 cycles) on the 720x576 cartoon domain of `celkit bench laplace`.
+    // Gauss-Seidel sweeps per level before and after the coarse correction (level 0 red-black, coarse
+    // levels four colours). 2 + 2: 6 cycles on the cartoon domain of `celkit bench laplace` at 720x576
+    // and 2048x2048; 1 + 1: 7 and 8 (CPU model of the cycle).
     int pre_smooth = 2, post_smooth = 2;
-    float jacobi_omega = 0.8f;  // damping of Jacobi (as smoother and as baseline)
+    float jacobi_omega = 0.8f;  // damping of the Jacobi baseline
     // Multigrid: tolerances below this use mixed precision (iterative refinement with the residual and
     // the solution in fp64); at or above it everything is fp32, whose residual floors near 1e-6..1e-5.
     double fp32_floor = 1e-5;
@@ -105,30 +111,54 @@ LaplaceResult solve_laplace_cpu(const LaplaceProblem& problem, const LaplacePara
 LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Context& context,
                                 std::vector<gpu::PassTime>* pass_times = nullptr);
 
+// A GPU solver's state kept between solves: the multigrid hierarchy (prolongations, Galerkin operators,
+// the coarsest factor) of the last operator solved, and its vectors. A solve whose operator (box,
+// kinds after the gauge, weights) is the one cached skips the multigrid setup: new Dirichlet values, a
+// new right-hand side, another initial guess or the next channel cost only their upload. Not
+// thread-safe; one per solve site (the render keeps one per Laplace problem of a frame).
+class LaplaceGpuCache {
+public:
+    LaplaceGpuCache();
+    ~LaplaceGpuCache();
+    LaplaceGpuCache(LaplaceGpuCache&&) noexcept;
+    LaplaceGpuCache& operator=(LaplaceGpuCache&&) noexcept;
+    int setups() const;  // hierarchy builds so far (for tests and benches)
+    struct Impl;
+    Impl& impl();
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Context& context,
+                                std::vector<gpu::PassTime>* pass_times, LaplaceGpuCache* cache);
+
 // The GPU solve on device-resident images, for pipelines that keep a frame on the GPU between passes
 // (the render's GPU path). `problem` (on the host, full-frame) gives the kinds, Dirichlet values and
 // rhs; the edge weights come from `weights` when given (2 channels; problem.weights then only says which
-// edges exist, for the gauge) and the initial guess from `initial` when given (else params.initial, from
-// the host). The solution goes into channels 0 .. C-1 of `solution` (C to 4 channels) at free and
-// Dirichlet pixels; its other pixels keep their contents; nothing per pixel is read back. With a device
-// initial guess the gauge's anchors take 0, the cold-start value. The level is the bounding box of the
+// edges exist, for the gauge, and `weights_key` names their contents: a cache hit needs the same
+// non-zero key) and the initial guess from `initial` when given (else params.initial, from the host).
+// The solution goes into channels 0 .. C-1 of `solution` (C to 4 channels) at free and Dirichlet
+// pixels; its other pixels keep their contents; nothing per pixel is read back. With a device initial
+// guess the gauge's anchors take 0, the cold-start value. The level is the bounding box of the
 // non-outside pixels, as solve_laplace() crops.
-// Recording: the work already in `rec` goes with the solver's first submit; on return `rec` is a fresh
-// recording holding the copy into `solution`, for the caller to continue and submit. The report's
-// residual is the solver's (see LaplaceReport).
+// Recording: the work already in `rec` runs with the solver's first submit; the solver submits with
+// rec.flush() when it reads its convergence scalars and leaves the copy into `solution` recorded, for
+// the caller to continue and submit. The report's residual is the solver's (see LaplaceReport).
 struct LaplaceDeviceIo {
     const gpu::GpuImage* weights = nullptr;
     const gpu::GpuImage* initial = nullptr;
     const gpu::GpuImage* solution = nullptr;
+    LaplaceGpuCache* cache = nullptr;
+    std::uint64_t weights_key = 0;
 };
-LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params,
-                                std::unique_ptr<gpu::Recorder>& rec, const LaplaceDeviceIo& io,
-                                std::vector<gpu::PassTime>* pass_times = nullptr);
+LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Recorder& rec,
+                                const LaplaceDeviceIo& io, std::vector<gpu::PassTime>* pass_times = nullptr);
 
 // ---- shared by both backends and the tests ----
 
-// The problem with the gauge applied: anchors turned Dirichlet (value = initial or 0), rhs projected,
-// isolated free pixels (no edges) become anchors of their own.
+// The problem with the weights rounded to fp16 and the gauge applied: anchors turned Dirichlet (value =
+// initial or 0), rhs projected, isolated free pixels (no edges) become anchors of their own.
 struct GaugedProblem {
     LaplaceProblem problem;
     int gauge_components = 0;

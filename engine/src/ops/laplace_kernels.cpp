@@ -1,0 +1,62 @@
+// The Laplace solver's kernel declarations with their embedded SPIR-V (laplace_kernels.hpp).
+#include "laplace_kernels.hpp"
+
+#include "celkit/shaders/laplace_apply0.spv.h"
+#include "celkit/shaders/laplace_coarse.spv.h"
+#include "celkit/shaders/laplace_galerkin0.spv.h"
+#include "celkit/shaders/laplace_galerkin9.spv.h"
+#include "celkit/shaders/laplace_jacobi0.spv.h"
+#include "celkit/shaders/laplace_pack.spv.h"
+#include "celkit/shaders/laplace_prolong.spv.h"
+#include "celkit/shaders/laplace_pweights0.spv.h"
+#include "celkit/shaders/laplace_pweights9.spv.h"
+#include "celkit/shaders/laplace_refine.spv.h"
+#include "celkit/shaders/laplace_residual0.spv.h"
+#include "celkit/shaders/laplace_residual0_f64.spv.h"
+#include "celkit/shaders/laplace_residual0_x64.spv.h"
+#include "celkit/shaders/laplace_residual9.spv.h"
+#include "celkit/shaders/laplace_restrict.spv.h"
+#include "celkit/shaders/laplace_scalars.spv.h"
+#include "celkit/shaders/laplace_smooth0.spv.h"
+#include "celkit/shaders/laplace_smooth9.spv.h"
+#include "celkit/shaders/laplace_unpad.spv.h"
+#include "celkit/shaders/laplace_update.spv.h"
+
+namespace celkit::ops::laplace {
+
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+constexpr std::uint32_t kGrid = sizeof(GridPush), kWindow = sizeof(WindowPush);
+// Quad kernels: 8 x 8 lanes, each over kBlock quads of a row (a workgroup covers 128 x 8 cells; the
+// dot-product kernels' workgroup sums assume at most 64 lanes, laplace_reduce.glsl). Cell kernels
+// (setup, restriction, prolongation): one padded cell per lane, 64 along x.
+constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
+constexpr std::array<std::uint32_t, 3> kRow{64, 1, 1};
+}  // namespace
+
+const Kernel<WindowPush> pack{{"laplace_pack", celkit_spirv_laplace_pack, {B, B, B, B, B, B, B, B}, kWindow, kRow}};
+const Kernel<GridPush> pweights0{{"laplace_pweights0", celkit_spirv_laplace_pweights0, {B, B}, kGrid, kRow}};
+const Kernel<GridPush> pweights9{{"laplace_pweights9", celkit_spirv_laplace_pweights9, {B, B}, kGrid, kRow}};
+const Kernel<GridPush> galerkin0{{"laplace_galerkin0", celkit_spirv_laplace_galerkin0, {B, B, B}, kGrid, kRow}};
+const Kernel<GridPush> galerkin9{{"laplace_galerkin9", celkit_spirv_laplace_galerkin9, {B, B, B}, kGrid, kRow}};
+const Kernel<GridPush> coarse{{"laplace_coarse", celkit_spirv_laplace_coarse, {B, B, B, B}, kGrid,
+                               {static_cast<std::uint32_t>(kCoarseCells), 1, 1}}};
+const Kernel<GridPush> smooth0{{"laplace_smooth0", celkit_spirv_laplace_smooth0, {B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> smooth9{{"laplace_smooth9", celkit_spirv_laplace_smooth9, {B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> residual0{{"laplace_residual0", celkit_spirv_laplace_residual0, {B, B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> residual0_f64{
+    {"laplace_residual0_f64", celkit_spirv_laplace_residual0_f64, {B, B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> residual0_x64{
+    {"laplace_residual0_x64", celkit_spirv_laplace_residual0_x64, {B, B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> residual9{{"laplace_residual9", celkit_spirv_laplace_residual9, {B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> restrict_{{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B}, kGrid, kRow}};
+const Kernel<GridPush> prolong{{"laplace_prolong", celkit_spirv_laplace_prolong, {B, B, B}, kGrid, kRow}};
+const Kernel<GridPush> apply0{{"laplace_apply0", celkit_spirv_laplace_apply0, {B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> update{{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> refine{{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kGrid, kTile}};
+const Kernel<ScalarsPush> scalars{
+    {"laplace_scalars", celkit_spirv_laplace_scalars, {B, B}, sizeof(ScalarsPush), {256, 1, 1}}};
+const Kernel<GridPush> jacobi0{{"laplace_jacobi0", celkit_spirv_laplace_jacobi0, {B, B, B, B}, kGrid, kTile}};
+const Kernel<WindowPush> unpad{{"laplace_unpad", celkit_spirv_laplace_unpad, {B, B, B}, kWindow, kRow}};
+
+}  // namespace celkit::ops::laplace

@@ -1,0 +1,64 @@
+// The integer modes of the Laplace solver's kernels, shared by the shaders and the C++ side
+// (engine/src/ops/laplace_kernels.hpp), so the two can never disagree. Each list is
+// X(type, name, value): C++ turns it into `enum class type { name = value }`, GLSL into constants
+// `type_name`. Plain preprocessor text: valid GLSL and C++.
+#ifndef CELKIT_LAPLACE_MODES_GLSL
+#define CELKIT_LAPLACE_MODES_GLSL
+
+// laplace_pack.comp: what to write (bits).
+#define LAPLACE_PACK_FLAGS(X) \
+    X(PackFlag, coef, 1)      \
+    X(PackFlag, vectors, 2)   \
+    X(PackFlag, rhs, 4)       \
+    X(PackFlag, initial, 8)   \
+    X(PackFlag, unit_weights, 16)
+
+// laplace_smooth0.comp / laplace_smooth9.comp: red-black (level 0) or four-colour (coarse) Gauss-Seidel.
+//   first: the first colour from x = 0 (x = b / diagonal there, 0 elsewhere: every cell written);
+//   sweep: one colour in place; sweep_dot: level 0, a sweep plus the partial sums of r.r and r.z.
+#define LAPLACE_SMOOTH_MODES(X) \
+    X(SmoothMode, first, 0)     \
+    X(SmoothMode, sweep, 1)     \
+    X(SmoothMode, sweep_dot, 2)
+
+// laplace_pweights*.comp: edge and injection points first, then centre points (which use the edges').
+#define LAPLACE_PWEIGHTS_MODES(X) \
+    X(PWeightsMode, edges, 0)     \
+    X(PWeightsMode, centres, 1)
+
+// laplace_scalars.comp: the conjugate-gradient scalars on the state buffer (see there).
+#define LAPLACE_SCALARS_MODES(X) \
+    X(ScalarsMode, cnorm, 0)     \
+    X(ScalarsMode, rr0, 1)       \
+    X(ScalarsMode, init, 2)      \
+    X(ScalarsMode, alpha, 3)     \
+    X(ScalarsMode, beta, 4)
+
+// laplace_vector.comp: vector updates on level 0.
+//   p_first: p = z; p_update: p = z + beta p; cg_update: e += alpha p, r -= alpha q; add: x += e;
+//   x64_copy: x64 = x; x64_add: x64 += e; x64_round: x = x64.
+#define LAPLACE_VECTOR_MODES(X) \
+    X(VectorMode, p_first, 0)   \
+    X(VectorMode, p_update, 1)  \
+    X(VectorMode, cg_update, 2) \
+    X(VectorMode, add, 3)       \
+    X(VectorMode, x64_copy, 4)  \
+    X(VectorMode, x64_add, 5)   \
+    X(VectorMode, x64_round, 6)
+
+// laplace_residual0*.comp: r = g - A x with the partial sums of r.r (true), or without (multigrid).
+#define LAPLACE_RESIDUAL_MODES(X) \
+    X(ResidualMode, plain, 0)     \
+    X(ResidualMode, with_norm, 1)
+
+#ifndef __cplusplus
+#define LAPLACE_GLSL_CONST(type, name, value) const int type##_##name = value;
+LAPLACE_PACK_FLAGS(LAPLACE_GLSL_CONST)
+LAPLACE_SMOOTH_MODES(LAPLACE_GLSL_CONST)
+LAPLACE_PWEIGHTS_MODES(LAPLACE_GLSL_CONST)
+LAPLACE_SCALARS_MODES(LAPLACE_GLSL_CONST)
+LAPLACE_VECTOR_MODES(LAPLACE_GLSL_CONST)
+LAPLACE_RESIDUAL_MODES(LAPLACE_GLSL_CONST)
+#endif
+
+#endif
