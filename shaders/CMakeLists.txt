@@ -19,7 +19,16 @@ laplace_pack.comp
   laplace_galerkin0.comp
   laplace_galerkin9.comp
   laplace_coarse.comp
-  laplace_smooth0.comp
+  laplace_pre0.comp
+  laplace_pre0_c4.comp
+  laplace_post0.comp
+  laplace_post0_c4.comp
+  laplace_cg0.comp
+  laplace_cg0_c4.comp
+  laplace_pre9.comp
+  laplace_pre9_c4.comp
+  laplace_post9.comp
+  laplace_post9_c4.comp
   laplace_smooth9.comp
   laplace_residual0.comp
   laplace_residual0_f64.comp
@@ -27,7 +36,6 @@ laplace_pack.comp
   laplace_residual9.comp
   laplace_restrict.comp
   laplace_prolong.comp
-  laplace_apply0.comp
   laplace_update.comp
   laplace_refine.comp
   laplace_scalars.comp

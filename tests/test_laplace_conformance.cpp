@@ -151,18 +151,34 @@ TEST_F(LaplaceGpu, MixedPrecisionReachesTighterTolerance)
     EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-5);
 }
 
-TEST_F(LaplaceGpu, SweepCounts)
+// A square whose inside is cut from the outside along a circle (Neumann on both sides), held by the
+// square's border and a Dirichlet segment inside: the cut runs between the coarse cells of every
+// level. The prolongation follows it (laplace_pweights9.comp); plain black-box collapsing leaked
+// through it and took 53 V-cycles here instead of 5 (CPU model).
+TEST_F(LaplaceGpu, CutAlongACircleConvergesAtTheUsualRate)
 {
-    const LaplaceProblem p = cartoon_problem(120, 81, 1, 11);
+    const int w = 257, h = 201;
+    LaplaceProblem p = ops::make_laplace_problem(w, h, 1);
+    auto inside = [&](int x, int y) {
+        const float dx = x - 0.5f * w, dy = y - 0.5f * h;
+        return dx * dx + dy * dy < 0.16f * h * h;
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (x + 1 < w && inside(x, y) != inside(x + 1, y)) p.weights.at(x, y, 0) = 0.0f;
+            if (y + 1 < h && inside(x, y) != inside(x, y + 1)) p.weights.at(x, y, 1) = 0.0f;
+            const bool border = x == 0 || y == 0 || x + 1 == w || y + 1 == h;
+            const bool segment = inside(x, y) && std::abs(x - w / 2) < 2 && y < h / 2;
+            if (border || segment) {
+                p.kind.at(x, y) = kDirichlet;
+                p.values.at(x, y) = border ? (x == 0 ? 1.0f : 0.0f) : 2.0f;
+            }
+        }
     const auto direct = ops::solve_laplace_cpu(p, {.method = LaplaceMethod::direct});
-    for (auto [pre, post] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{3, 3}}) {
-        LaplaceParams params;
-        params.pre_smooth = pre;
-        params.post_smooth = post;
-        const auto mg = ops::solve_laplace_gpu(p, params, context());
-        EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual;
-        EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-4);
-    }
+    const auto mg = ops::solve_laplace_gpu(p, {}, context());
+    EXPECT_TRUE(mg.report.converged);
+    EXPECT_LE(mg.report.iterations, 8);  // CPU model: 4 (PCG)
+    EXPECT_LE(range_error(p, mg.solution, direct.solution), 1e-3);
 }
 
 TEST_F(LaplaceGpu, PlainJacobiOnSmallGrid)

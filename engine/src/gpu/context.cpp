@@ -261,6 +261,8 @@ void Context::read_caps()
     caps_.subgroup_size = subgroup.subgroupSize;
     caps_.subgroup_arithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
                                 (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+    caps_.subgroup_shuffle_relative = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+                                      (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_SHUFFLE_RELATIVE_BIT);
     VkPhysicalDeviceFeatures features{};
     vkGetPhysicalDeviceFeatures(physical_device_, &features);
     caps_.shader_float64 = features.shaderFloat64 == VK_TRUE;

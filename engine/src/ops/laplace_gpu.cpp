@@ -66,8 +66,9 @@ struct LaplaceGpuCache::Impl {
     bool mixed = false;
     LaplaceMethod method = LaplaceMethod::multigrid;
     std::unique_ptr<lp::Multigrid> mg;
-    Buffer coef, x, g, r, z, p, q, e, x64, state, partials, dummy;
-    std::uint32_t groups0 = 0;
+    Buffer coef, x, g, r, r2, z_pre, z, p, p2, q, e, x64, state, partials, dummy;
+    std::uint32_t groups0 = 0;      // workgroups of the level-0 quad kernels (the true residual)
+    std::uint32_t pipe_groups = 0;  // workgroups of the pipe kernels (the conjugate gradients)
 };
 
 LaplaceGpuCache::LaplaceGpuCache() : impl_(std::make_unique<Impl>()) {}
@@ -98,9 +99,10 @@ public:
           channels_(problem.channels())
     {
         const auto& caps = context_.caps();
-        if (!caps.subgroup_arithmetic)
-            throw Error("laplace: the GPU solver needs subgroup arithmetic in compute shaders (" + caps.name +
-                        " has none)");
+        if (!caps.subgroup_arithmetic || !lp::pipe_supported(context_))
+            throw Error("laplace: the GPU solver needs subgroup arithmetic and relative shuffles in compute shaders, "
+                        "in subgroups of 4 to 64 lanes (" + caps.name + " has " +
+                        (caps.subgroup_arithmetic ? "" : "no arithmetic, ") + std::to_string(caps.subgroup_size) + " lanes)");
         mixed_ = params.method == LaplaceMethod::multigrid && params.tolerance < params.fp32_floor;
         if (mixed_ && !caps.shader_float64)
             throw InvalidArgument("laplace: tolerance " + std::to_string(params.tolerance) +
@@ -170,7 +172,7 @@ private:
     {
         std::uint64_t key = 0xcbf29ce484222325ull;
         const std::int32_t shape[8] = {box_.x0, box_.y0, box_.width, box_.height, channels_, problem_.width(),
-                                       static_cast<std::int32_t>(params_.method), (params_.pre_smooth << 8) | params_.post_smooth};
+                                       static_cast<std::int32_t>(params_.method), 0};
         key = hash_bytes(key, std::as_bytes(std::span<const std::int32_t>(shape)));
         key = hash_bytes(key, std::as_bytes(problem_.kind.data()));
         if (device_weights_)
@@ -190,15 +192,18 @@ private:
             c_.method = params_.method;
             const VkDeviceSize v = vector_bytes();
             c_.coef = lp::make_buffer(context_, grid_.plane_cells() * 4);
-            for (Buffer* b : {&c_.x, &c_.r, &c_.z, &c_.p, &c_.q, &c_.e}) *b = lp::make_buffer(context_, v);
+            for (Buffer* b : {&c_.x, &c_.r, &c_.z, &c_.q, &c_.e}) *b = lp::make_buffer(context_, v);
+            if (params_.method == LaplaceMethod::multigrid)
+                for (Buffer* b : {&c_.r2, &c_.z_pre, &c_.p, &c_.p2}) *b = lp::make_buffer(context_, v);
             if (mixed_) c_.x64 = lp::make_buffer(context_, v * 2);
             c_.state = lp::make_buffer(context_, sizeof(lp::State));
             c_.dummy = lp::make_buffer(context_, 16);
             if (params_.method == LaplaceMethod::multigrid)
-                c_.mg = std::make_unique<lp::Multigrid>(context_, grid_, channels_, params_.pre_smooth, params_.post_smooth);
-            const auto g = lp::quad_groups(lp::apply0.decl, grid_);
+                c_.mg = std::make_unique<lp::Multigrid>(context_, grid_, channels_);
+            const auto g = lp::quad_groups(lp::residual0.decl, grid_);
             c_.groups0 = g[0] * g[1];
-            c_.partials = lp::make_buffer(context_, VkDeviceSize{c_.groups0} * 2 * 16);
+            c_.pipe_groups = c_.mg ? c_.mg->pipe().group_count() : 0;
+            c_.partials = lp::make_buffer(context_, VkDeviceSize{std::max(c_.groups0, c_.pipe_groups)} * 2 * 16);
         }
         if (!problem_.rhs.empty() && c_.g.size() < vector_bytes()) c_.g = lp::make_buffer(context_, vector_bytes());
         hit_ = layout_ok && c_.valid && key != 0 && key == c_.key;
@@ -286,9 +291,11 @@ public:
 private:
     const Buffer& g() const { return problem_.rhs.empty() ? c_.dummy : c_.g; }
 
-    void scalars(lp::ScalarsMode mode, double tol = 0.0, double floor = 0.0, int max_iterations = 0)
+    // The scalars from partial sums of the level-0 quad kernels (`pipe`: of the pipe kernels).
+    void scalars(lp::ScalarsMode mode, bool pipe = false, double tol = 0.0, double floor = 0.0, int max_iterations = 0)
     {
-        const lp::ScalarsPush p{static_cast<int>(mode),          static_cast<std::int32_t>(c_.groups0),
+        const lp::ScalarsPush p{static_cast<int>(mode),
+                                static_cast<std::int32_t>(pipe ? c_.pipe_groups : c_.groups0),
                                 channels_,                       max_iterations,
                                 static_cast<float>(tol * tol),   static_cast<float>(floor * floor),
                                 0,                               0};
@@ -315,6 +322,7 @@ private:
     {
         residual(of_x64, false);
         scalars(lp::ScalarsMode::rr0);
+        r_cur_ = &c_.r;
     }
 
     void refine(lp::VectorMode mode)
@@ -333,31 +341,49 @@ private:
                 push0(static_cast<int>(mode)), lp::quad_groups(lp::update.decl, grid_), "pcg_update");
     }
 
-    void vcycle() { c_.mg->record_vcycle(rec_, c_.coef, c_.r, c_.z, c_.q, c_.partials); }
+    // z = M r_cur (with `fold`: r_cur -= alpha q first, into the other r buffer).
+    void vcycle(bool fold)
+    {
+        const Buffer& other = r_cur_ == &c_.r ? c_.r2 : c_.r;
+        c_.mg->record_vcycle(rec_, c_.coef, {c_.state, *r_cur_, c_.q, other, c_.z_pre, c_.z, c_.partials}, fold);
+        if (fold) r_cur_ = &other;
+    }
+
+    // p = z (+ beta p, and e += alpha p: the previous step), q = A p, into the other p buffer.
+    void cg_step(bool first)
+    {
+        const Buffer& other = p_cur_ == &c_.p ? c_.p2 : c_.p;
+        lp::run(rec_, channels_ > 2 ? lp::cg0_c4 : lp::cg0,
+                {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.state, Access::read),
+                 Binding::buffer(c_.z, Access::read), Binding::buffer(*p_cur_, Access::read),
+                 Binding::buffer(other, Access::write), Binding::buffer(c_.q, Access::write),
+                 Binding::buffer(c_.e, Access::read_write), Binding::buffer(c_.partials, Access::write)},
+                push0(first ? lp::kPipeFirst : 0, c_.mg->pipe().rows), c_.mg->pipe().groups, "pcg_step");
+        p_cur_ = &other;
+    }
 
     // Starts an inner solve A e = r (r holds the true residual) from e = 0.
     void record_pcg_start(double tolerance, double floor, int max_iterations)
     {
         rec_.fill(c_.e, 0);
-        vcycle();
-        scalars(lp::ScalarsMode::init, tolerance, floor, max_iterations);
-        update(lp::VectorMode::p_first, c_.z, c_.dummy, c_.p, c_.dummy);
+        vcycle(false);
+        scalars(lp::ScalarsMode::init, true, tolerance, floor, max_iterations);
+        cg_step(true);
+        scalars(lp::ScalarsMode::alpha, true);
     }
 
     void record_pcg_iterations(int count, int max_iterations)
     {
         for (int i = 0; i < count; ++i) {
-            lp::run(rec_, lp::apply0,
-                    {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.p, Access::read),
-                     Binding::buffer(c_.q, Access::write), Binding::buffer(c_.partials, Access::write)},
-                    push0(), lp::quad_groups(lp::apply0.decl, grid_), "pcg_apply");
-            scalars(lp::ScalarsMode::alpha);
-            update(lp::VectorMode::cg_update, c_.p, c_.q, c_.e, c_.r);
-            vcycle();
-            scalars(lp::ScalarsMode::beta, 0.0, 0.0, max_iterations);
-            update(lp::VectorMode::p_update, c_.z, c_.dummy, c_.p, c_.dummy);
+            vcycle(true);
+            scalars(lp::ScalarsMode::beta, true, 0.0, 0.0, max_iterations);
+            cg_step(false);
+            scalars(lp::ScalarsMode::alpha, true);
         }
     }
+
+    // The last step e += alpha p (r -= alpha q too): the next iteration would have added it.
+    void record_pcg_finish() { update(lp::VectorMode::cg_update, *p_cur_, c_.q, c_.e, *r_cur_); }
 
     double relative() const
     {
@@ -388,6 +414,7 @@ private:
         double previous = INFINITY;
         record_setup();
         record_true_residual(mixed_);
+        p_cur_ = &c_.p;
         for (int outer = 0;; ++outer) {
             const int budget = max_total - total;
             record_pcg_start(inner_tol, floor, budget);
@@ -403,6 +430,7 @@ private:
                 done += count;
             }
             total += static_cast<int>(state_.counters[0]);
+            record_pcg_finish();
 
             // Apply the correction, then the true residual decides.
             if (mixed_) {
@@ -472,6 +500,8 @@ private:
     bool mixed_ = false;
     bool hit_ = false;
     bool setup_recorded_ = false;
+    const Buffer* r_cur_ = nullptr;  // the conjugate gradients' residual and direction (ping-pong)
+    const Buffer* p_cur_ = nullptr;
     lp::State state_{};
 };
 

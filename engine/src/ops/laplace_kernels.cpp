@@ -1,7 +1,6 @@
 // The Laplace solver's kernel declarations with their embedded SPIR-V (laplace_kernels.hpp).
 #include "laplace_kernels.hpp"
 
-#include "celkit/shaders/laplace_apply0.spv.h"
 #include "celkit/shaders/laplace_coarse.spv.h"
 #include "celkit/shaders/laplace_galerkin0.spv.h"
 #include "celkit/shaders/laplace_galerkin9.spv.h"
@@ -17,7 +16,16 @@
 #include "celkit/shaders/laplace_residual9.spv.h"
 #include "celkit/shaders/laplace_restrict.spv.h"
 #include "celkit/shaders/laplace_scalars.spv.h"
-#include "celkit/shaders/laplace_smooth0.spv.h"
+#include "celkit/shaders/laplace_cg0.spv.h"
+#include "celkit/shaders/laplace_cg0_c4.spv.h"
+#include "celkit/shaders/laplace_post0.spv.h"
+#include "celkit/shaders/laplace_post0_c4.spv.h"
+#include "celkit/shaders/laplace_pre0.spv.h"
+#include "celkit/shaders/laplace_pre9.spv.h"
+#include "celkit/shaders/laplace_pre9_c4.spv.h"
+#include "celkit/shaders/laplace_post9.spv.h"
+#include "celkit/shaders/laplace_post9_c4.spv.h"
+#include "celkit/shaders/laplace_pre0_c4.spv.h"
 #include "celkit/shaders/laplace_smooth9.spv.h"
 #include "celkit/shaders/laplace_unpad.spv.h"
 #include "celkit/shaders/laplace_update.spv.h"
@@ -41,7 +49,17 @@ const Kernel<GridPush> galerkin0{{"laplace_galerkin0", celkit_spirv_laplace_gale
 const Kernel<GridPush> galerkin9{{"laplace_galerkin9", celkit_spirv_laplace_galerkin9, {B, B, B}, kGrid, kRow}};
 const Kernel<GridPush> coarse{{"laplace_coarse", celkit_spirv_laplace_coarse, {B, B, B, B}, kGrid,
                                {static_cast<std::uint32_t>(kCoarseCells), 1, 1}}};
-const Kernel<GridPush> smooth0{{"laplace_smooth0", celkit_spirv_laplace_smooth0, {B, B, B, B}, kGrid, kTile}};
+constexpr std::array<std::uint32_t, 3> kPipe{kPipeLanes, 1, 1};
+const Kernel<GridPush> pre0{{"laplace_pre0", celkit_spirv_laplace_pre0, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> pre0_c4{{"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> post0{{"laplace_post0", celkit_spirv_laplace_post0, {B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> post0_c4{{"laplace_post0_c4", celkit_spirv_laplace_post0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> cg0{{"laplace_cg0", celkit_spirv_laplace_cg0, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> cg0_c4{{"laplace_cg0_c4", celkit_spirv_laplace_cg0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> pre9{{"laplace_pre9", celkit_spirv_laplace_pre9, {B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> pre9_c4{{"laplace_pre9_c4", celkit_spirv_laplace_pre9_c4, {B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> post9{{"laplace_post9", celkit_spirv_laplace_post9, {B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> post9_c4{{"laplace_post9_c4", celkit_spirv_laplace_post9_c4, {B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> smooth9{{"laplace_smooth9", celkit_spirv_laplace_smooth9, {B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> residual0{{"laplace_residual0", celkit_spirv_laplace_residual0, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> residual0_f64{
@@ -51,7 +69,6 @@ const Kernel<GridPush> residual0_x64{
 const Kernel<GridPush> residual9{{"laplace_residual9", celkit_spirv_laplace_residual9, {B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> restrict_{{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B}, kGrid, kRow}};
 const Kernel<GridPush> prolong{{"laplace_prolong", celkit_spirv_laplace_prolong, {B, B, B}, kGrid, kRow}};
-const Kernel<GridPush> apply0{{"laplace_apply0", celkit_spirv_laplace_apply0, {B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> update{{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> refine{{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kGrid, kTile}};
 const Kernel<ScalarsPush> scalars{

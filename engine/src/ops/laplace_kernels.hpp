@@ -69,7 +69,18 @@ extern const Kernel<GridPush> pweights9;        // a9 -> pw
 extern const Kernel<GridPush> galerkin0;        // coef, pw -> a9 of level 1
 extern const Kernel<GridPush> galerkin9;        // a9, pw -> a9 of the next level
 extern const Kernel<GridPush> coarse;           // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
-extern const Kernel<GridPush> smooth0;          // coef, b, x, partials
+// Level-0 V-cycle halves and conjugate-gradient step, several half-sweeps per dispatch
+// (laplace_pipe0.glsl); _c4 for 3-4 channels. 64 lanes per workgroup, split into subgroups.
+extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, q, r out, z, pw, coarse b
+extern const Kernel<GridPush> post0, post0_c4;  // coef, r, z pre, pw, coarse x, z, partials
+extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, q, e, partials
+// Coarse-level V-cycle halves, two four-colour sweeps per dispatch (laplace_pipe9.glsl).
+extern const Kernel<GridPush> pre9, pre9_c4;    // a9, b, x pre, pw, next b
+extern const Kernel<GridPush> post9, post9_c4;  // a9, b, x pre, pw, next x, x
+inline constexpr std::uint32_t kPipeLanes = 64;
+// Pipe kernel modes (bits of GridPush::mode; param = rows per workgroup, even).
+inline constexpr std::int32_t kPipeFold = 2;   // pre0: r -= alpha q first
+inline constexpr std::int32_t kPipeFirst = 2;  // cg0: the first direction p = z
 extern const Kernel<GridPush> smooth9;          // a9, b, x
 extern const Kernel<GridPush> residual0;        // coef, g, x -> r, partials (fp32)
 extern const Kernel<GridPush> residual0_f64;    // same, fp64 arithmetic
@@ -77,7 +88,6 @@ extern const Kernel<GridPush> residual0_x64;    // same, fp64 x
 extern const Kernel<GridPush> residual9;        // a9, b, x -> s
 extern const Kernel<GridPush> restrict_;        // s, pw -> coarse b (one lane per coarse cell)
 extern const Kernel<GridPush> prolong;          // pw, coarse x, fine x (one lane per fine cell)
-extern const Kernel<GridPush> apply0;           // coef, p -> q, partials
 extern const Kernel<GridPush> update;           // state, a, b, e, r
 extern const Kernel<GridPush> refine;           // e, x, x64
 extern const Kernel<ScalarsPush> scalars;       // partials, state (one workgroup)

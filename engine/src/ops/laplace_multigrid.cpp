@@ -29,13 +29,34 @@ std::array<std::uint32_t, 3> cell_groups(const gpu::KernelDecl& decl, const Grid
     return gpu::groups_for(decl, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(g.height));
 }
 
-Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels, int pre_smooth, int post_smooth)
-    : context_(context), channels_(channels), pre_smooth_(std::max(1, pre_smooth)), post_smooth_(std::max(1, post_smooth))
+bool pipe_supported(const gpu::Context& context)
+{
+    const auto& caps = context.caps();
+    return caps.subgroup_shuffle_relative && caps.subgroup_size >= 8 && caps.subgroup_size <= kPipeLanes;
+}
+
+PipeShape pipe_shape(const gpu::Context& context, const Grid& grid, int halo_quads)
+{
+    const std::uint32_t s = context.caps().subgroup_size;
+    const std::uint32_t quads = (kPipeLanes / s) * (s - 2 * static_cast<std::uint32_t>(halo_quads));  // owned per workgroup
+    PipeShape p;
+    // Rows per workgroup: the halo rows (8 of the 3 kernels' windows) against parallelism. On a CPU
+    // device each workgroup is a thread's task: fewer, taller ones.
+    p.rows = context.caps().is_cpu() ? 64 : 32;
+    p.groups = {(static_cast<std::uint32_t>(grid.quads_per_row()) + quads - 1) / quads,
+                (static_cast<std::uint32_t>(grid.height) + static_cast<std::uint32_t>(p.rows) - 1) /
+                    static_cast<std::uint32_t>(p.rows),
+                1};
+    return p;
+}
+
+Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
+    : context_(context), channels_(channels), pipe_(pipe_shape(context, grid, 1))
 {
     const auto ch = static_cast<VkDeviceSize>(channels);
     // Level 0, then halve until the coarsest fits the dense solve; always one coarse level at least,
     // so the coarsest is a nine-point level.
-    levels_.push_back({grid, {}, {}, {}, {}, {}});
+    levels_.push_back({grid, {}, {}, {}, {}, {}, {}});
     do {
         grid = grid.coarser();
         Level& l = levels_.emplace_back();
@@ -45,8 +66,12 @@ Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels, int pre_smo
         l.x = make_buffer(context, grid.plane_quads() * 16 * ch);
     } while (static_cast<long long>(grid.width) * grid.height > kCoarseCells);
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
-        levels_[l].pw = make_buffer(context, levels_[l].grid.plane_cells() * 8);
-        if (l > 0) levels_[l].s = make_buffer(context, levels_[l].grid.plane_quads() * 16 * ch);
+        Level& level = levels_[l];
+        level.pw = make_buffer(context, level.grid.plane_cells() * 8);
+        if (l > 0) {
+            level.x_pre = make_buffer(context, level.grid.plane_quads() * 16 * ch);
+            level.pipe = pipe_shape(context, level.grid, 2);
+        }
     }
     factor_ = make_buffer(context, VkDeviceSize{kCoarseCells} * kCoarseCells * sizeof(float));
 }
@@ -61,6 +86,10 @@ GridPush Multigrid::push(int level, int mode, int param, float fparam) const
 
 void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
 {
+    // Padding cells of the coarse vectors are read (times 0) but never written by the level kernels.
+    for (std::size_t l = 1; l < levels_.size(); ++l)
+        for (const gpu::Buffer* b : {&levels_[l].b, &levels_[l].x, &levels_[l].x_pre})
+            if (b->handle()) rec.fill(*b, 0);
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
         const Level& fine = levels_[l];
         const Level& coarse = levels_[l + 1];
@@ -88,62 +117,38 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
         push(levels() - 1, 0), {1, 1, 1}, "mg_setup_factor");
 }
 
-// Colours 0..3 (reverse: 3..0) `sweeps` times; `first`: the first colour from x = 0.
-void Multigrid::smooth9(gpu::Recorder& rec, int level, bool first, bool reverse, int sweeps) const
-{
-    const Level& l = levels_[static_cast<std::size_t>(level)];
-    const Grid rows_half{l.grid.width, (l.grid.height + 1) / 2};  // a colour's rows
-    for (int s = 0; s < sweeps; ++s)
-        for (int k = 0; k < 4; ++k) {
-            const int colour = reverse ? 3 - k : k;
-            const bool from_zero = first && s == 0 && k == 0;
-            const auto mode = static_cast<int>(from_zero ? SmoothMode::first : SmoothMode::sweep);
-            run(rec, laplace::smooth9,
-                {Binding::buffer(l.a9, Access::read), Binding::buffer(l.b, Access::read),
-                 Binding::buffer(l.x, from_zero ? Access::write : Access::read_write)},
-                push(level, mode, colour), quad_groups(laplace::smooth9.decl, from_zero ? l.grid : rows_half),
-                "mg_smooth");
-        }
-}
-
-void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const gpu::Buffer& r, const gpu::Buffer& z,
-                              const gpu::Buffer& scratch, const gpu::Buffer& partials) const
+void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold) const
 {
     const Level& l0 = levels_[0];
+    const Level& l1 = levels_[1];
+    const bool c4 = channels_ > 2;
+    const gpu::Buffer& r = fold ? v.r_out : v.r_in;
+    run(rec, c4 ? pre0_c4 : pre0,
+        {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read), Binding::buffer(v.r_in, Access::read),
+         Binding::buffer(v.q, Access::read), Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
+         Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.b, Access::write)},
+        push(0, fold ? kPipeFold : 0, pipe_.rows), pipe_.groups, "mg_pre_l0");
+    record_coarse(rec);
+    run(rec, c4 ? post0_c4 : post0,
+        {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read), Binding::buffer(v.z_pre, Access::read),
+         Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.x, Access::read), Binding::buffer(v.z, Access::write),
+         Binding::buffer(v.partials, Access::write)},
+        push(0, 0, pipe_.rows), pipe_.groups, "mg_post_l0");
+}
+
+// Levels 1 .. L-1, from level 1's right-hand side to its correction x: per level one dispatch down
+// (two sweeps, residual, restriction) and one up (prolongation, two sweeps), the coarsest solved.
+void Multigrid::record_coarse(gpu::Recorder& rec) const
+{
     const std::size_t last = levels_.size() - 1;
-    auto smooth_l0 = [&](SmoothMode mode, int colour) {
-        run(rec, smooth0,
-            {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read),
-             Binding::buffer(z, mode == SmoothMode::first ? Access::write : Access::read_write),
-             Binding::buffer(partials, Access::write)},
-            push(0, static_cast<int>(mode), colour), quad_groups(smooth0.decl, l0.grid), "mg_smooth_l0");
-    };
-    // Pre-smoothing: red from z = 0, then black, red, black...
-    for (int s = 0; s < pre_smooth_; ++s) {
-        smooth_l0(s == 0 ? SmoothMode::first : SmoothMode::sweep, 0);
-        smooth_l0(SmoothMode::sweep, 1);
-    }
-    // The residual into the scratch vector, restricted.
-    run(rec, residual0,
-        {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read), Binding::buffer(z, Access::read),
-         Binding::buffer(scratch, Access::write), Binding::buffer(partials, Access::write)},
-        push(0, static_cast<int>(ResidualMode::plain), 1), quad_groups(residual0.decl, l0.grid), "mg_residual_l0");
-    run(rec, restrict_,
-        {Binding::buffer(scratch, Access::read), Binding::buffer(l0.pw, Access::read),
-         Binding::buffer(levels_[1].b, Access::write)},
-        push(0), cell_groups(restrict_.decl, levels_[1].grid, true), "mg_restrict");
+    const bool c4 = channels_ > 2;
     for (std::size_t l = 1; l < last; ++l) {
         const Level& fine = levels_[l];
-        const int li = static_cast<int>(l);
-        smooth9(rec, li, true, false, pre_smooth_);
-        run(rec, residual9,
+        run(rec, c4 ? pre9_c4 : pre9,
             {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
-             Binding::buffer(fine.x, Access::read), Binding::buffer(fine.s, Access::write)},
-            push(li), quad_groups(residual9.decl, fine.grid), "mg_residual");
-        run(rec, restrict_,
-            {Binding::buffer(fine.s, Access::read), Binding::buffer(fine.pw, Access::read),
+             Binding::buffer(fine.x_pre, Access::write), Binding::buffer(fine.pw, Access::read),
              Binding::buffer(levels_[l + 1].b, Access::write)},
-            push(li), cell_groups(restrict_.decl, levels_[l + 1].grid, true), "mg_restrict");
+            push(static_cast<int>(l), 0, fine.pipe.rows), fine.pipe.groups, "mg_pre");
     }
     const Level& coarsest = levels_[last];
     run(rec, coarse,
@@ -152,21 +157,11 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const
         push(static_cast<int>(last), 1), {1, 1, 1}, "mg_coarse_solve");
     for (std::size_t l = last - 1; l >= 1; --l) {
         const Level& fine = levels_[l];
-        const int li = static_cast<int>(l);
-        run(rec, prolong,
-            {Binding::buffer(fine.pw, Access::read), Binding::buffer(levels_[l + 1].x, Access::read),
-             Binding::buffer(fine.x, Access::read_write)},
-            push(li), cell_groups(prolong.decl, fine.grid, false), "mg_prolong");
-        smooth9(rec, li, false, true, post_smooth_);
-    }
-    run(rec, prolong,
-        {Binding::buffer(l0.pw, Access::read), Binding::buffer(levels_[1].x, Access::read),
-         Binding::buffer(z, Access::read_write)},
-        push(0), cell_groups(prolong.decl, l0.grid, false), "mg_prolong_l0");
-    // Post-smoothing: black, red, ... (the adjoint order); the last red half-sweep sums r.r and r.z.
-    for (int s = 0; s < post_smooth_; ++s) {
-        smooth_l0(SmoothMode::sweep, 1);
-        smooth_l0(s + 1 == post_smooth_ ? SmoothMode::sweep_dot : SmoothMode::sweep, 0);
+        run(rec, c4 ? post9_c4 : post9,
+            {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
+             Binding::buffer(fine.x_pre, Access::read), Binding::buffer(fine.pw, Access::read),
+             Binding::buffer(levels_[l + 1].x, Access::read), Binding::buffer(fine.x, Access::write)},
+            push(static_cast<int>(l), 0, fine.pipe.rows), fine.pipe.groups, "mg_post");
     }
 }
 

@@ -2,13 +2,14 @@
 // the V-cycle that preconditions the conjugate gradients (laplace_gpu.cpp). Black-box multigrid
 // (Dendy 1982): coarse cells at the even-even fine cells, operator-dependent prolongation that follows
 // cuts and Dirichlet pixels (laplace_pweights*.comp), Galerkin coarse operators P^T A P (nine-point
-// below level 0), red-black Gauss-Seidel on level 0 and four-colour Gauss-Seidel on the coarse levels,
-// and an exact dense solve on the coarsest level (at most kCoarseCells cells).
+// below level 0), red-black Gauss-Seidel on level 0 (3 half-sweeps down, 4 up) and two sweeps of
+// four-colour Gauss-Seidel each way on the coarse levels, and an exact dense solve on the coarsest
+// level (at most kCoarseCells cells). Every level's way down and way up is one dispatch.
 //
 // Measured on the cartoon domain of `celkit bench laplace` (a CPU model of this cycle, fp64): 6 cycles
-// to 1e-5 at 720x576, 1440x1152 and 2048x2048 with 2 + 2 sweeps; the aggregation hierarchy it replaces
-// took 8, 8 and 12. Without the connection test of laplace_pweights9.comp a square with a circular cut
-// took 53 cycles instead of 5.
+// to 1e-5 at 720x576 and 2048x2048; the aggregation hierarchy it replaces took 8 and 12. Level 0 with
+// 2 + 2 sweeps also gives 6; 1 + 1 gives 7 and 8, and 1 coarse sweep each way 7 at 2048x2048. Without
+// the connection test of laplace_pweights9.comp a square with a circular cut took 53 cycles, not 5.
 #pragma once
 
 #include <cstdint>
@@ -36,6 +37,17 @@ std::array<std::uint32_t, 3> quad_groups(const gpu::KernelDecl& decl, const Grid
 // Workgroups of a cell kernel over a grid's padded cells (padded = true) or its cells.
 std::array<std::uint32_t, 3> cell_groups(const gpu::KernelDecl& decl, const Grid& g, bool padded);
 
+// The dispatch of the level-0 pipe kernels (laplace_pipe0.glsl) on a device: rows per workgroup and
+// workgroups; subgroups step by S - 2 quads.
+struct PipeShape {
+    int rows = 0;
+    std::array<std::uint32_t, 3> groups{1, 1, 1};
+    std::uint32_t group_count() const { return groups[0] * groups[1] * groups[2]; }
+};
+PipeShape pipe_shape(const gpu::Context& context, const Grid& grid, int halo_quads);
+// Whether the device runs the pipe kernels (subgroups of 4 to 64 lanes with relative shuffles).
+bool pipe_supported(const gpu::Context& context);
+
 // Records a dispatch of a kernel with the push-constant type it is declared with.
 template <typename Push>
 void run(gpu::Recorder& rec, const Kernel<Push>& kernel, std::initializer_list<gpu::Binding> bindings,
@@ -47,7 +59,7 @@ void run(gpu::Recorder& rec, const Kernel<Push>& kernel, std::initializer_list<g
 class Multigrid {
 public:
     // Allocates every level for a level-0 grid of `grid` and `channels` right-hand sides.
-    Multigrid(gpu::Context& context, Grid grid, int channels, int pre_smooth, int post_smooth);
+    Multigrid(gpu::Context& context, Grid grid, int channels);
 
     const Grid& grid() const { return levels_[0].grid; }
     int channels() const { return channels_; }
@@ -56,10 +68,15 @@ public:
     // Prolongation weights, Galerkin operators and the coarsest factor, from level 0's packed words
     // (laplace_pack.comp).
     void record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const;
-    // z = M r, one V-cycle from z = 0 (r, z: level-0 vectors; scratch: a level-0 vector it may
-    // overwrite); the last half-sweep leaves the partial sums of r.r and r.z in `partials`.
-    void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const gpu::Buffer& r, const gpu::Buffer& z,
-                       const gpu::Buffer& scratch, const gpu::Buffer& partials) const;
+    // z = M r, one V-cycle from z = 0. Level 0 is two dispatches: pre0 (with `fold` first r_out = r_in -
+    // alpha q, the conjugate-gradient update; then three half-sweeps into z_pre and the restricted
+    // residual) and post0 (the coarse correction and four half-sweeps into z, the partial sums of r.r
+    // and r.z into `partials`); the coarse levels in between. r is r_out with `fold`, else r_in.
+    struct Vectors {
+        const gpu::Buffer &state, &r_in, &q, &r_out, &z_pre, &z, &partials;
+    };
+    void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold) const;
+    const PipeShape& pipe() const { return pipe_; }
 
     GridPush push(int level, int mode = 0, int param = 0, float fparam = 0.0f) const;
 
@@ -68,13 +85,15 @@ private:
         Grid grid;
         gpu::Buffer a9;        // coarse levels: the nine-point operator (laplace_stencil9.glsl)
         gpu::Buffer pw;        // prolongation weights from the next level into this one (not the coarsest)
-        gpu::Buffer b, x, s;   // coarse levels: right-hand side, solution, residual (not the coarsest)
+        gpu::Buffer b, x, x_pre;  // coarse levels: right-hand side, correction, and before the way up
+        PipeShape pipe;           // coarse levels but the coarsest: the pipe kernels' dispatch
     };
-    void smooth9(gpu::Recorder& rec, int level, bool first, bool reverse, int sweeps) const;
+
+    void record_coarse(gpu::Recorder& rec) const;
 
     gpu::Context& context_;
     int channels_;
-    int pre_smooth_, post_smooth_;
+    PipeShape pipe_;
     gpu::Buffer factor_;  // the coarsest level's Cholesky factor
     std::vector<Level> levels_;
 };

@@ -45,6 +45,7 @@ struct DeviceCaps {
     bool sampled_linear_rgba32f = false;          // linear filtering of sampled RGBA32F
     bool shader_float64 = false;                  // fp64 arithmetic in shaders (mixed-precision solves)
     bool subgroup_arithmetic = false;             // subgroupAdd & co. in compute shaders
+    bool subgroup_shuffle_relative = false;       // subgroupShuffleUp/Down in compute shaders
     bool unified_memory = false;                  // device-local memory is host-visible (CPU drivers, iGPUs)
     bool is_cpu() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
 };

@@ -72,10 +72,6 @@ struct LaplaceParams {
     LaplaceMethod method = LaplaceMethod::multigrid;  // the CPU backend maps multigrid -> direct
     double tolerance = 1e-5;                          // relative residual target (see above); ignored by `direct`
     int max_iterations = 0;                           // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
-    // Gauss-Seidel sweeps per level before and after the coarse correction (level 0 red-black, coarse
-    // levels four colours). 2 + 2: 6 cycles on the cartoon domain of `celkit bench laplace` at 720x576
-    // and 2048x2048; 1 + 1: 7 and 8 (CPU model of the cycle).
-    int pre_smooth = 2, post_smooth = 2;
     float jacobi_omega = 0.8f;  // damping of the Jacobi baseline
     // Multigrid: tolerances below this use mixed precision (iterative refinement with the residual and
     // the solution in fp64); at or above it everything is fp32, whose residual floors near 1e-6..1e-5.

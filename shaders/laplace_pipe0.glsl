@@ -1,0 +1,87 @@
+// Level-0 kernels that run several red-black half-sweeps in one dispatch (laplace_pre0.comp,
+// laplace_post0.comp, laplace_cg0.comp). A lane owns one quad of a row and walks down the rows of a
+// segment, keeping a window of rows in registers: half-sweep k updates the row k rows behind the one
+// just loaded, so every row goes through the half-sweeps in order with its neighbours above and below
+// at the right stage (a wavefront), and neighbours along the row come from the adjacent lanes by
+// subgroup shuffles. Nothing goes through shared memory, which llvmpipe runs as slowly as a
+// storage-buffer gather; each value is loaded once per dispatch.
+//
+// The first and last lane of every subgroup are halo: they load their quads but write nothing, and a
+// segment loads rows above and below its own. Their values go wrong one cell (one row) per half-sweep
+// from the unknown side, so with at most 4 dependent half-sweeps (4 cells: one quad) the owned cells
+// come out exactly as a sequential sweep would make them. Subgroups therefore step by S - 2 quads;
+// workgroups hold 64 / S subgroups side by side and own pc.param2 rows each (even).
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_shuffle_relative : require
+
+// The lane's quad and its role. pc.cwidth/cheight hold the coarse level's size; pc.param the segment
+// rows (even); the caller dispatches ceil(nq / (quads per workgroup)) x ceil(height / rows) groups.
+struct Lane {
+    int q;       // quad index in the row (may be -1 or >= nq: a virtual quad of zeros)
+    bool valid;  // a real quad
+    bool core;   // writes its results
+    int y0, y1;  // owned rows
+};
+
+Lane lane_of(int nq, int rows)
+{
+    Lane l;
+    const int lane = int(gl_SubgroupInvocationID), s = int(gl_SubgroupSize);
+    const int subgroup = int(gl_WorkGroupID.x) * int(gl_NumSubgroups) + int(gl_SubgroupID);
+    l.q = subgroup * (s - 2) + lane - 1;
+    l.valid = l.q >= 0 && l.q < nq;
+    l.core = l.valid && lane > 0 && lane < s - 1;
+    l.y0 = int(gl_WorkGroupID.y) * rows;
+    l.y1 = min(l.y0 + rows, pc.height);
+    return l;
+}
+
+// The neighbour cells along the row of a quad's first and last cell, from the adjacent lanes.
+float left_of(vec4 v) { return subgroupShuffleUp(v.w, 1); }
+float right_of(vec4 v) { return subgroupShuffleDown(v.x, 1); }
+uint left_word(uvec4 c) { return subgroupShuffleUp(c.w, 1); }
+
+// The word left of a quad: the left lane's last one; the first lane, whose left neighbour belongs to no
+// lane of the subgroup, loads it (so even the halo's diagonals are right: d is exact everywhere).
+uint left_word_of(uvec4 cur, int row_start, Lane l, bool loaded)
+{
+    const uint shuffled = left_word(cur);
+    if (gl_SubgroupInvocationID != 0u) return shuffled;
+    return loaded && l.q > 0 && l.q - 1 < quads_per_row(pc.width) ? coef[row_start + l.q - 1].w : 0u;
+}
+
+// The stencil of a row's quad, computed once when the row is loaded (the half-sweeps reuse it): from
+// its words, the down weights of the row above and the word on its left.
+struct Row0 {
+    vec4 wl, wr, wu, wd, d, inv_d;
+    vec4 on;  // 1 at free cells (with edges)
+};
+
+Row0 row0(uvec4 cur, vec4 up_down_weights, uint left)
+{
+    Row0 s;
+    s.wr = right_weights(cur);
+    s.wd = down_weights(cur);
+    s.wl = vec4(edge_weights(left).x, s.wr.xyz);
+    s.wu = up_down_weights;
+    s.d = s.wl + s.wr + s.wu + s.wd;
+    s.on = free_mask(cur) * vec4(greaterThan(s.d, vec4(0.0)));
+    s.inv_d = s.on / max(s.d, vec4(1e-30));
+    return s;
+}
+
+Row0 empty_row0()
+{
+    Row0 s;
+    s.wl = s.wr = s.wu = s.wd = s.d = s.inv_d = s.on = vec4(0.0);
+    return s;
+}
+
+// sum_k w_k v_k with the row neighbours from the adjacent lanes.
+vec4 neighbours0(Row0 s, vec4 cur, vec4 up, vec4 down)
+{
+    return s.wl * vec4(left_of(cur), cur.xyz) + s.wr * vec4(cur.yzw, right_of(cur)) + s.wu * up + s.wd * down;
+}
+
+// The components of a quad in row y that have colour `colour` (0 red: (x + y) even).
+vec4 colour_mask(int y, int colour) { return ((y + colour) & 1) == 0 ? vec4(1.0, 0.0, 1.0, 0.0) : vec4(0.0, 1.0, 0.0, 1.0); }

@@ -1,0 +1,85 @@
+// A coarse level's part of the V-cycle's way up, in one dispatch (laplace_pipe9.glsl): x = x_pre +
+// P x_coarse (this level's prolongation weights), then two sweeps of four-colour Gauss-Seidel in the
+// reverse order (colours 3 2 1 0 3 2 1 0, the adjoint of the way down). Writes x of the owned rows.
+// Window: rows t - 9 .. t (slots 0 .. 9). Included with CHANNELS 2 or 4.
+#define LAPLACE_STENCIL9_QUADS
+#include "laplace_common.glsl"
+
+layout(std430, set = 0, binding = 0) readonly buffer A { vec4 a9[]; };
+layout(std430, set = 0, binding = 1) readonly buffer B { vec4 b[]; };
+layout(std430, set = 0, binding = 2) readonly buffer XPre { vec4 x_pre[]; };
+layout(std430, set = 0, binding = 3) readonly buffer P { uvec4 pw[]; };
+layout(std430, set = 0, binding = 4) readonly buffer XC { float xc[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer X { vec4 xv[]; };
+
+#include "laplace_stencil9.glsl"
+#include "laplace_pipe9.glsl"
+
+const int SLOTS = 10;
+Row9 rs[SLOTS];
+vec4 bv[SLOTS][CHANNELS];
+vec4 xs[SLOTS][CHANNELS];
+
+float coarse(int c, int x, int y)
+{
+    if (x >= pc.cwidth || y >= pc.cheight) return 0.0;
+    return xc[c * plane_cells(pc.cwidth, pc.cheight) + cell_index(x, y, pc.cwidth)];
+}
+
+void main()
+{
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
+    const Lane l = lane_of(nq, pc.param);
+    const int ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
+    [[unroll]] for (int i = 0; i < SLOTS; ++i) {
+        rs[i] = empty_row9();
+        [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = xs[i][c] = vec4(0.0);
+    }
+    for (int t = max(ystart - 1, 0); t <= l.y1 + 7; ++t) {
+        [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
+            rs[i] = rs[i + 1];
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = bv[i + 1][c], xs[i][c] = xs[i + 1][c];
+        }
+        const bool loaded = t < yend && l.valid, entries_only = t < ystart;
+        const bool values = loaded && !entries_only;
+        const int o = t * nq + l.q;
+        rs[9] = load_row9(l.q, t, loaded, nq, plane, rs[8]);
+        vec4 w0 = vec4(0.0), w1 = vec4(0.0), w2 = vec4(0.0), w3 = vec4(0.0);
+        if (values) {
+            const uvec4 p01 = pw[2 * o], p23 = pw[2 * o + 1];
+            w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
+            w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
+        }
+        const int j0 = t >> 1, x0 = 2 * l.q;
+        [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+            if (c >= pc.channels) break;
+            bv[9][c] = values ? b[c * plane + o] : vec4(0.0);
+            vec4 x = values ? x_pre[c * plane + o] : vec4(0.0);
+            if (values) {
+                const float a0 = coarse(c, x0, j0), a1 = coarse(c, x0 + 1, j0), a2 = coarse(c, x0 + 2, j0);
+                const float b0 = coarse(c, x0, j0 + 1), b1 = coarse(c, x0 + 1, j0 + 1), b2 = coarse(c, x0 + 2, j0 + 1);
+                x += vec4(dot(w0, vec4(a0, a1, b0, b1)), dot(w1, vec4(a0, a1, b0, b1)), dot(w2, vec4(a1, a2, b1, b2)),
+                          dot(w3, vec4(a1, a2, b1, b2)));
+            }
+            xs[9][c] = x;
+        }
+        // Stages 1 .. 8 (colours 3 2 1 0 3 2 1 0) at rows t - 1 .. t - 8.
+        [[unroll]] for (int k = 1; k <= 8; ++k) {
+            const int sl = 9 - k, y = t - k;
+            if (y < ystart || y >= yend) continue;
+            const bvec4 m = bvec4(vec4(colour9(y, 3 - ((k - 1) & 3))) * rs[sl].on);
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 cur = xs[sl][c];
+                const vec4 v = (bv[sl][c] - neighbours9(rs[sl], xs[sl - 1][c], cur, xs[sl + 1][c])) * rs[sl].inv_c;
+                xs[sl][c] = mix(cur, v, m);
+            }
+        }
+        const int y = t - 8;
+        if (l.core && y >= l.y0 && y < l.y1)
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                xv[c * plane + y * nq + l.q] = xs[1][c];
+            }
+    }
+}

@@ -1,0 +1,122 @@
+// The level-0 half of a V-cycle's way down, in one dispatch (laplace_pipe0.glsl): with mode bit 1 first
+// the conjugate-gradient update r -= alpha q (r_in -> r_out), then three red-black half-sweeps on
+// A z = r from z = 0 (red, black, red: the first needs no neighbours), the residual s = r - A z and its
+// restriction b_coarse = P^T s (laplace_pweights0.comp's weights). Writes z, r_out (with the update)
+// and the coarse right-hand side of the owned rows. Window: rows t - 4 .. t (slots 0 .. 4).
+#include "laplace_common.glsl"
+#include "laplace_state.glsl"
+
+
+layout(std430, set = 0, binding = 0) readonly buffer Coef { uvec4 coef[]; };
+layout(std430, set = 0, binding = 1) readonly buffer State { LaplaceState state; };
+layout(std430, set = 0, binding = 2) readonly buffer RIn { vec4 r_in[]; };
+layout(std430, set = 0, binding = 3) readonly buffer Q { vec4 qv[]; };
+layout(std430, set = 0, binding = 4) writeonly buffer ROut { vec4 r_out[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer Z { vec4 zv[]; };
+layout(std430, set = 0, binding = 6) readonly buffer P { uvec4 pw[]; };  // two cells' weights per uvec4
+layout(std430, set = 0, binding = 7) writeonly buffer BC { float bc[]; };
+
+#include "laplace_pipe0.glsl"
+
+const int SLOTS = 5;
+Row0 rs[SLOTS];            // each row's stencil
+vec4 rv[SLOTS][CHANNELS];  // r
+vec4 zs[SLOTS][CHANNELS];  // z
+vec3 acc_a[CHANNELS], acc_b[CHANNELS];  // restriction sums for coarse rows rr >> 1 and (rr >> 1) + 1
+
+void emit(int j, Lane l, int nq)
+{
+    const int cs = plane_cells(pc.cwidth, pc.cheight);
+    const bool owned = l.core && 2 * j >= l.y0 && 2 * j < l.y1 && j < pc.cheight;
+    [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+        if (c >= pc.channels) break;
+        const float from_left = subgroupShuffleUp(acc_a[c].z, 1);
+        const int x0 = 2 * l.q;
+        if (owned) {
+            if (x0 < pc.cwidth) bc[c * cs + cell_index(x0, j, pc.cwidth)] = acc_a[c].x + from_left;
+            if (x0 + 1 < pc.cwidth) bc[c * cs + cell_index(x0 + 1, j, pc.cwidth)] = acc_a[c].y;
+        }
+    }
+}
+
+void main()
+{
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
+    const Lane l = lane_of(nq, pc.param);
+    const bool fold = (pc.mode & 2) != 0;
+    // Rows ystart .. yend - 1 are smoothed; the row above them only lends its words (the diagonal).
+    const int ystart = max(l.y0 - 4, 0), yend = min(l.y1 + 3, pc.height);
+    [[unroll]] for (int i = 0; i < SLOTS; ++i) {
+        rs[i] = empty_row0();
+        [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = zs[i][c] = vec4(0.0);
+    }
+    [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c] = vec3(0.0);
+    int last_rr = -1;
+    for (int t = max(ystart - 1, 0); t <= l.y1 + 2; ++t) {
+        [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
+            rs[i] = rs[i + 1];
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = rv[i + 1][c], zs[i][c] = zs[i + 1][c];
+        }
+        // Row t: load, update r, red from z = 0 (exact everywhere: it needs no neighbour values).
+        const bool loaded = t < yend, words_only = t < ystart;
+        const int o = t * nq + l.q;
+        const uvec4 word = loaded && l.valid ? coef[o] : uvec4(0u);
+        rs[4] = row0(word, rs[3].wd, left_word_of(word, t * nq, l, loaded));
+        if (words_only) {
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[4][c] = zs[4][c] = vec4(0.0);
+        } else {
+            const vec4 red = colour_mask(t, 0) * rs[4].inv_d;
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                vec4 r = loaded && l.valid ? r_in[c * plane + o] : vec4(0.0);
+                if (fold && loaded && l.valid) r -= state.alpha[c] * qv[c * plane + o];
+                rv[4][c] = r;
+                zs[4][c] = red * r;
+                if (fold && loaded && l.core && t >= l.y0 && t < l.y1) r_out[c * plane + o] = r;
+            }
+        }
+        // Row t - 1: black; row t - 2: red.
+        [[unroll]] for (int k = 1; k <= 2; ++k) {
+            const int sl = 4 - k, y = t - k;
+            if (y < ystart || y >= yend) continue;
+            const vec4 m = rs[sl].on * colour_mask(y, k == 1 ? 1 : 0);
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 cur = zs[sl][c];
+                const vec4 v = (rv[sl][c] + neighbours0(rs[sl], cur, zs[sl - 1][c], zs[sl + 1][c])) * rs[sl].inv_d;
+                zs[sl][c] = mix(cur, v, m);
+            }
+        }
+        // Row t - 2 is final.
+        const int yz = t - 2;
+        if (l.core && yz >= l.y0 && yz < l.y1)
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                zv[c * plane + yz * nq + l.q] = zs[2][c];
+            }
+        // Row t - 3: residual and restriction.
+        const int rr = t - 3;
+        if (rr >= max(l.y0 - 1, 0) && rr < l.y1) {
+            const Row0 s = rs[1];
+            const int pi = 2 * (rr * nq + l.q);
+            const uvec4 p01 = l.valid ? pw[pi] : uvec4(0u), p23 = l.valid ? pw[pi + 1] : uvec4(0u);
+            const vec4 w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
+            const vec4 w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 z = zs[1][c];
+                const vec4 res = s.on * (rv[1][c] - (s.d * z - neighbours0(s, z, zs[0][c], zs[2][c])));
+                acc_a[c] += vec3(w0.x * res.x + w1.x * res.y, w0.y * res.x + w1.y * res.y + w2.x * res.z + w3.x * res.w,
+                                 w2.y * res.z + w3.y * res.w);
+                acc_b[c] += vec3(w0.z * res.x + w1.z * res.y, w0.w * res.x + w1.w * res.y + w2.z * res.z + w3.z * res.w,
+                                 w2.w * res.z + w3.w * res.w);
+            }
+            if ((rr & 1) != 0) {  // coarse row rr >> 1 has all its fine rows
+                emit(rr >> 1, l, nq);
+                [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c], acc_b[c] = vec3(0.0);
+            }
+            last_rr = rr;
+        }
+    }
+    if (last_rr >= 0 && (last_rr & 1) == 0) emit(last_rr >> 1, l, nq);  // the bottom row was even
+}

@@ -1,0 +1,110 @@
+// A coarse level's part of the V-cycle's way down, in one dispatch (laplace_pipe9.glsl): two sweeps of
+// four-colour Gauss-Seidel on A x = b from x = 0 (colours 0 1 2 3 0 1 2 3; the first needs no
+// neighbours), the residual s = b - A x and its restriction to the next level (this level's
+// prolongation weights, laplace_pweights9.comp). Writes x and the next level's b for the owned rows.
+// Window: rows t - 9 .. t (slots 0 .. 9). Included with CHANNELS 2 or 4.
+#define LAPLACE_STENCIL9_QUADS
+#include "laplace_common.glsl"
+
+layout(std430, set = 0, binding = 0) readonly buffer A { vec4 a9[]; };
+layout(std430, set = 0, binding = 1) readonly buffer B { vec4 b[]; };
+layout(std430, set = 0, binding = 2) writeonly buffer X { vec4 xv[]; };
+layout(std430, set = 0, binding = 3) readonly buffer P { uvec4 pw[]; };  // two cells' weights per uvec4
+layout(std430, set = 0, binding = 4) writeonly buffer BC { float bc[]; };
+
+#include "laplace_stencil9.glsl"
+#include "laplace_pipe9.glsl"
+
+const int SLOTS = 10;
+Row9 rs[SLOTS];
+vec4 bv[SLOTS][CHANNELS];
+vec4 xs[SLOTS][CHANNELS];
+vec3 acc_a[CHANNELS], acc_b[CHANNELS];
+
+void emit(int j, Lane l)
+{
+    const int cs = plane_cells(pc.cwidth, pc.cheight);
+    const bool owned = l.core && 2 * j >= l.y0 && 2 * j < l.y1 && j < pc.cheight;
+    [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+        if (c >= pc.channels) break;
+        const float from_left = subgroupShuffleUp(acc_a[c].z, 1);
+        const int x0 = 2 * l.q;
+        if (owned) {
+            if (x0 < pc.cwidth) bc[c * cs + cell_index(x0, j, pc.cwidth)] = acc_a[c].x + from_left;
+            if (x0 + 1 < pc.cwidth) bc[c * cs + cell_index(x0 + 1, j, pc.cwidth)] = acc_a[c].y;
+        }
+    }
+}
+
+void main()
+{
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
+    const Lane l = lane_of(nq, pc.param);
+    const int ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
+    [[unroll]] for (int i = 0; i < SLOTS; ++i) {
+        rs[i] = empty_row9();
+        [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = xs[i][c] = vec4(0.0);
+    }
+    [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c] = vec3(0.0);
+    int last_rr = -1;
+    // Row ystart - 1 lends its entries (the next row's N, NW, NE) and nothing else.
+    for (int t = max(ystart - 1, 0); t <= l.y1 + 7; ++t) {
+        [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
+            rs[i] = rs[i + 1];
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = bv[i + 1][c], xs[i][c] = xs[i + 1][c];
+        }
+        const bool loaded = t < yend && l.valid, entries_only = t < ystart;
+        const int o = t * nq + l.q;
+        rs[9] = load_row9(l.q, t, loaded, nq, plane, rs[8]);
+        // Stage 1, colour 0 from x = 0, at row t itself.
+        const bvec4 first = colour9(t, 0);
+        [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+            if (c >= pc.channels) break;
+            bv[9][c] = loaded && !entries_only ? b[c * plane + o] : vec4(0.0);
+            xs[9][c] = mix(vec4(0.0), bv[9][c] * rs[9].inv_c, first);
+        }
+        // Stages 2 .. 8 (colours 1 2 3 0 1 2 3) at rows t - 1 .. t - 7.
+        [[unroll]] for (int k = 2; k <= 8; ++k) {
+            const int sl = 10 - k, y = t - k + 1;
+            if (y < ystart || y >= yend) continue;
+            const bvec4 m = bvec4(vec4(colour9(y, (k - 1) & 3)) * rs[sl].on);
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 cur = xs[sl][c];
+                const vec4 v = (bv[sl][c] - neighbours9(rs[sl], xs[sl - 1][c], cur, xs[sl + 1][c])) * rs[sl].inv_c;
+                xs[sl][c] = mix(cur, v, m);
+            }
+        }
+        // Row t - 7 is final.
+        const int yx = t - 7;
+        if (l.core && yx >= l.y0 && yx < l.y1)
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                xv[c * plane + yx * nq + l.q] = xs[2][c];
+            }
+        // Row t - 8: residual and restriction.
+        const int rr = t - 8;
+        if (rr >= max(l.y0 - 1, 0) && rr < l.y1) {
+            const Row9 s = rs[1];
+            const int pi = 2 * (rr * nq + l.q);
+            const uvec4 p01 = l.valid ? pw[pi] : uvec4(0u), p23 = l.valid ? pw[pi + 1] : uvec4(0u);
+            const vec4 w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
+            const vec4 w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 x = xs[1][c];
+                const vec4 res = mix(vec4(0.0), bv[1][c] - s.c * x - neighbours9(s, xs[0][c], x, xs[2][c]), bvec4(s.on));
+                acc_a[c] += vec3(w0.x * res.x + w1.x * res.y, w0.y * res.x + w1.y * res.y + w2.x * res.z + w3.x * res.w,
+                                 w2.y * res.z + w3.y * res.w);
+                acc_b[c] += vec3(w0.z * res.x + w1.z * res.y, w0.w * res.x + w1.w * res.y + w2.z * res.z + w3.z * res.w,
+                                 w2.w * res.z + w3.w * res.w);
+            }
+            if ((rr & 1) != 0) {
+                emit(rr >> 1, l);
+                [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c], acc_b[c] = vec3(0.0);
+            }
+            last_rr = rr;
+        }
+    }
+    if (last_rr >= 0 && (last_rr & 1) == 0) emit(last_rr >> 1, l);
+}
