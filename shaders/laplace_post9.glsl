@@ -9,7 +9,7 @@ layout(std430, set = 0, binding = 0) readonly buffer A { vec4 a9[]; };
 layout(std430, set = 0, binding = 1) readonly buffer B { vec4 b[]; };
 layout(std430, set = 0, binding = 2) readonly buffer XPre { vec4 x_pre[]; };
 layout(std430, set = 0, binding = 3) readonly buffer P { uvec4 pw[]; };
-layout(std430, set = 0, binding = 4) readonly buffer XC { float xc[]; };
+layout(std430, set = 0, binding = 4) readonly buffer XC { vec4 xc[]; };  // coarse quads (padding 0)
 layout(std430, set = 0, binding = 5) writeonly buffer X { vec4 xv[]; };
 
 #include "laplace_stencil9.glsl"
@@ -20,10 +20,15 @@ Row9 rs[SLOTS];
 vec4 bv[SLOTS][CHANNELS];
 vec4 xs[SLOTS][CHANNELS];
 
-float coarse(int c, int x, int y)
+// The coarse values a fine quad q interpolates from in coarse row y: cells 2q, 2q + 1, 2q + 2, from the
+// coarse quad q / 2 this lane loads and the next one, which the right lane loads (0 off the grid).
+vec3 coarse3(int c, int q, int y, bool valid)
 {
-    if (x >= pc.cwidth || y >= pc.cheight) return 0.0;
-    return xc[c * plane_cells(pc.cwidth, pc.cheight) + cell_index(x, y, pc.cwidth)];
+    const int cq = quads_per_row(pc.cwidth);
+    const bool ok = valid && y < pc.cheight && (q >> 1) < cq;
+    const vec4 v = ok ? xc[c * plane_quads(pc.cwidth, pc.cheight) + y * cq + (q >> 1)] : vec4(0.0);
+    const float next = subgroupShuffleDown(v.x, 1);
+    return (q & 1) == 0 ? v.xyz : vec3(v.zw, next);
 }
 
 void main()
@@ -50,14 +55,14 @@ void main()
             w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
             w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
         }
-        const int j0 = t >> 1, x0 = 2 * l.q;
+        const int j0 = t >> 1;
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
             if (c >= pc.channels) break;
             bv[9][c] = values ? b[c * plane + o] : vec4(0.0);
             vec4 x = values ? x_pre[c * plane + o] : vec4(0.0);
+            const vec3 ca = coarse3(c, l.q, j0, values), cb = coarse3(c, l.q, j0 + 1, values);
+            const float a0 = ca.x, a1 = ca.y, a2 = ca.z, b0 = cb.x, b1 = cb.y, b2 = cb.z;
             if (values) {
-                const float a0 = coarse(c, x0, j0), a1 = coarse(c, x0 + 1, j0), a2 = coarse(c, x0 + 2, j0);
-                const float b0 = coarse(c, x0, j0 + 1), b1 = coarse(c, x0 + 1, j0 + 1), b2 = coarse(c, x0 + 2, j0 + 1);
                 x += vec4(dot(w0, vec4(a0, a1, b0, b1)), dot(w1, vec4(a0, a1, b0, b1)), dot(w2, vec4(a1, a2, b1, b2)),
                           dot(w3, vec4(a1, a2, b1, b2)));
             }

@@ -10,6 +10,9 @@
 //   mode 3 (alpha): alpha = running && pq > 0 ? rz / pq : 0 (pq = slot 0)
 //   mode 4 (beta):  rr = slot 0; beta = rz_new / rz; rz = rz_new (slot 1); iterations += any running;
 //                   running &= rr > threshold && iterations < max_iterations
+// The iterations' dispatches are indirect (args: pc.shapes live VkDispatchIndirectCommands, then as
+// many templates): init copies the templates in, and once no channel runs, beta zeroes them, so the
+// rest of a recorded chunk costs nothing.
 #extension GL_KHR_shader_subgroup_arithmetic : require
 
 layout(local_size_x = 256) in;
@@ -19,10 +22,11 @@ layout(local_size_x = 256) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Partials { vec4 partials[]; };
 layout(std430, set = 0, binding = 1) buffer State { LaplaceState state; };
+layout(std430, set = 0, binding = 2) buffer Args { uint args[]; };
 layout(push_constant) uniform Push {
     int mode, groups, channels, max_iterations;
     float tol2, floor2;
-    int pad0, pad1;
+    int shapes, pad1;
 } pc;
 
 shared vec4 sum_a[256], sum_b[256];
@@ -61,6 +65,8 @@ void main()
         state.threshold = max(pc.tol2 * base, pc.floor2 * state.rr0);
         state.running = uvec4(used) * uvec4(greaterThan(s0, state.threshold)) * uint(pc.max_iterations > 0);
         state.counters = uvec4(0);
+        const bool go = any(bvec4(state.running));
+        for (int i = 0; i < 3 * pc.shapes; ++i) args[i] = go ? args[3 * pc.shapes + i] : 0u;
     } else if (pc.mode == ScalarsMode_alpha) {
         const bvec4 ok = bvec4(state.running);
         vec4 alpha = vec4(0.0);
@@ -82,5 +88,7 @@ void main()
             // NaN compares false: a broken channel stops instead of spinning.
             running[c] = running[c] != 0u && more && s0[c] > state.threshold[c] ? 1u : 0u;
         state.running = running;
+        if (!any(bvec4(running)))
+            for (int i = 0; i < 3 * pc.shapes; ++i) args[i] = 0u;
     }
 }

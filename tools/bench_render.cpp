@@ -3,7 +3,9 @@
 // radius scaled alike), CPU reference and GPU side by side. Per size the labels are painted once
 // (LazyBrush on the CPU, not timed with the render) and reused; then, with a fresh renderer each run:
 // the cold render, a re-render with a new light (normals and rounding reused: composite only) and one
-// with a new rounding strength (its solve warm-started). Medians of --repeat runs, per stage.
+// with a new rounding strength (its solve warm-started). Medians of --repeat runs, per stage. The
+// traffic model (bench_model.hpp) prints each GPU phase's dispatches, submits and bytes with its
+// modelled time here and on an H100-class card beside the measured one.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -19,6 +21,8 @@
 #include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/depth.hpp"
 #include "celkit/render/frame.hpp"
+#include "bench_model.hpp"
+#include "celkit/gpu/context.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -115,6 +119,7 @@ constexpr std::array<const char*, 3> kPhases{"cold", "new light", "new strength"
 struct PhaseSamples {
     std::map<std::string, std::vector<double>> wall, gpu;  // per stage, and "total"
     render::FrameStats last;
+    gpu::TrafficSnapshot traffic;  // GPU: of the last run
 };
 
 std::string iterations_text(const ops::LaplaceReport& r, bool reused)
@@ -140,9 +145,11 @@ std::array<PhaseSamples, 3> measure(const Scene& scene, const render::SceneAsset
         render::FrameRenderer renderer(scene.labels, assets, exec);
         for (std::size_t p = 0; p < phases.size(); ++p) {
             render::FrameStats st;
+            const gpu::TrafficSnapshot before = exec.context ? exec.context->traffic().snapshot() : gpu::TrafficSnapshot{};
             const auto t0 = Clock::now();
             (void)renderer.render(1, lineart, labels, scene.depth, settings[p], &st);
             const double total = ms_since(t0);
+            if (exec.context) phases[p].traffic = exec.context->traffic().snapshot() - before;
             double gpu_total = 0.0;
             bool gpu_any = false;
             for (const render::StageTime& s : st.stages) {
@@ -248,6 +255,16 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
                 text.erase(text.find_last_not_of(' ') + 1);
                 std::printf("%s\n", text.c_str());
             }
+        }
+        if (have_gpu) {
+            const MeasuredDevice device =
+                measure_device(*context, VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 16, std::max(3, repeat));
+            std::printf("traffic model: copy kernel %.1f GB/s, %.1f us per dependent dispatch (this device)\n",
+                        device.model.bandwidth_gbs, device.model.dispatch_us);
+            print_traffic_header();
+            for (std::size_t p = 0; p < kPhases.size(); ++p)
+                print_traffic_row(std::string("GPU ") + kPhases[p], gpu[p].traffic, median_of(gpu[p].wall, "total"),
+                                  device.model);
         }
         // Solves that stopped short of the tolerance (marked !), with their residuals.
         for (std::size_t p = 0; p < kPhases.size(); ++p)

@@ -67,6 +67,9 @@ struct LaplaceGpuCache::Impl {
     LaplaceMethod method = LaplaceMethod::multigrid;
     std::unique_ptr<lp::Multigrid> mg;
     Buffer coef, x, g, r, r2, z_pre, z, p, p2, q, e, x64, state, partials, dummy;
+    Buffer args;     // the iterations' indirect dispatch commands: live ones, then their templates
+    int shapes = 0;  // commands in each half
+    int last_iterations = 5;  // of the last solve (sizes the first chunk of the next)
     std::uint32_t groups0 = 0;      // workgroups of the level-0 quad kernels (the true residual)
     std::uint32_t pipe_groups = 0;  // workgroups of the pipe kernels (the conjugate gradients)
 };
@@ -203,6 +206,18 @@ private:
             const auto g = lp::quad_groups(lp::residual0.decl, grid_);
             c_.groups0 = g[0] * g[1];
             c_.pipe_groups = c_.mg ? c_.mg->pipe().group_count() : 0;
+            if (c_.mg) {
+                const auto shapes = c_.mg->shapes();
+                c_.shapes = static_cast<int>(shapes.size());
+                std::vector<std::uint32_t> words;
+                for (int half = 0; half < 2; ++half)
+                    for (const auto& g : shapes) words.insert(words.end(), g.begin(), g.end());
+                c_.args = Buffer(context_, words.size() * sizeof(std::uint32_t),
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 gpu::MemoryUsage::device_local);
+                rec_.upload(c_.args, std::as_bytes(std::span<const std::uint32_t>(words)));
+            }
             c_.partials = lp::make_buffer(context_, VkDeviceSize{std::max(c_.groups0, c_.pipe_groups)} * 2 * 16);
         }
         if (!problem_.rhs.empty() && c_.g.size() < vector_bytes()) c_.g = lp::make_buffer(context_, vector_bytes());
@@ -272,8 +287,9 @@ public:
         pack(flags | vectors, c_.dummy);
         if (!solving) return;  // c_.valid stays false: no hierarchy was built
         if (!hit_ && c_.mg) c_.mg->record_setup(rec_, c_.coef);
-        // ||c||^2 from the solution with 0 at free cells (x as packed without an initial guess).
-        residual(false, true);
+        // ||c||^2 from the solution with 0 at free cells (x as packed without an initial guess); without
+        // an initial guess that residual is also the first one.
+        residual(false);
         scalars(lp::ScalarsMode::cnorm);
         const Buffer* initial = nullptr;
         if (device_initial_) {
@@ -284,6 +300,11 @@ public:
         }
         if (initial) pack((flags & static_cast<int>(lp::PackFlag::rhs)) | vectors | static_cast<int>(lp::PackFlag::initial), *initial);
         if (mixed_) refine(lp::VectorMode::x64_copy);
+        if (initial)
+            record_true_residual(mixed_);
+        else
+            scalars(lp::ScalarsMode::rr0);
+        r_cur_ = &c_.r;
         if (!hit_) ++c_.setups;
         setup_recorded_ = true;  // the cache is valid once this has run (flush())
     }
@@ -291,28 +312,36 @@ public:
 private:
     const Buffer& g() const { return problem_.rhs.empty() ? c_.dummy : c_.g; }
 
-    // The scalars from partial sums of the level-0 quad kernels (`pipe`: of the pipe kernels).
-    void scalars(lp::ScalarsMode mode, bool pipe = false, double tol = 0.0, double floor = 0.0, int max_iterations = 0)
+    // The scalars from partial sums of the level-0 quad kernels (`pipe`: of the pipe kernels); with
+    // `indirect`, skipped once the iteration has converged.
+    void scalars(lp::ScalarsMode mode, bool pipe = false, double tol = 0.0, double floor = 0.0, int max_iterations = 0,
+                 bool indirect = false)
     {
         const lp::ScalarsPush p{static_cast<int>(mode),
                                 static_cast<std::int32_t>(pipe ? c_.pipe_groups : c_.groups0),
-                                channels_,                       max_iterations,
-                                static_cast<float>(tol * tol),   static_cast<float>(floor * floor),
-                                0,                               0};
-        lp::run(rec_, lp::scalars, {Binding::buffer(c_.partials, Access::read), Binding::buffer(c_.state, Access::read_write)},
-                p, {1, 1, 1}, "laplace_scalars");
+                                channels_,
+                                max_iterations,
+                                static_cast<float>(tol * tol),
+                                static_cast<float>(floor * floor),
+                                c_.shapes,
+                                0};
+        const Buffer& args = c_.args.handle() ? c_.args : c_.dummy;
+        lp::run_groups(rec_, lp::scalars,
+                {Binding::buffer(c_.partials, Access::read), Binding::buffer(c_.state, Access::read_write),
+                 Binding::buffer(args, Access::read_write)},
+                p, lp::Groups{{1, 1, 1}, indirect ? &c_.args : nullptr, 1}, "laplace_scalars");
     }
 
     // r = g - A x with ||r||^2 in the partials: the true residual of the solution (of x64 in mixed
     // precision), in fp64 arithmetic where the device has it.
-    void residual(bool of_x64, bool into_partials_only)
+    void residual(bool of_x64)
     {
         const bool f64 = context_.caps().shader_float64;
         const lp::Kernel<lp::GridPush>& k = of_x64 ? lp::residual0_x64 : f64 ? lp::residual0_f64 : lp::residual0;
         lp::run(rec_, k,
                 {Binding::buffer(c_.coef, Access::read), Binding::buffer(g(), Access::read),
                  Binding::buffer(of_x64 ? c_.x64 : c_.x, Access::read),
-                 Binding::buffer(into_partials_only ? c_.q : c_.r, Access::write),
+                 Binding::buffer(c_.r, Access::write),
                  Binding::buffer(c_.partials, Access::write)},
                 push0(static_cast<int>(lp::ResidualMode::with_norm), problem_.rhs.empty() ? 0 : 1),
                 lp::quad_groups(k.decl, grid_), "laplace_residual");
@@ -320,7 +349,7 @@ private:
 
     void record_true_residual(bool of_x64)
     {
-        residual(of_x64, false);
+        residual(of_x64);
         scalars(lp::ScalarsMode::rr0);
         r_cur_ = &c_.r;
     }
@@ -341,11 +370,13 @@ private:
                 push0(static_cast<int>(mode)), lp::quad_groups(lp::update.decl, grid_), "pcg_update");
     }
 
-    // z = M r_cur (with `fold`: r_cur -= alpha q first, into the other r buffer).
-    void vcycle(bool fold)
+    // z = M r_cur (with `fold`: r_cur -= alpha q first, into the other r buffer); `indirect`: skipped
+    // once converged (an iteration's work).
+    void vcycle(bool fold, bool indirect)
     {
         const Buffer& other = r_cur_ == &c_.r ? c_.r2 : c_.r;
-        c_.mg->record_vcycle(rec_, c_.coef, {c_.state, *r_cur_, c_.q, other, c_.z_pre, c_.z, c_.partials}, fold);
+        c_.mg->record_vcycle(rec_, c_.coef, {c_.state, *r_cur_, c_.q, other, c_.z_pre, c_.z, c_.partials}, fold,
+                             indirect ? &c_.args : nullptr);
         if (fold) r_cur_ = &other;
     }
 
@@ -353,33 +384,57 @@ private:
     void cg_step(bool first)
     {
         const Buffer& other = p_cur_ == &c_.p ? c_.p2 : c_.p;
-        lp::run(rec_, channels_ > 2 ? lp::cg0_c4 : lp::cg0,
+        lp::run_groups(rec_, channels_ > 2 ? lp::cg0_c4 : lp::cg0,
                 {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.state, Access::read),
                  Binding::buffer(c_.z, Access::read), Binding::buffer(*p_cur_, Access::read),
                  Binding::buffer(other, Access::write), Binding::buffer(c_.q, Access::write),
                  Binding::buffer(c_.e, Access::read_write), Binding::buffer(c_.partials, Access::write)},
-                push0(first ? lp::kPipeFirst : 0, c_.mg->pipe().rows), c_.mg->pipe().groups, "pcg_step");
+                push0(first ? lp::kPipeFirst : 0, c_.mg->pipe().rows),
+                lp::Groups{c_.mg->pipe().groups, first ? nullptr : &c_.args, 0}, "pcg_step");
         p_cur_ = &other;
     }
 
-    // Starts an inner solve A e = r (r holds the true residual) from e = 0.
+    // Starts an inner solve A e = r (r holds the true residual) from e = 0; always runs.
     void record_pcg_start(double tolerance, double floor, int max_iterations)
     {
         rec_.fill(c_.e, 0);
-        vcycle(false);
+        p_cur_ = &c_.p;
+        vcycle(false, false);
         scalars(lp::ScalarsMode::init, true, tolerance, floor, max_iterations);
         cg_step(true);
         scalars(lp::ScalarsMode::alpha, true);
     }
 
+    // Iterations, each skipped on the device once the iteration has converged.
     void record_pcg_iterations(int count, int max_iterations)
     {
         for (int i = 0; i < count; ++i) {
-            vcycle(true);
-            scalars(lp::ScalarsMode::beta, true, 0.0, 0.0, max_iterations);
+            const gpu::TrafficSnapshot before = context_.traffic().snapshot();
+            vcycle(true, true);
+            scalars(lp::ScalarsMode::beta, true, 0.0, 0.0, max_iterations, true);
             cg_step(false);
-            scalars(lp::ScalarsMode::alpha, true);
+            scalars(lp::ScalarsMode::alpha, true, 0.0, 0.0, 0, true);
+            iteration_traffic_ = context_.traffic().snapshot() - before;
+            ++recorded_;
         }
+    }
+
+    // After a chunk in which the iteration stopped: the device ran `counters` of the recorded
+    // iterations but the last one's step (it stops in the middle of iteration k, before its
+    // conjugate-gradient step). Finds the direction buffer that step left and takes the skipped work
+    // out of the traffic counters.
+    void sync_stopped_chunk()
+    {
+        const int executed = static_cast<int>(state_.counters[0]);  // iterations whose beta ran
+        const int steps = 1 + std::max(executed - 1, 0);            // conjugate-gradient steps that ran
+        p_cur_ = steps % 2 == 1 ? &c_.p2 : &c_.p;
+        const int skipped = std::max(recorded_ - executed, 0);
+        gpu::TrafficSnapshot t = iteration_traffic_;
+        t.dispatches *= static_cast<std::uint64_t>(skipped);
+        t.bytes_read *= static_cast<std::uint64_t>(skipped);
+        t.bytes_written *= static_cast<std::uint64_t>(skipped);
+        context_.traffic().remove(t);
+        recorded_ = 0;
     }
 
     // The last step e += alpha p (r -= alpha q too): the next iteration would have added it.
@@ -405,18 +460,19 @@ private:
     void run_multigrid(LaplaceReport& report)
     {
         const int max_total = params_.max_iterations > 0 ? params_.max_iterations : 100;
-        // Chunks sized to the measured 6 cycles to 1e-5, so most solves check back once.
-        const int first_chunk = params_.check_every > 0 ? params_.check_every : 6;
+        // Chunks sized to the measured 6 cycles to 1e-5 (or to the cached operator's last solve), so
+        // most solves check back once; iterations past convergence are skipped on the device.
+        const int first_chunk = params_.check_every > 0 ? params_.check_every : std::clamp(c_.last_iterations + 1, 2, 8);
         const int chunk = params_.check_every > 0 ? params_.check_every : 2;
         const double floor = mixed_ ? kInnerFloor : 0.0;
         const double inner_tol = kInnerMargin * params_.tolerance;
         int total = 0;
         double previous = INFINITY;
         record_setup();
-        record_true_residual(mixed_);
         p_cur_ = &c_.p;
         for (int outer = 0;; ++outer) {
             const int budget = max_total - total;
+            recorded_ = 0;
             record_pcg_start(inner_tol, floor, budget);
             int done = std::min(first_chunk, budget);
             record_pcg_iterations(done, budget);
@@ -429,6 +485,7 @@ private:
                 flush();
                 done += count;
             }
+            if (!running()) sync_stopped_chunk();
             total += static_cast<int>(state_.counters[0]);
             record_pcg_finish();
 
@@ -450,6 +507,7 @@ private:
             previous = rel;
         }
         report.converged = report.relative_residual <= params_.tolerance;
+        c_.last_iterations = total;
     }
 
     void run_jacobi(LaplaceReport& report)
@@ -502,6 +560,8 @@ private:
     bool setup_recorded_ = false;
     const Buffer* r_cur_ = nullptr;  // the conjugate gradients' residual and direction (ping-pong)
     const Buffer* p_cur_ = nullptr;
+    int recorded_ = 0;                       // iterations recorded in the current inner solve
+    gpu::TrafficSnapshot iteration_traffic_;  // what one recorded iteration adds to the counters
     lp::State state_{};
 };
 

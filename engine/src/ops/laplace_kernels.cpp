@@ -72,7 +72,7 @@ const Kernel<GridPush> prolong{{"laplace_prolong", celkit_spirv_laplace_prolong,
 const Kernel<GridPush> update{{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> refine{{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kGrid, kTile}};
 const Kernel<ScalarsPush> scalars{
-    {"laplace_scalars", celkit_spirv_laplace_scalars, {B, B}, sizeof(ScalarsPush), {256, 1, 1}}};
+    {"laplace_scalars", celkit_spirv_laplace_scalars, {B, B, B}, sizeof(ScalarsPush), {256, 1, 1}}};
 const Kernel<GridPush> jacobi0{{"laplace_jacobi0", celkit_spirv_laplace_jacobi0, {B, B, B, B}, kGrid, kTile}};
 const Kernel<WindowPush> unpad{{"laplace_unpad", celkit_spirv_laplace_unpad, {B, B, B}, kWindow, kRow}};
 

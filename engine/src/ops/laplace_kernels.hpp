@@ -40,7 +40,7 @@ static_assert(sizeof(WindowPush) == 32);
 struct ScalarsPush {
     std::int32_t mode, groups, channels, max_iterations;
     float tol2, floor2;
-    std::int32_t pad0, pad1;
+    std::int32_t shapes, pad1;  // shapes: indirect dispatch commands (laplace_scalars.comp)
 };
 static_assert(sizeof(ScalarsPush) == 32);
 
@@ -90,7 +90,7 @@ extern const Kernel<GridPush> restrict_;        // s, pw -> coarse b (one lane p
 extern const Kernel<GridPush> prolong;          // pw, coarse x, fine x (one lane per fine cell)
 extern const Kernel<GridPush> update;           // state, a, b, e, r
 extern const Kernel<GridPush> refine;           // e, x, x64
-extern const Kernel<ScalarsPush> scalars;       // partials, state (one workgroup)
+extern const Kernel<ScalarsPush> scalars;       // partials, state, indirect args (one workgroup)
 extern const Kernel<GridPush> jacobi0;          // coef, g, x in -> x out
 extern const Kernel<WindowPush> unpad;          // coef, x -> full-frame solution
 

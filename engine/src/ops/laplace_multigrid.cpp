@@ -117,51 +117,60 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
         push(levels() - 1, 0), {1, 1, 1}, "mg_setup_factor");
 }
 
-void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold) const
+std::vector<std::array<std::uint32_t, 3>> Multigrid::shapes() const
+{
+    std::vector<std::array<std::uint32_t, 3>> s{pipe_.groups, {1, 1, 1}};
+    for (std::size_t l = 1; l + 1 < levels_.size(); ++l) s.push_back(levels_[l].pipe.groups);
+    return s;
+}
+
+void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold,
+                              const gpu::Buffer* args) const
 {
     const Level& l0 = levels_[0];
     const Level& l1 = levels_[1];
     const bool c4 = channels_ > 2;
     const gpu::Buffer& r = fold ? v.r_out : v.r_in;
-    run(rec, c4 ? pre0_c4 : pre0,
+    run_groups(rec, c4 ? pre0_c4 : pre0,
         {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read), Binding::buffer(v.r_in, Access::read),
          Binding::buffer(v.q, Access::read), Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
          Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.b, Access::write)},
-        push(0, fold ? kPipeFold : 0, pipe_.rows), pipe_.groups, "mg_pre_l0");
-    record_coarse(rec);
-    run(rec, c4 ? post0_c4 : post0,
+        push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");
+    record_coarse(rec, args);
+    run_groups(rec, c4 ? post0_c4 : post0,
         {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read), Binding::buffer(v.z_pre, Access::read),
          Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.x, Access::read), Binding::buffer(v.z, Access::write),
          Binding::buffer(v.partials, Access::write)},
-        push(0, 0, pipe_.rows), pipe_.groups, "mg_post_l0");
+        push(0, 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_post_l0");
 }
 
 // Levels 1 .. L-1, from level 1's right-hand side to its correction x: per level one dispatch down
 // (two sweeps, residual, restriction) and one up (prolongation, two sweeps), the coarsest solved.
-void Multigrid::record_coarse(gpu::Recorder& rec) const
+void Multigrid::record_coarse(gpu::Recorder& rec, const gpu::Buffer* args) const
 {
     const std::size_t last = levels_.size() - 1;
     const bool c4 = channels_ > 2;
     for (std::size_t l = 1; l < last; ++l) {
         const Level& fine = levels_[l];
-        run(rec, c4 ? pre9_c4 : pre9,
+        run_groups(rec, c4 ? pre9_c4 : pre9,
             {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
              Binding::buffer(fine.x_pre, Access::write), Binding::buffer(fine.pw, Access::read),
              Binding::buffer(levels_[l + 1].b, Access::write)},
-            push(static_cast<int>(l), 0, fine.pipe.rows), fine.pipe.groups, "mg_pre");
+            push(static_cast<int>(l), 0, fine.pipe.rows), groups(args, 1 + static_cast<int>(l), fine.pipe.groups), "mg_pre");
     }
     const Level& coarsest = levels_[last];
-    run(rec, coarse,
+    run_groups(rec, coarse,
         {Binding::buffer(coarsest.a9, Access::read), Binding::buffer(factor_, Access::read),
          Binding::buffer(coarsest.b, Access::read), Binding::buffer(coarsest.x, Access::write)},
-        push(static_cast<int>(last), 1), {1, 1, 1}, "mg_coarse_solve");
+        push(static_cast<int>(last), 1), groups(args, 1, {1, 1, 1}), "mg_coarse_solve");
     for (std::size_t l = last - 1; l >= 1; --l) {
         const Level& fine = levels_[l];
-        run(rec, c4 ? post9_c4 : post9,
+        run_groups(rec, c4 ? post9_c4 : post9,
             {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
              Binding::buffer(fine.x_pre, Access::read), Binding::buffer(fine.pw, Access::read),
              Binding::buffer(levels_[l + 1].x, Access::read), Binding::buffer(fine.x, Access::write)},
-            push(static_cast<int>(l), 0, fine.pipe.rows), fine.pipe.groups, "mg_post");
+            push(static_cast<int>(l), 0, fine.pipe.rows), groups(args, 1 + static_cast<int>(l), fine.pipe.groups),
+            "mg_post");
     }
 }
 

@@ -56,6 +56,24 @@ void run(gpu::Recorder& rec, const Kernel<Push>& kernel, std::initializer_list<g
     rec.dispatch(kernel.decl, bindings, push, groups, name);
 }
 
+// The workgroup counts of a dispatch: direct, or shape `shape` of an indirect-argument buffer
+// (laplace_scalars.comp zeroes them once the iteration has converged).
+struct Groups {
+    std::array<std::uint32_t, 3> direct{1, 1, 1};
+    const gpu::Buffer* args = nullptr;
+    int shape = 0;
+};
+
+template <typename Push>
+void run_groups(gpu::Recorder& rec, const Kernel<Push>& kernel, std::initializer_list<gpu::Binding> bindings,
+                const typename Kernel<Push>::push_type& push, const Groups& g, const char* name)
+{
+    if (g.args)
+        rec.dispatch_indirect(kernel.decl, bindings, push, *g.args, VkDeviceSize(g.shape) * 12, name);
+    else
+        rec.dispatch(kernel.decl, bindings, push, g.direct, name);
+}
+
 class Multigrid {
 public:
     // Allocates every level for a level-0 grid of `grid` and `channels` right-hand sides.
@@ -75,8 +93,12 @@ public:
     struct Vectors {
         const gpu::Buffer &state, &r_in, &q, &r_out, &z_pre, &z, &partials;
     };
-    void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold) const;
+    // With `args`, every dispatch is indirect (shapes(): 0 level 0, 1 one workgroup, 2 + l - 1 coarse
+    // level l).
+    void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold,
+                       const gpu::Buffer* args = nullptr) const;
     const PipeShape& pipe() const { return pipe_; }
+    std::vector<std::array<std::uint32_t, 3>> shapes() const;
 
     GridPush push(int level, int mode = 0, int param = 0, float fparam = 0.0f) const;
 
@@ -89,7 +111,11 @@ private:
         PipeShape pipe;           // coarse levels but the coarsest: the pipe kernels' dispatch
     };
 
-    void record_coarse(gpu::Recorder& rec) const;
+    void record_coarse(gpu::Recorder& rec, const gpu::Buffer* args) const;
+    Groups groups(const gpu::Buffer* args, int shape, std::array<std::uint32_t, 3> direct) const
+    {
+        return {direct, args, shape};
+    }
 
     gpu::Context& context_;
     int channels_;

@@ -36,6 +36,13 @@ public:
     void add_submit() { submits_.fetch_add(1, std::memory_order_relaxed); }
     void add_upload(std::uint64_t bytes) { uploaded_.fetch_add(bytes, std::memory_order_relaxed); }
     void add_download(std::uint64_t bytes) { downloaded_.fetch_add(bytes, std::memory_order_relaxed); }
+    // Work recorded but skipped on the device (indirect dispatches that the device set to zero groups).
+    void remove(const TrafficSnapshot& t)
+    {
+        dispatches_.fetch_sub(t.dispatches, std::memory_order_relaxed);
+        read_.fetch_sub(t.bytes_read, std::memory_order_relaxed);
+        written_.fetch_sub(t.bytes_written, std::memory_order_relaxed);
+    }
     TrafficSnapshot snapshot() const
     {
         return {dispatches_.load(), submits_.load(), read_.load(), written_.load(), uploaded_.load(), downloaded_.load()};
