@@ -55,6 +55,8 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/composite_gpu.cpp
   src/render/surface_gpu.cpp
   src/render/frame.cpp
+  src/render/frame_cpu.cpp
+  src/render/frame_gpu.cpp
   src/track/lattice.cpp
   src/track/registration_cpu.cpp
   src/track/registration_gpu.cpp

@@ -119,7 +119,15 @@ public:
     // The passes of the last successful GPU render; all null on the CPU backend or before a render.
     GpuFramePasses gpu_passes() const;
 
+    // What a render recomputes and the inputs its stages share (render/frame_plan.hpp).
+    struct Plan;
+    struct Inputs;
+    class Stages;
+
 private:
+    void render_cpu(const Inputs& in, const Plan& plan, FramePasses& out, Stages& stages);  // frame_cpu.cpp
+    void render_gpu(const Inputs& in, const Plan& plan, FramePasses& out, Stages& stages);  // frame_gpu.cpp
+
     bool read_back_ = true;
     std::vector<Label> labels_;
     SceneAssets assets_;
