@@ -35,6 +35,8 @@ set(CELKIT_OPS_SOURCES
   src/ops/laplace_cpu.cpp
   src/ops/laplace_kernels.cpp
   src/ops/laplace_multigrid.cpp
+  src/ops/laplace_gpu_solve.cpp
+  src/ops/laplace_gpu_pcg.cpp
   src/ops/laplace_gpu.cpp
   src/ops/distance_cpu.cpp
   src/ops/distance_gpu.cpp

@@ -287,7 +287,8 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
         for (int x = 0; x < inner.width(); ++x) {
             p.kind.at(ox + x, oy + y) = inner.kind.at(x, y);
             for (int c = 0; c < 2; ++c)
-                p.weights.at(ox + x, oy + y, c) = (c == 0 ? x + 1 < inner.width() : y + 1 < inner.height()) ? inner.weights.at(x, y, c) : 0.0f;
+                p.weights.at(ox + x, oy + y, c) =
+                    (c == 0 ? x + 1 < inner.width() : y + 1 < inner.height()) ? inner.weights.at(x, y, c) : 0.0f;
             for (int c = 0; c < 3; ++c) {
                 p.values.at(ox + x, oy + y, c) = inner.values.at(x, y, c);
                 p.rhs.at(ox + x, oy + y, c) = inner.rhs.at(x, y, c);

@@ -14,12 +14,12 @@
 #include <map>
 #include <string>
 
+#include "bench_model.hpp"
 #include "celkit/gpu/context.hpp"
 #include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/laplace.hpp"
-#include "bench_model.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -108,7 +108,8 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
         const auto gauged = ops::apply_gauge(frame0, nullptr);
         std::printf("\n%dx%d: %d free pixels, %d gauge components\n", w, h, gauged.free_pixels,
                     gauged.gauge_components);
-        const MeasuredDevice device = measure_device(context, VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 16, repeat);
+        const MeasuredDevice device =
+            measure_device(context, VkDeviceSize{static_cast<std::uint32_t>(w * h)} * 16, repeat);
 
         std::vector<Row> rows;
         auto measure = [&](const std::string& name, bool on_gpu, const std::function<ops::LaplaceResult()>& solve) {
@@ -122,8 +123,8 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
                 ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
                 traffic = context.traffic().snapshot() - before;
             }
-            rows.push_back({name, median(ms), last.report.iterations, last.report.relative_residual, last.report.converged,
-                            on_gpu, traffic});
+            rows.push_back({name, median(ms), last.report.iterations, last.report.relative_residual,
+                            last.report.converged, on_gpu, traffic});
             std::fflush(stdout);
         };
         std::map<std::string, std::vector<PassSum>> passes;  // per pass name, one entry per cold run
@@ -146,7 +147,8 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
             (void)ops::solve_laplace_gpu(frame0, {}, context, nullptr, &cache);
             ops::LaplaceProblem relit = frame0;  // same operator, new Dirichlet values
             for (float& v : relit.values.data()) v = -v;
-            measure("gpu multigrid (cached)", true, [&] { return ops::solve_laplace_gpu(relit, {}, context, nullptr, &cache); });
+            measure("gpu multigrid (cached)", true,
+                    [&] { return ops::solve_laplace_gpu(relit, {}, context, nullptr, &cache); });
             measure("gpu multigrid (warm)", true,
                     [&] { return ops::solve_laplace_gpu(frame1, {.initial = &cold.solution}, context); });
         }
@@ -169,13 +171,15 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
         std::printf("%-26s %12s %8s %12s %10s %14s\n", "method", "time ms", "iters", "residual", "converged",
                     direct_ms > 0.0 ? "time / direct" : "");
         for (const Row& r : rows) {
-            std::printf("%-26s %12.1f %8d %12.2e %10s", r.name.c_str(), r.ms, r.iterations, r.residual, r.converged ? "yes" : "no");
+            std::printf("%-26s %12.1f %8d %12.2e %10s", r.name.c_str(), r.ms, r.iterations, r.residual,
+                        r.converged ? "yes" : "no");
             if (direct_ms > 0.0) std::printf(" %13.2fx", r.ms / direct_ms);
             std::printf("\n");
         }
-        std::printf("\ncopy bandwidth %.1f GB/s (compute copy kernel; vkCmdCopyBuffer %.1f GB/s), %.1f us per dependent "
-                    "dispatch; model = bytes / bandwidth + dispatches x overhead\n",
-                    device.model.bandwidth_gbs, device.transfer_gbs, device.model.dispatch_us);
+        std::printf(
+            "\ncopy bandwidth %.1f GB/s (compute copy kernel; vkCmdCopyBuffer %.1f GB/s), %.1f us per dependent "
+            "dispatch; model = bytes / bandwidth + dispatches x overhead\n",
+            device.model.bandwidth_gbs, device.transfer_gbs, device.model.dispatch_us);
         print_traffic_header();
         for (const Row& r : rows)
             if (r.gpu) print_traffic_row(r.name, r.traffic, r.ms, device.model);

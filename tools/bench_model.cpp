@@ -22,7 +22,8 @@ MeasuredDevice measure_device(gpu::Context& context, VkDeviceSize bytes, int rep
     const VkBufferUsageFlags usage =
         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     bytes = bytes / 16 * 16;
-    gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local), b(context, bytes, usage, gpu::MemoryUsage::device_local);
+    gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local),
+        b(context, bytes, usage, gpu::MemoryUsage::device_local);
     const auto count = static_cast<std::uint32_t>(bytes / 16), row = 4096u;
     const gpu::kernels::CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
     std::vector<double> copy_ms, kernel_ms, noop_ms;
@@ -44,7 +45,9 @@ MeasuredDevice measure_device(gpu::Context& context, VkDeviceSize bytes, int rep
         for (int k = 0; k < kNoops; ++k) sum += t[3 + static_cast<std::size_t>(k)].gpu_ms;
         noop_ms.push_back(sum / kNoops);
     }
-    auto gbs = [&](const std::vector<double>& ms) { return ms.empty() ? 0.0 : 2.0 * static_cast<double>(bytes) / (median(ms) * 1e6); };
+    auto gbs = [&](const std::vector<double>& ms) {
+        return ms.empty() ? 0.0 : 2.0 * static_cast<double>(bytes) / (median(ms) * 1e6);
+    };
     MeasuredDevice d;
     d.model = {context.caps().name + " (measured)", gbs(kernel_ms), noop_ms.empty() ? 0.0 : median(noop_ms) * 1e3};
     d.transfer_gbs = gbs(copy_ms);

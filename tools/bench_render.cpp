@@ -16,13 +16,13 @@
 #include <memory>
 #include <string>
 
+#include "bench_model.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/scene.hpp"
+#include "celkit/gpu/context.hpp"
 #include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/depth.hpp"
 #include "celkit/render/frame.hpp"
-#include "bench_model.hpp"
-#include "celkit/gpu/context.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -145,7 +145,8 @@ std::array<PhaseSamples, 3> measure(const Scene& scene, const render::SceneAsset
         render::FrameRenderer renderer(scene.labels, assets, exec);
         for (std::size_t p = 0; p < phases.size(); ++p) {
             render::FrameStats st;
-            const gpu::TrafficSnapshot before = exec.context ? exec.context->traffic().snapshot() : gpu::TrafficSnapshot{};
+            const gpu::TrafficSnapshot before =
+                exec.context ? exec.context->traffic().snapshot() : gpu::TrafficSnapshot{};
             const auto t0 = Clock::now();
             (void)renderer.render(1, lineart, labels, scene.depth, settings[p], &st);
             const double total = ms_since(t0);

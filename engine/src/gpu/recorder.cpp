@@ -14,8 +14,14 @@ namespace {
 
 constexpr std::uint32_t kSetsPerPool = 64;
 
-bool writes(Access a) { return a != Access::read; }
-bool reads(Access a) { return a != Access::write; }
+bool writes(Access a)
+{
+    return a != Access::read;
+}
+bool reads(Access a)
+{
+    return a != Access::write;
+}
 
 }  // namespace
 
@@ -60,7 +66,10 @@ void Recorder::begin_recording()
     recording_ = true;
 }
 
-Recorder::~Recorder() { destroy(); }
+Recorder::~Recorder()
+{
+    destroy();
+}
 
 void Recorder::destroy()
 {
@@ -97,7 +106,10 @@ void Recorder::touch_image_layout(Image2D& image)
 
 // One global memory barrier when any use depends on an earlier, not yet synchronised access; a global
 // barrier is as cheap as a buffer barrier on current drivers and covers every resource at once.
-void Recorder::sync(std::initializer_list<Use> uses) { sync_uses({uses.begin(), uses.size()}); }
+void Recorder::sync(std::initializer_list<Use> uses)
+{
+    sync_uses({uses.begin(), uses.size()});
+}
 
 void Recorder::sync_uses(std::span<const Use> uses)
 {
@@ -146,9 +158,10 @@ VkDescriptorSet Recorder::allocate_set(VkDescriptorSetLayout layout)
 {
     VkDevice device = context_.device();
     if (descriptor_pools_.empty() || sets_in_pool_ == kSetsPerPool) {
-        const std::array<VkDescriptorPoolSize, 3> sizes{{{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * 8},
-                                                          {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kSetsPerPool * 4},
-                                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kSetsPerPool * 4}}};
+        const std::array<VkDescriptorPoolSize, 3> sizes{
+            {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * 8},
+             {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kSetsPerPool * 4},
+             {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kSetsPerPool * 4}}};
         VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         info.maxSets = kSetsPerPool;
         info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
@@ -199,8 +212,8 @@ void Recorder::dispatch_impl(const KernelDecl& decl, std::initializer_list<Bindi
 {
     if (submitted_) throw Error("recorder: dispatch after submit");
     if (bindings.size() != decl.bindings.size())
-        throw Error(std::string("kernel ") + decl.name + ": " + std::to_string(bindings.size()) +
-                    " bindings given, " + std::to_string(decl.bindings.size()) + " declared");
+        throw Error(std::string("kernel ") + decl.name + ": " + std::to_string(bindings.size()) + " bindings given, " +
+                    std::to_string(decl.bindings.size()) + " declared");
     if (push_size != decl.push_constant_size)
         throw Error(std::string("kernel ") + decl.name + ": push-constant size mismatch");
     for (std::uint32_t i = 0; i < 3; ++i)
@@ -224,7 +237,8 @@ void Recorder::dispatch_impl(const KernelDecl& decl, std::initializer_list<Bindi
         w.descriptorCount = 1;
         const BindingKind kind = decl.bindings[i];
         if (kind == BindingKind::storage_buffer) {
-            if (!b.buf) throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " needs a buffer");
+            if (!b.buf)
+                throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " needs a buffer");
             const VkDeviceSize span = b.range == VK_WHOLE_SIZE ? b.buf->size() - b.offset : b.range;
             if (span > context_.caps().max_storage_buffer_range)
                 throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " spans " +
@@ -238,14 +252,16 @@ void Recorder::dispatch_impl(const KernelDecl& decl, std::initializer_list<Bindi
             w.pBufferInfo = &buffer_infos[i];
             uses.push_back({b.buf->handle(), b.access});
         } else {
-            if (!b.image) throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " needs an image");
+            if (!b.image)
+                throw Error(std::string("kernel ") + decl.name + ": binding " + std::to_string(i) + " needs an image");
             const bool sampled = kind == BindingKind::sampled_image;
-            if (sampled && !b.sampler) throw Error(std::string("kernel ") + decl.name + ": sampled binding needs a sampler");
+            if (sampled && !b.sampler)
+                throw Error(std::string("kernel ") + decl.name + ": sampled binding needs a sampler");
             touch_image_layout(*b.image);
             image_infos[i] = {sampled ? b.sampler->handle() : VK_NULL_HANDLE, b.image->view(), VK_IMAGE_LAYOUT_GENERAL};
-            const VkDeviceSize moved = b.traffic == VK_WHOLE_SIZE
-                                           ? VkDeviceSize{b.image->width()} * b.image->height() * texel_bytes(b.image->format())
-                                           : b.traffic;
+            const VkDeviceSize moved = b.traffic == VK_WHOLE_SIZE ? VkDeviceSize{b.image->width()} * b.image->height() *
+                                                                        texel_bytes(b.image->format())
+                                                                  : b.traffic;
             if (reads(b.access)) bytes_read += moved;
             if (writes(b.access)) bytes_written += moved;
             w.descriptorType = sampled ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
@@ -265,7 +281,8 @@ void Recorder::dispatch_impl(const KernelDecl& decl, std::initializer_list<Bindi
     vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.pipeline());
     vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0, 1, &set, 0, nullptr);
     if (push_size)
-        vkCmdPushConstants(cmd_, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, static_cast<std::uint32_t>(push_size), push);
+        vkCmdPushConstants(cmd_, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, static_cast<std::uint32_t>(push_size),
+                           push);
     if (indirect)
         vkCmdDispatchIndirect(cmd_, indirect->handle(), indirect_offset);
     else
@@ -279,7 +296,8 @@ void Recorder::upload(const Buffer& dst, std::span<const std::byte> data, VkDevi
     if (submitted_) throw Error("recorder: upload after submit");
     if (data.empty()) return;
     if (dst_offset + data.size() > dst.size()) throw Error("recorder: upload past the end of the buffer");
-    Buffer& staging = staging_.emplace_back(context_, data.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::upload);
+    Buffer& staging =
+        staging_.emplace_back(context_, data.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::upload);
     std::memcpy(staging.mapped(), data.data(), data.size());
     staging.flush();
     sync({{dst.handle(), Access::write}});
@@ -295,7 +313,8 @@ void Recorder::download(const Buffer& src, std::span<std::byte> dst, VkDeviceSiz
     if (submitted_) throw Error("recorder: download after submit");
     if (dst.empty()) return;
     if (src_offset + dst.size() > src.size()) throw Error("recorder: download past the end of the buffer");
-    Buffer& staging = staging_.emplace_back(context_, dst.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback);
+    Buffer& staging =
+        staging_.emplace_back(context_, dst.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback);
     sync({{src.handle(), Access::read}});
     begin_pass();
     const VkBufferCopy region{src_offset, 0, dst.size()};
@@ -410,8 +429,8 @@ std::vector<PassTime> Recorder::execute()
         VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
         mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
         mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr,
-                             0, nullptr);
+        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0,
+                             nullptr);
     }
     recording_ = false;
     CELKIT_VK_CHECK(vkEndCommandBuffer(cmd_));
@@ -438,8 +457,8 @@ std::vector<PassTime> Recorder::execute()
     if (queries_ && query_count_ > 1) {
         std::vector<std::uint64_t> ticks(query_count_);
         CELKIT_VK_CHECK(vkGetQueryPoolResults(context_.device(), queries_, 0, query_count_,
-                                              ticks.size() * sizeof(std::uint64_t), ticks.data(),
-                                              sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+                                              ticks.size() * sizeof(std::uint64_t), ticks.data(), sizeof(std::uint64_t),
+                                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
         const std::uint32_t bits = context_.caps().timestamp_valid_bits;
         const std::uint64_t mask = bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
         const double ns = context_.caps().timestamp_period_ns;

@@ -1,11 +1,21 @@
 // The Laplace solver's kernel declarations with their embedded SPIR-V (laplace_kernels.hpp).
 #include "laplace_kernels.hpp"
 
+#include "celkit/shaders/laplace_cg0.spv.h"
+#include "celkit/shaders/laplace_cg0_c4.spv.h"
 #include "celkit/shaders/laplace_coarse.spv.h"
 #include "celkit/shaders/laplace_galerkin0.spv.h"
 #include "celkit/shaders/laplace_galerkin9.spv.h"
 #include "celkit/shaders/laplace_jacobi0.spv.h"
 #include "celkit/shaders/laplace_pack.spv.h"
+#include "celkit/shaders/laplace_post0.spv.h"
+#include "celkit/shaders/laplace_post0_c4.spv.h"
+#include "celkit/shaders/laplace_post9.spv.h"
+#include "celkit/shaders/laplace_post9_c4.spv.h"
+#include "celkit/shaders/laplace_pre0.spv.h"
+#include "celkit/shaders/laplace_pre0_c4.spv.h"
+#include "celkit/shaders/laplace_pre9.spv.h"
+#include "celkit/shaders/laplace_pre9_c4.spv.h"
 #include "celkit/shaders/laplace_prolong.spv.h"
 #include "celkit/shaders/laplace_pweights0.spv.h"
 #include "celkit/shaders/laplace_pweights9.spv.h"
@@ -16,16 +26,6 @@
 #include "celkit/shaders/laplace_residual9.spv.h"
 #include "celkit/shaders/laplace_restrict.spv.h"
 #include "celkit/shaders/laplace_scalars.spv.h"
-#include "celkit/shaders/laplace_cg0.spv.h"
-#include "celkit/shaders/laplace_cg0_c4.spv.h"
-#include "celkit/shaders/laplace_post0.spv.h"
-#include "celkit/shaders/laplace_post0_c4.spv.h"
-#include "celkit/shaders/laplace_pre0.spv.h"
-#include "celkit/shaders/laplace_pre9.spv.h"
-#include "celkit/shaders/laplace_pre9_c4.spv.h"
-#include "celkit/shaders/laplace_post9.spv.h"
-#include "celkit/shaders/laplace_post9_c4.spv.h"
-#include "celkit/shaders/laplace_pre0_c4.spv.h"
 #include "celkit/shaders/laplace_smooth9.spv.h"
 #include "celkit/shaders/laplace_unpad.spv.h"
 #include "celkit/shaders/laplace_update.spv.h"
@@ -47,13 +47,18 @@ const Kernel<GridPush> pweights0{{"laplace_pweights0", celkit_spirv_laplace_pwei
 const Kernel<GridPush> pweights9{{"laplace_pweights9", celkit_spirv_laplace_pweights9, {B, B}, kGrid, kRow}};
 const Kernel<GridPush> galerkin0{{"laplace_galerkin0", celkit_spirv_laplace_galerkin0, {B, B, B}, kGrid, kRow}};
 const Kernel<GridPush> galerkin9{{"laplace_galerkin9", celkit_spirv_laplace_galerkin9, {B, B, B}, kGrid, kRow}};
-const Kernel<GridPush> coarse{{"laplace_coarse", celkit_spirv_laplace_coarse, {B, B, B, B}, kGrid,
+const Kernel<GridPush> coarse_solve{{"laplace_coarse",
+                               celkit_spirv_laplace_coarse,
+                               {B, B, B, B},
+                               kGrid,
                                {static_cast<std::uint32_t>(kCoarseCells), 1, 1}}};
 constexpr std::array<std::uint32_t, 3> kPipe{kPipeLanes, 1, 1};
 const Kernel<GridPush> pre0{{"laplace_pre0", celkit_spirv_laplace_pre0, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
-const Kernel<GridPush> pre0_c4{{"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> pre0_c4{
+    {"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post0{{"laplace_post0", celkit_spirv_laplace_post0, {B, B, B, B, B, B, B}, kGrid, kPipe}};
-const Kernel<GridPush> post0_c4{{"laplace_post0_c4", celkit_spirv_laplace_post0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> post0_c4{
+    {"laplace_post0_c4", celkit_spirv_laplace_post0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> cg0{{"laplace_cg0", celkit_spirv_laplace_cg0, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> cg0_c4{{"laplace_cg0_c4", celkit_spirv_laplace_cg0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> pre9{{"laplace_pre9", celkit_spirv_laplace_pre9, {B, B, B, B, B}, kGrid, kPipe}};

@@ -63,12 +63,12 @@ struct Kernel {
     using push_type = Push;
 };
 
-extern const Kernel<WindowPush> pack;           // kind, weights, values, rhs, initial -> coef, x, g
-extern const Kernel<GridPush> pweights0;        // coef -> pw (level 0 -> 1 prolongation weights)
-extern const Kernel<GridPush> pweights9;        // a9 -> pw
-extern const Kernel<GridPush> galerkin0;        // coef, pw -> a9 of level 1
-extern const Kernel<GridPush> galerkin9;        // a9, pw -> a9 of the next level
-extern const Kernel<GridPush> coarse;           // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
+extern const Kernel<WindowPush> pack;     // kind, weights, values, rhs, initial -> coef, x, g
+extern const Kernel<GridPush> pweights0;  // coef -> pw (level 0 -> 1 prolongation weights)
+extern const Kernel<GridPush> pweights9;  // a9 -> pw
+extern const Kernel<GridPush> galerkin0;  // coef, pw -> a9 of level 1
+extern const Kernel<GridPush> galerkin9;  // a9, pw -> a9 of the next level
+extern const Kernel<GridPush> coarse_solve;   // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
 // Level-0 V-cycle halves and conjugate-gradient step, several half-sweeps per dispatch
 // (laplace_pipe0.glsl); _c4 for 3-4 channels. 64 lanes per workgroup, split into subgroups.
 extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, q, r out, z, pw, coarse b
@@ -81,17 +81,17 @@ inline constexpr std::uint32_t kPipeLanes = 64;
 // Pipe kernel modes (bits of GridPush::mode; param = rows per workgroup, even).
 inline constexpr std::int32_t kPipeFold = 2;   // pre0: r -= alpha q first
 inline constexpr std::int32_t kPipeFirst = 2;  // cg0: the first direction p = z
-extern const Kernel<GridPush> smooth9;          // a9, b, x
-extern const Kernel<GridPush> residual0;        // coef, g, x -> r, partials (fp32)
-extern const Kernel<GridPush> residual0_f64;    // same, fp64 arithmetic
-extern const Kernel<GridPush> residual0_x64;    // same, fp64 x
-extern const Kernel<GridPush> residual9;        // a9, b, x -> s
-extern const Kernel<GridPush> restrict_;        // s, pw -> coarse b (one lane per coarse cell)
-extern const Kernel<GridPush> prolong;          // pw, coarse x, fine x (one lane per fine cell)
-extern const Kernel<GridPush> update;           // state, a, b, e, r
-extern const Kernel<GridPush> refine;           // e, x, x64
-extern const Kernel<ScalarsPush> scalars;       // partials, state, indirect args (one workgroup)
-extern const Kernel<GridPush> jacobi0;          // coef, g, x in -> x out
-extern const Kernel<WindowPush> unpad;          // coef, x -> full-frame solution
+extern const Kernel<GridPush> smooth9;         // a9, b, x
+extern const Kernel<GridPush> residual0;       // coef, g, x -> r, partials (fp32)
+extern const Kernel<GridPush> residual0_f64;   // same, fp64 arithmetic
+extern const Kernel<GridPush> residual0_x64;   // same, fp64 x
+extern const Kernel<GridPush> residual9;       // a9, b, x -> s
+extern const Kernel<GridPush> restrict_;       // s, pw -> coarse b (one lane per coarse cell)
+extern const Kernel<GridPush> prolong;         // pw, coarse x, fine x (one lane per fine cell)
+extern const Kernel<GridPush> update;          // state, a, b, e, r
+extern const Kernel<GridPush> refine;          // e, x, x64
+extern const Kernel<ScalarsPush> scalars;      // partials, state, indirect args (one workgroup)
+extern const Kernel<GridPush> jacobi0;         // coef, g, x in -> x out
+extern const Kernel<WindowPush> unpad;         // coef, x -> full-frame solution
 
 }  // namespace celkit::ops::laplace

@@ -38,7 +38,8 @@ bool pipe_supported(const gpu::Context& context)
 PipeShape pipe_shape(const gpu::Context& context, const Grid& grid, int halo_quads)
 {
     const std::uint32_t s = context.caps().subgroup_size;
-    const std::uint32_t quads = (kPipeLanes / s) * (s - 2 * static_cast<std::uint32_t>(halo_quads));  // owned per workgroup
+    const std::uint32_t quads =
+        (kPipeLanes / s) * (s - 2 * static_cast<std::uint32_t>(halo_quads));  // owned per workgroup
     PipeShape p;
     // Rows per workgroup: the halo rows (8 of the 3 kernels' windows) against parallelism. On a CPU
     // device each workgroup is a thread's task: fewer, taller ones.
@@ -79,8 +80,9 @@ Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
 GridPush Multigrid::push(int level, int mode, int param, float fparam) const
 {
     const Grid& g = levels_[static_cast<std::size_t>(level)].grid;
-    const Grid c = static_cast<std::size_t>(level) + 1 < levels_.size() ? levels_[static_cast<std::size_t>(level) + 1].grid
-                                                                         : Grid{};
+    const Grid c = static_cast<std::size_t>(level) + 1 < levels_.size()
+                       ? levels_[static_cast<std::size_t>(level) + 1].grid
+                       : Grid{};
     return {g.width, g.height, channels_, mode, c.width, c.height, param, fparam};
 }
 
@@ -101,8 +103,9 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
                 run(rec, pweights0, {Binding::buffer(coef, Access::read), Binding::buffer(fine.pw, Access::read_write)},
                     push(li, m), cell_groups(pweights0.decl, fine.grid, true), "mg_setup_pweights");
             else
-                run(rec, pweights9, {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.pw, Access::read_write)},
-                    push(li, m), cell_groups(pweights9.decl, fine.grid, true), "mg_setup_pweights");
+                run(rec, pweights9,
+                    {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.pw, Access::read_write)}, push(li, m),
+                    cell_groups(pweights9.decl, fine.grid, true), "mg_setup_pweights");
         }
         const Kernel<GridPush>& galerkin = l == 0 ? galerkin0 : galerkin9;
         run(rec, galerkin,
@@ -111,7 +114,7 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
             push(li), cell_groups(galerkin.decl, coarse.grid, true), "mg_setup_galerkin");
     }
     const Level& last = levels_.back();
-    run(rec, coarse,
+    run(rec, coarse_solve,
         {Binding::buffer(last.a9, Access::read), Binding::buffer(factor_, Access::write),
          Binding::buffer(last.b, Access::read), Binding::buffer(last.x, Access::write)},
         push(levels() - 1, 0), {1, 1, 1}, "mg_setup_factor");
@@ -132,12 +135,14 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const
     const bool c4 = channels_ > 2;
     const gpu::Buffer& r = fold ? v.r_out : v.r_in;
     run_groups(rec, c4 ? pre0_c4 : pre0,
-        {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read), Binding::buffer(v.r_in, Access::read),
-         Binding::buffer(v.q, Access::read), Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
-         Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.b, Access::write)},
-        push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");
+               {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read),
+                Binding::buffer(v.r_in, Access::read), Binding::buffer(v.q, Access::read),
+                Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
+                Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.b, Access::write)},
+               push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");
     record_coarse(rec, args);
-    run_groups(rec, c4 ? post0_c4 : post0,
+    run_groups(
+        rec, c4 ? post0_c4 : post0,
         {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read), Binding::buffer(v.z_pre, Access::read),
          Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.x, Access::read), Binding::buffer(v.z, Access::write),
          Binding::buffer(v.partials, Access::write)},
@@ -153,24 +158,25 @@ void Multigrid::record_coarse(gpu::Recorder& rec, const gpu::Buffer* args) const
     for (std::size_t l = 1; l < last; ++l) {
         const Level& fine = levels_[l];
         run_groups(rec, c4 ? pre9_c4 : pre9,
-            {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
-             Binding::buffer(fine.x_pre, Access::write), Binding::buffer(fine.pw, Access::read),
-             Binding::buffer(levels_[l + 1].b, Access::write)},
-            push(static_cast<int>(l), 0, fine.pipe.rows), groups(args, 1 + static_cast<int>(l), fine.pipe.groups), "mg_pre");
+                   {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
+                    Binding::buffer(fine.x_pre, Access::write), Binding::buffer(fine.pw, Access::read),
+                    Binding::buffer(levels_[l + 1].b, Access::write)},
+                   push(static_cast<int>(l), 0, fine.pipe.rows),
+                   groups(args, 1 + static_cast<int>(l), fine.pipe.groups), "mg_pre");
     }
     const Level& coarsest = levels_[last];
-    run_groups(rec, coarse,
-        {Binding::buffer(coarsest.a9, Access::read), Binding::buffer(factor_, Access::read),
-         Binding::buffer(coarsest.b, Access::read), Binding::buffer(coarsest.x, Access::write)},
-        push(static_cast<int>(last), 1), groups(args, 1, {1, 1, 1}), "mg_coarse_solve");
+    run_groups(rec, coarse_solve,
+               {Binding::buffer(coarsest.a9, Access::read), Binding::buffer(factor_, Access::read),
+                Binding::buffer(coarsest.b, Access::read), Binding::buffer(coarsest.x, Access::write)},
+               push(static_cast<int>(last), 1), groups(args, 1, {1, 1, 1}), "mg_coarse_solve");
     for (std::size_t l = last - 1; l >= 1; --l) {
         const Level& fine = levels_[l];
         run_groups(rec, c4 ? post9_c4 : post9,
-            {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
-             Binding::buffer(fine.x_pre, Access::read), Binding::buffer(fine.pw, Access::read),
-             Binding::buffer(levels_[l + 1].x, Access::read), Binding::buffer(fine.x, Access::write)},
-            push(static_cast<int>(l), 0, fine.pipe.rows), groups(args, 1 + static_cast<int>(l), fine.pipe.groups),
-            "mg_post");
+                   {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
+                    Binding::buffer(fine.x_pre, Access::read), Binding::buffer(fine.pw, Access::read),
+                    Binding::buffer(levels_[l + 1].x, Access::read), Binding::buffer(fine.x, Access::write)},
+                   push(static_cast<int>(l), 0, fine.pipe.rows),
+                   groups(args, 1 + static_cast<int>(l), fine.pipe.groups), "mg_post");
     }
 }
 

@@ -105,8 +105,8 @@ public:
 private:
     struct Level {
         Grid grid;
-        gpu::Buffer a9;        // coarse levels: the nine-point operator (laplace_stencil9.glsl)
-        gpu::Buffer pw;        // prolongation weights from the next level into this one (not the coarsest)
+        gpu::Buffer a9;           // coarse levels: the nine-point operator (laplace_stencil9.glsl)
+        gpu::Buffer pw;           // prolongation weights from the next level into this one (not the coarsest)
         gpu::Buffer b, x, x_pre;  // coarse levels: right-hand side, correction, and before the way up
         PipeShape pipe;           // coarse levels but the coarsest: the pipe kernels' dispatch
     };

@@ -45,7 +45,7 @@ void check_samples(const ImageF& image, const char* field, bool weight)
         for (int y = 0; y < image.height(); ++y)
             for (int x = 0; x < image.width(); ++x) {
                 const float v = image.at(x, y, c);
-                const char* what = !std::isfinite(v)         ? "is not finite"
+                const char* what = !std::isfinite(v)          ? "is not finite"
                                    : weight && v < 0.0f       ? "is negative"
                                    : weight && v > kMaxWeight ? "is above 65504 (weights are stored as fp16)"
                                                               : nullptr;

@@ -75,7 +75,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     if (coords && (coords->width() != labels.width() || coords->height() != labels.height() || coords->channels() != 2))
         throw InvalidArgument("render: the coordinate map must have 2 channels and the frame's size");
     const int w = labels.width(), h = labels.height();
-    if (lineart.width() != w || lineart.height() != h) throw InvalidArgument("render: the label pass must match the frame's size");
+    if (lineart.width() != w || lineart.height() != h)
+        throw InvalidArgument("render: the label pass must match the frame's size");
     FrameStats local;
     FrameStats& st = stats ? *stats : local;
     st = {};
@@ -92,7 +93,8 @@ FramePasses FrameRenderer::render(int frame_key, const ImageF& lineart, const Im
     FramePasses out;
     out.labels = labels;
     stages.start("depth");
-    Inputs in{frame_key, w, h, lineart_of(lineart), labels, coords, resolve_depth(labels, labels_, depth), {}, {}, {}, {}, {}};
+    Inputs in{frame_key, w,  h, lineart_of(lineart), labels, coords, resolve_depth(labels, labels_, depth), {}, {},
+              {},        {}, {}};
     out.depth = depth_map(in.layers);
     // The gradient problem checks its stops: build it before any work so a bad stop leaves nothing done.
     in.gradient = gradient_problem(in.layers, labels_);

@@ -1,8 +1,8 @@
 // FrameRenderer's CPU stages (render/frame.hpp): the reference, with Eigen's direct solves. The last
 // frame's solutions are kept for reuse (same surface) and warm starts (same frame).
+#include "celkit/render/gradient.hpp"
 #include "celkit/render/normals.hpp"
 #include "celkit/render/rounding.hpp"
-#include "celkit/render/gradient.hpp"
 #include "frame_plan.hpp"
 
 namespace celkit::render {
@@ -62,7 +62,8 @@ void FrameRenderer::render_cpu(const Inputs& in, const Plan& plan, FramePasses& 
         if (plan.same_surface && !last_gradient_.empty()) {
             base = last_gradient_;
         } else {
-            base = gradient_base(in.layers, labels_, in.gradient, ops::solve_laplace(in.gradient, in.gradient_params, exec).solution);
+            base = gradient_base(in.layers, labels_, in.gradient,
+                                 ops::solve_laplace(in.gradient, in.gradient_params, exec).solution);
         }
         stages.finish("gradients");
     }
@@ -72,8 +73,8 @@ void FrameRenderer::render_cpu(const Inputs& in, const Plan& plan, FramePasses& 
     for (std::size_t l = 0; l < labels_.size(); ++l)
         if (labels_[l].kind == LabelKind::texture)
             ops::sample_texture_cpu(assets_.textures[l], out.uv, in.labels, static_cast<int>(l),
-                                    ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), base,
-                                    ops::label_bounds(in.labels, static_cast<int>(l)));
+                                    ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset),
+                                    base, ops::label_bounds(in.labels, static_cast<int>(l)));
     CompositeResult c = composite_cpu(in.ink, in.labels, in.styles, base, out.depth, out.normals, in.composite);
     out.base = std::move(c.base);
     out.shading = std::move(c.shading);

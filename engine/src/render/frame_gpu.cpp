@@ -24,9 +24,10 @@ struct FrameRenderer::GpuResident {
     int width = 0, height = 0;
     bool valid = false;  // the composite's inputs hold the last rendered surface
     bool nxy_valid = false, rounded_valid = false, gradient_valid = false;
-    std::unique_ptr<gpu::GpuImage> ink, depth, blurred, nxy, normals, scale, weights, rounded, coords, uv, gradient, base;
+    std::unique_ptr<gpu::GpuImage> ink, depth, blurred, nxy, normals, scale, weights, rounded, coords, uv, gradient,
+        base;
     std::unique_ptr<gpu::GpuImage> color, shade, ao, base_out;
-    float blurred_radius = -1.0f;  // the occlusion radius `blurred` holds the depth blur of (-1: none)
+    float blurred_radius = -1.0f;                // the occlusion radius `blurred` holds the depth blur of (-1: none)
     std::unique_ptr<gpu::Buffer> labels, flags;  // flags: surface_flags() of the renderer's labels
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
     std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
@@ -44,7 +45,8 @@ FrameRenderer::FrameRenderer(std::vector<Label> labels, SceneAssets assets, cons
     for (std::size_t i = 0; i < labels_.size(); ++i)
         if (labels_[i].kind == LabelKind::texture && assets_.textures[i].levels.empty())
             throw InvalidArgument("FrameRenderer: label \"" + labels_[i].name + "\" has no texture loaded");
-    if (exec_.backend == ops::Backend::gpu && !exec_.context) throw InvalidArgument("FrameRenderer: GPU without a context");
+    if (exec_.backend == ops::Backend::gpu && !exec_.context)
+        throw InvalidArgument("FrameRenderer: GPU without a context");
 }
 FrameRenderer::~FrameRenderer() = default;
 FrameRenderer::FrameRenderer(FrameRenderer&&) noexcept = default;
@@ -56,7 +58,8 @@ ImageF expand_to_rgb(const ImageF& ink)
     if (ink.channels() == 3) return ink;
     ImageF rgb(ink.width(), ink.height(), 3);
     for (int c = 0; c < 3; ++c)
-        std::copy(ink.data().begin(), ink.data().end(), rgb.data().begin() + static_cast<std::ptrdiff_t>(c * ink.plane_size()));
+        std::copy(ink.data().begin(), ink.data().end(),
+                  rgb.data().begin() + static_cast<std::ptrdiff_t>(c * ink.plane_size()));
     return rgb;
 }
 
@@ -66,156 +69,162 @@ GpuFramePasses FrameRenderer::gpu_passes() const
 {
     if (!gpu_ || !gpu_->valid) return {};
     const GpuResident& g = *gpu_;
-    return {g.color.get(), g.shade.get(), g.ao.get(), g.depth.get(), g.normals.get(), g.uv.get(), g.base_out.get(), g.labels.get()};
+    return {g.color.get(),   g.shade.get(), g.ao.get(),       g.depth.get(),
+            g.normals.get(), g.uv.get(),    g.base_out.get(), g.labels.get()};
 }
 
 void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& out, Stages& stages)
 {
-        gpu::Context& ctx = *exec_.context;
+    gpu::Context& ctx = *exec_.context;
     const int w = in.width, h = in.height;
     const ImageI32& labels = in.labels;
     const CompositeParams& cp = in.composite;
     FrameStats& st = stages.stats();
     std::vector<gpu::PassTime>& times = *stages.times();
     const ops::LaplaceParams& params = in.params;
-        if (!gpu_ || gpu_->width != w || gpu_->height != h) {
-            auto g = std::make_unique<GpuResident>();
-            g->width = w, g->height = h;
-            auto image = [&](int channels) { return std::make_unique<gpu::GpuImage>(ctx, w, h, channels); };
-            g->ink = image(3), g->depth = image(1), g->blurred = image(1), g->nxy = image(2), g->normals = image(3);
-            g->scale = image(1), g->weights = image(2), g->rounded = image(2), g->coords = image(2), g->uv = image(2);
-            g->gradient = image(4), g->base = image(4), g->color = image(3), g->shade = image(3), g->ao = image(1);
-            g->base_out = image(4);
-            g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
-                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                      gpu::MemoryUsage::device_local);
-            if (gpu_) g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap), g->flags = std::move(gpu_->flags);
-            gpu_ = std::move(g);
-        }
-        GpuResident& g = *gpu_;
-        auto rec = std::make_unique<gpu::Recorder>(ctx, 4096u);
-        if (g.textures.empty()) {  // once per renderer: every texture, the matcap and the label flags
-            const std::vector<float> f = surface_flags(labels_);
-            g.flags = std::make_unique<gpu::Buffer>(ctx, f.size() * sizeof(float),
-                                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                    gpu::MemoryUsage::device_local);
-            rec->upload(*g.flags, std::as_bytes(std::span<const float>(f)));
-            g.textures.resize(labels_.size());
-            for (std::size_t l = 0; l < labels_.size(); ++l)
-                if (labels_[l].kind == LabelKind::texture) g.textures[l] = std::make_unique<ops::GpuTexture>(*rec, assets_.textures[l]);
-            g.envmap = std::make_unique<ops::GpuTexture>(*rec, cp.envmap ? *cp.envmap : white_texture());
-        }
-        const bool reuse_normals = plan.same_surface && g.nxy_valid;
-        const bool reuse_rounding = plan.same_surface && plan.same_strength && g.rounded_valid;
-        const bool reuse_gradient = plan.same_surface && g.gradient_valid;
-        RoundingDomain domain = reuse_rounding ? RoundingDomain{} : rounding_domain(in.layers, labels_, plan.strength);
-        const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
-        const bool same_ink = std::equal(in.ink.data().begin(), in.ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
-        // Everything but the composite resident (a light, ambient or occlusion change)?
-        const bool resident = g.valid && plan.same_surface && reuse_normals && (!rounded_any || reuse_rounding) && same_ink &&
-                              plan.same_strength &&
-                              (!read_back_ || !g.normals_host.empty());  // the host copies exist when asked for
-        st.normals_reused = reuse_normals;
-        st.rounding_reused = reuse_rounding && rounded_any;
-        if (reuse_normals) st.normals.converged = true;
-        if (reuse_rounding || !rounded_any) st.rounding.converged = true;
-        const gpu::Buffer& flags = *g.flags;
-        if (!resident) {
-            // Until the final submit succeeds nothing resident is trusted.
-            const bool warm_nxy = plan.same_frame && g.nxy_valid, warm_rounded = plan.same_frame && g.rounded_valid;
-            if (!plan.same_surface) ++g.surface_generation;
-            g.valid = g.nxy_valid = g.rounded_valid = g.gradient_valid = false;
-            if (!same_ink) gpu::upload(*rec, *g.ink, expand_to_rgb(in.ink));
-            gpu::upload(*rec, *g.depth, out.depth);
-            rec->upload(*g.labels, std::as_bytes(labels.data()));
+    if (!gpu_ || gpu_->width != w || gpu_->height != h) {
+        auto g = std::make_unique<GpuResident>();
+        g->width = w, g->height = h;
+        auto image = [&](int channels) { return std::make_unique<gpu::GpuImage>(ctx, w, h, channels); };
+        g->ink = image(3), g->depth = image(1), g->blurred = image(1), g->nxy = image(2), g->normals = image(3);
+        g->scale = image(1), g->weights = image(2), g->rounded = image(2), g->coords = image(2), g->uv = image(2);
+        g->gradient = image(4), g->base = image(4), g->color = image(3), g->shade = image(3), g->ao = image(1);
+        g->base_out = image(4);
+        g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
+                                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                  gpu::MemoryUsage::device_local);
+        if (gpu_)
+            g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap),
+            g->flags = std::move(gpu_->flags);
+        gpu_ = std::move(g);
+    }
+    GpuResident& g = *gpu_;
+    auto rec = std::make_unique<gpu::Recorder>(ctx, 4096u);
+    if (g.textures.empty()) {  // once per renderer: every texture, the matcap and the label flags
+        const std::vector<float> f = surface_flags(labels_);
+        g.flags = std::make_unique<gpu::Buffer>(ctx, f.size() * sizeof(float),
+                                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                gpu::MemoryUsage::device_local);
+        rec->upload(*g.flags, std::as_bytes(std::span<const float>(f)));
+        g.textures.resize(labels_.size());
+        for (std::size_t l = 0; l < labels_.size(); ++l)
+            if (labels_[l].kind == LabelKind::texture)
+                g.textures[l] = std::make_unique<ops::GpuTexture>(*rec, assets_.textures[l]);
+        g.envmap = std::make_unique<ops::GpuTexture>(*rec, cp.envmap ? *cp.envmap : white_texture());
+    }
+    const bool reuse_normals = plan.same_surface && g.nxy_valid;
+    const bool reuse_rounding = plan.same_surface && plan.same_strength && g.rounded_valid;
+    const bool reuse_gradient = plan.same_surface && g.gradient_valid;
+    RoundingDomain domain = reuse_rounding ? RoundingDomain{} : rounding_domain(in.layers, labels_, plan.strength);
+    const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
+    const bool same_ink =
+        std::equal(in.ink.data().begin(), in.ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
+    // Everything but the composite resident (a light, ambient or occlusion change)?
+    const bool resident = g.valid && plan.same_surface && reuse_normals && (!rounded_any || reuse_rounding) &&
+                          same_ink && plan.same_strength &&
+                          (!read_back_ || !g.normals_host.empty());  // the host copies exist when asked for
+    st.normals_reused = reuse_normals;
+    st.rounding_reused = reuse_rounding && rounded_any;
+    if (reuse_normals) st.normals.converged = true;
+    if (reuse_rounding || !rounded_any) st.rounding.converged = true;
+    const gpu::Buffer& flags = *g.flags;
+    if (!resident) {
+        // Until the final submit succeeds nothing resident is trusted.
+        const bool warm_nxy = plan.same_frame && g.nxy_valid, warm_rounded = plan.same_frame && g.rounded_valid;
+        if (!plan.same_surface) ++g.surface_generation;
+        g.valid = g.nxy_valid = g.rounded_valid = g.gradient_valid = false;
+        if (!same_ink) gpu::upload(*rec, *g.ink, expand_to_rgb(in.ink));
+        gpu::upload(*rec, *g.depth, out.depth);
+        rec->upload(*g.labels, std::as_bytes(labels.data()));
 
-            stages.start("normals");
-            if (!reuse_normals) {
-                ops::LaplaceParams np = params;
-                np.initial = nullptr;
-                st.normals = ops::solve_laplace_gpu(normal_problem(in.layers, labels_), np, *rec,
-                                                    {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(), &g.normals_solver},
-                                                    &times);
+        stages.start("normals");
+        if (!reuse_normals) {
+            ops::LaplaceParams np = params;
+            np.initial = nullptr;
+            st.normals = ops::solve_laplace_gpu(
+                normal_problem(in.layers, labels_), np, *rec,
+                {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(), &g.normals_solver}, &times);
+        }
+        complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
+        stages.finish("normals");
+
+        stages.start("rounding");
+        if (!reuse_rounding && rounded_any) {
+            gpu::upload(*rec, *g.scale, domain.scale);
+            rounding_weights_gpu(*rec, *g.labels, flags, *g.scale, *g.normals, *g.weights);
+            // Cold: from the flat coordinates (the solution at strength 0); warm: from the last ones.
+            const ImageF flat = identity_coords(w, h);
+            ops::LaplaceParams rp = params;
+            rp.initial = warm_rounded ? nullptr : &flat;
+            // The weights are a function of the surface and the strength: that pair names them.
+            std::uint32_t strength_bits = 0;
+            std::memcpy(&strength_bits, &plan.strength, sizeof strength_bits);
+            const std::uint64_t key = (g.surface_generation << 32) ^ strength_bits ^ 0x9e3779b97f4a7c15ull;
+            st.rounding = ops::solve_laplace_gpu(
+                domain.problem, rp, *rec,
+                {g.weights.get(), warm_rounded ? g.rounded.get() : nullptr, g.rounded.get(), &g.rounding_solver, key},
+                &times);
+        }
+        if (in.coords) gpu::upload(*rec, *g.coords, *in.coords);
+        compose_coords_gpu(*rec, *g.labels, flags, rounded_any ? g.rounded.get() : nullptr,
+                           in.coords ? g.coords.get() : nullptr, *g.uv);
+        stages.finish("rounding");
+
+        if (in.gradient.width() != 0) {
+            stages.start("gradients");
+            if (!reuse_gradient) {
+                // The labels' own colours where no stop reaches, then the solve on top.
+                gpu::upload(*rec, *g.gradient, gradient_base(in.layers, labels_, in.gradient, ImageF(w, h, 3, 0.0f)));
+                (void)ops::solve_laplace_gpu(in.gradient, in.gradient_params, *rec,
+                                             {nullptr, nullptr, g.gradient.get(), &g.gradient_solver}, &times);
             }
-            complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
-            stages.finish("normals");
+            rec->copy(g.gradient->buffer(), 0, g.base->buffer(), 0, g.base->buffer().size());
+            stages.finish("gradients");
+        } else {
+            rec->fill(g.base->buffer(), 0);
+        }
+    }
 
-            stages.start("rounding");
-            if (!reuse_rounding && rounded_any) {
-                gpu::upload(*rec, *g.scale, domain.scale);
-                rounding_weights_gpu(*rec, *g.labels, flags, *g.scale, *g.normals, *g.weights);
-                // Cold: from the flat coordinates (the solution at strength 0); warm: from the last ones.
-                const ImageF flat = identity_coords(w, h);
-                ops::LaplaceParams rp = params;
-                rp.initial = warm_rounded ? nullptr : &flat;
-                // The weights are a function of the surface and the strength: that pair names them.
-                std::uint32_t strength_bits = 0;
-                std::memcpy(&strength_bits, &plan.strength, sizeof strength_bits);
-                const std::uint64_t key = (g.surface_generation << 32) ^ strength_bits ^ 0x9e3779b97f4a7c15ull;
-                st.rounding = ops::solve_laplace_gpu(domain.problem, rp, *rec,
-                                                     {g.weights.get(), warm_rounded ? g.rounded.get() : nullptr,
-                                                      g.rounded.get(), &g.rounding_solver, key},
-                                                     &times);
-            }
-            if (in.coords) gpu::upload(*rec, *g.coords, *in.coords);
-            compose_coords_gpu(*rec, *g.labels, flags, rounded_any ? g.rounded.get() : nullptr, in.coords ? g.coords.get() : nullptr,
-                               *g.uv);
-            stages.finish("rounding");
-
-            if (in.gradient.width() != 0) {
-                stages.start("gradients");
-                if (!reuse_gradient) {
-                    // The labels' own colours where no stop reaches, then the solve on top.
-                    gpu::upload(*rec, *g.gradient, gradient_base(in.layers, labels_, in.gradient, ImageF(w, h, 3, 0.0f)));
-                    (void)ops::solve_laplace_gpu(in.gradient, in.gradient_params, *rec, {nullptr, nullptr, g.gradient.get(), &g.gradient_solver},
-                                                 &times);
-                }
-                rec->copy(g.gradient->buffer(), 0, g.base->buffer(), 0, g.base->buffer().size());
-                stages.finish("gradients");
-            } else {
-                rec->fill(g.base->buffer(), 0);
-            }
-        }
-
-        stages.start("composite");
-        if (!resident)
-            for (std::size_t l = 0; l < labels_.size(); ++l)
-                if (g.textures[l])
-                    ops::sample_texture_gpu(*rec, *g.textures[l], *g.uv, *g.labels, static_cast<int>(l),
-                                            ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset),
-                                            *g.base, ops::label_bounds(labels, static_cast<int>(l)));
-        const std::vector<float> table = label_table(in.styles);
-        const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
-        composite_gpu(*rec, *g.ink, *g.labels, rec->constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
-                      cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao, *g.base_out}, *g.blurred, blur);
-        if (read_back_) {
-            gpu::download(*rec, *g.color, out.color);
-            gpu::download(*rec, *g.shade, out.shading);
-            gpu::download(*rec, *g.ao, out.ao);
-            gpu::download(*rec, *g.base_out, out.base);
-        }
-        if (!resident && read_back_) {
-            gpu::download(*rec, *g.normals, g.normals_host);
-            gpu::download(*rec, *g.uv, g.uv_host);
-        }
-        g.blurred_radius = -1.0f;
-        g.valid = false;  // until the submit succeeds
-        const std::vector<gpu::PassTime> last = rec->submit();
-        times.insert(times.end(), last.begin(), last.end());
-        g.blurred_radius = cp.occlusion_radius;
-        g.valid = true;
-        if (!resident) {
-            g.nxy_valid = true;
-            g.rounded_valid = rounded_any;
-            g.gradient_valid = in.gradient.width() != 0;
-            g.ink_host = in.ink;
-            if (!read_back_) g.normals_host = g.uv_host = ImageF();
-        }
-        if (read_back_) {
-            out.normals = g.normals_host;
-            out.uv = g.uv_host;
-        }
-        stages.finish("composite");
+    stages.start("composite");
+    if (!resident)
+        for (std::size_t l = 0; l < labels_.size(); ++l)
+            if (g.textures[l])
+                ops::sample_texture_gpu(
+                    *rec, *g.textures[l], *g.uv, *g.labels, static_cast<int>(l),
+                    ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), *g.base,
+                    ops::label_bounds(labels, static_cast<int>(l)));
+    const std::vector<float> table = label_table(in.styles);
+    const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
+    composite_gpu(*rec, *g.ink, *g.labels, rec->constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
+                  cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao, *g.base_out}, *g.blurred, blur);
+    if (read_back_) {
+        gpu::download(*rec, *g.color, out.color);
+        gpu::download(*rec, *g.shade, out.shading);
+        gpu::download(*rec, *g.ao, out.ao);
+        gpu::download(*rec, *g.base_out, out.base);
+    }
+    if (!resident && read_back_) {
+        gpu::download(*rec, *g.normals, g.normals_host);
+        gpu::download(*rec, *g.uv, g.uv_host);
+    }
+    g.blurred_radius = -1.0f;
+    g.valid = false;  // until the submit succeeds
+    const std::vector<gpu::PassTime> last = rec->submit();
+    times.insert(times.end(), last.begin(), last.end());
+    g.blurred_radius = cp.occlusion_radius;
+    g.valid = true;
+    if (!resident) {
+        g.nxy_valid = true;
+        g.rounded_valid = rounded_any;
+        g.gradient_valid = in.gradient.width() != 0;
+        g.ink_host = in.ink;
+        if (!read_back_) g.normals_host = g.uv_host = ImageF();
+    }
+    if (read_back_) {
+        out.normals = g.normals_host;
+        out.uv = g.uv_host;
+    }
+    stages.finish("composite");
 }
 
 }  // namespace celkit::render

@@ -16,8 +16,8 @@
 #include <span>
 #include <string>
 #include <type_traits>
-#include <utility>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "celkit/gpu/memory.hpp"
@@ -98,7 +98,8 @@ public:
     void download(const Buffer& src, std::span<std::byte> dst, VkDeviceSize src_offset = 0);
     void fill(const Buffer& dst, std::uint32_t value);
     // Buffer -> buffer copy; not limited by maxStorageBufferRange (stitches banded results together).
-    void copy(const Buffer& src, VkDeviceSize src_offset, const Buffer& dst, VkDeviceSize dst_offset, VkDeviceSize size);
+    void copy(const Buffer& src, VkDeviceSize src_offset, const Buffer& dst, VkDeviceSize dst_offset,
+              VkDeviceSize size);
     void copy_buffer_to_image(const Buffer& src, Image2D& dst);
     // Every mip level of `dst` in one copy: level k's tightly packed texels start at level_offsets[k]
     // (one offset per level, each a multiple of the texel size).

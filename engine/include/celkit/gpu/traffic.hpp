@@ -19,7 +19,7 @@ struct TrafficSnapshot {
     std::uint64_t bytes() const { return bytes_read + bytes_written; }
     TrafficSnapshot operator-(const TrafficSnapshot& o) const
     {
-        return {dispatches - o.dispatches, submits - o.submits,   bytes_read - o.bytes_read,
+        return {dispatches - o.dispatches,       submits - o.submits,   bytes_read - o.bytes_read,
                 bytes_written - o.bytes_written, uploaded - o.uploaded, downloaded - o.downloaded};
     }
 };
@@ -45,7 +45,8 @@ public:
     }
     TrafficSnapshot snapshot() const
     {
-        return {dispatches_.load(), submits_.load(), read_.load(), written_.load(), uploaded_.load(), downloaded_.load()};
+        return {dispatches_.load(), submits_.load(),  read_.load(),
+                written_.load(),    uploaded_.load(), downloaded_.load()};
     }
 
 private:
@@ -69,6 +70,9 @@ struct DeviceModel {
 
 // The reference GPU of the README's targets: an H100-class card, 3.35 TB/s and 5 us per dispatch
 // (assumptions, not measurements).
-inline DeviceModel h100_model() { return {"H100-class (assumed 3.35 TB/s, 5 us/dispatch)", 3350.0, 5.0}; }
+inline DeviceModel h100_model()
+{
+    return {"H100-class (assumed 3.35 TB/s, 5 us/dispatch)", 3350.0, 5.0};
+}
 
 }  // namespace celkit::gpu

@@ -72,7 +72,7 @@ struct LaplaceParams {
     LaplaceMethod method = LaplaceMethod::multigrid;  // the CPU backend maps multigrid -> direct
     double tolerance = 1e-5;                          // relative residual target (see above); ignored by `direct`
     int max_iterations = 0;                           // 0 = default: 100 cycles (multigrid), 5000 (cg), 20000 (jacobi)
-    float jacobi_omega = 0.8f;  // damping of the Jacobi baseline
+    float jacobi_omega = 0.8f;                        // damping of the Jacobi baseline
     // Multigrid: tolerances below this use mixed precision (iterative refinement with the residual and
     // the solution in fp64); at or above it everything is fp32, whose residual floors near 1e-6..1e-5.
     double fp32_floor = 1e-5;
