@@ -59,6 +59,7 @@ check "render help" "$celkit" render --help >/dev/null
 (cd "$work" && "$celkit" render --backend cpu >"$work/render.log" 2>&1)
 check "render without arguments writes celkit-render.png" test -s "$work/celkit-render.png"
 check "render says where" grep -q "celkit-render.png" "$work/render.log"
+check "render says which backend and why" grep -qF "rendered on cpu (asked for) in " "$work/render.log"
 check "render sample on the gpu with passes" "$celkit" render "$char/scene.json" -o "$work/frame.exr" --passes "$work/passes" --stats --backend gpu
 for pass_file in labels.png depth.exr normals.exr uv.exr shading.exr ao.exr color.png; do
     check "render pass $pass_file" test -s "$work/passes/$pass_file"
@@ -103,6 +104,40 @@ for op in gaussian log log4x; do
         check "$op $backend: no validation errors" test ! -s "$work/stderr"
     done
 done
+# The summary line says which backend ran and why; --backend auto follows the chosen device's type
+# (a CPU implementation such as lavapipe only for the operations `celkit devices` lists as GPU).
+chosen_name=$(sed -n 's/^chosen: [0-9]* //p' "$work/devices" | sed 's/ (CELKIT_DEVICE=.*)$//')
+chosen_type=$(sed -n 's/^\*.*  \(discrete GPU\|integrated GPU\|virtual GPU\|CPU\|other\) *$/\1/p' "$work/devices")
+"$celkit" filter gaussian --sigma 1 --backend cpu "$sample" "$work/why.exr" >"$work/stdout"
+check "summary: cpu asked for" grep -qF "gaussian on cpu (asked for), " "$work/stdout"
+"$celkit" filter gaussian --sigma 1 --backend gpu "$sample" "$work/why.exr" >"$work/stdout"
+check "summary: gpu asked for names the device" grep -qF "gaussian on gpu (asked for; $chosen_name, " "$work/stdout"
+"$celkit" filter gaussian --sigma 1 "$sample" "$work/why.exr" >"$work/stdout" 2>"$work/stderr"
+computing=$(grep -E '^[* ] [0-9]+ ' "$work/devices" | grep -vc "no compute queue")
+if [ "$chosen_type" = CPU ]; then
+    if grep -q -- "--backend auto: the GPU path for [^;]*filter gaussian" "$work/devices"; then
+        expected="gaussian on gpu (measured faster than the CPU path for filter gaussian; $chosen_name, a CPU implementation)"
+    elif [ "$computing" -eq 1 ]; then
+        expected="gaussian on cpu (the only Vulkan device is a CPU implementation), "
+    else
+        expected="gaussian on cpu (the chosen Vulkan device is a CPU implementation), "
+    fi
+elif [ "$chosen_type" = other ]; then
+    expected="gaussian on gpu ($chosen_name, device type other)"
+else
+    expected="gaussian on gpu ($chosen_name, $chosen_type)"
+fi
+check "summary: auto on a $chosen_type device ($(cat "$work/stdout"))" grep -qF "$expected" "$work/stdout"
+check "summary: auto with a device: nothing on stderr" test ! -s "$work/stderr"
+"$celkit" distance --method jfa "$sample" "$work/why.exr" >"$work/stdout"
+check "summary: jfa runs on the GPU only" grep -qF "jfa on gpu (jfa runs on the GPU only; $chosen_name, " "$work/stdout"
+# Without a Vulkan driver (the loader pointed at none) auto takes the CPU and says why; gpu fails.
+VK_ICD_FILENAMES="$work/no-icd.json" VK_DRIVER_FILES="$work/no-icd.json" \
+    "$celkit" filter gaussian --sigma 1 "$sample" "$work/why-none.exr" >"$work/stdout" 2>"$work/stderr"
+check "summary: no Vulkan device" grep -qF "gaussian on cpu (no Vulkan device), " "$work/stdout"
+check "no Vulkan device: a note on stderr" grep -q "note: .*using the CPU backend" "$work/stderr"
+VK_ICD_FILENAMES="$work/no-icd.json" VK_DRIVER_FILES="$work/no-icd.json" \
+    expect_fail "gpu without a Vulkan device" "$work/why-gpu.exr" "Vulkan" filter gaussian --sigma 1 --backend gpu "$sample" "$work/why-gpu.exr"
 "$celkit" filter log --sigma 1 "$sample" "$work/view.png" >/dev/null && check "png view written" test -s "$work/view.png"
 "$celkit" filter log --mask --sigma 1 "$sample" "$work/mask.pfm" >/dev/null && check "mask written" test -s "$work/mask.pfm"
 
@@ -175,7 +210,7 @@ check "distance --signed: summary says signed" grep -q "signed distance" "$work/
 "$celkit" distance --method chamfer --nearest "$work/near-chamfer.pfm" "$sample" "$work/chamfer.png" >"$work/stdout"
 check "distance chamfer writes a PNG" test -s "$work/chamfer.png"
 check "distance chamfer: nearest as PFM" test -s "$work/near-chamfer.pfm"
-check "distance chamfer runs on the CPU" grep -q "chamfer on cpu" "$work/stdout"
+check "distance chamfer runs on the CPU" grep -qF "chamfer on cpu (chamfer runs on the CPU only)" "$work/stdout"
 if [ -s "$work/mask.pfm" ]; then
     "$celkit" distance --backend cpu --mask "$work/mask.pfm" "$work/from-mask.exr" >/dev/null
     check "distance --mask writes an EXR" test -s "$work/from-mask.exr"

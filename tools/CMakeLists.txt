@@ -1,5 +1,5 @@
 # The `celkit` command line.
-add_executable(celkit_cli celkit.cpp backend_choice.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp
+add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
   bench_animation.cpp cmd_segment.cpp bench_segment.cpp
   segment_choice.cpp cmd_extract.cpp cmd_compose.cpp

@@ -27,7 +27,8 @@ int run_compose(const ComposeOptions& o)
     require_extension(o.svg, ".svg", "--svg");
     const compose::Composition c = compose::load_composition(o.composition);
     std::unique_ptr<gpu::Context> context;
-    const ops::Exec exec = o.backend.resolve(context);
+    const BackendUse use = o.backend.resolve("compose", context);
+    const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
     compose::ComposeParams params = o.params;
     params.svg = !o.svg.empty();
@@ -37,7 +38,7 @@ int run_compose(const ComposeOptions& o)
     if (!o.svg.empty()) io::write_file_atomic(o.svg, std::as_bytes(std::span(r.svg.data(), r.svg.size())));
     std::printf("%s: %zu fragments from %zu sources on a %dx%d canvas, composed on %s in %.1f ms\n",
                 o.composition.c_str(), r.fragments.size(), r.sources.size(), c.width, c.height,
-                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", ms);
+                use.decision.summary().c_str(), ms);
     return 0;
 }
 

@@ -1,6 +1,7 @@
 // `celkit devices`: the Vulkan devices the loader sees, their type, and which one celkit would use.
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "celkit/gpu/context.hpp"
 #include "commands.hpp"
@@ -34,6 +35,21 @@ Command add_devices_command(CLI::App& app)
                 std::printf("\n  storage images: r32f %s, rgba32f %s, rgba8 %s; unified memory %s\n",
                             c.storage_image_r32f ? "yes" : "no", c.storage_image_rgba32f ? "yes" : "no",
                             c.storage_image_rgba8 ? "yes" : "no", c.unified_memory ? "yes" : "no");
+                // What --backend auto runs on this device (backend_policy.cpp).
+                std::string gpu_ops, cpu_ops;
+                for (const CpuDeviceMeasure& m : cpu_device_measures()) {
+                    const BackendDecision d = decide_backend("auto", m.operation, devices, chosen);
+                    std::string& list = d.backend == ops::Backend::gpu ? gpu_ops : cpu_ops;
+                    list += (list.empty() ? "" : ", ") + std::string(m.operation);
+                }
+                if (cpu_ops.empty())
+                    std::printf("  --backend auto: the GPU path for every operation\n");
+                else if (gpu_ops.empty())
+                    std::printf(
+                        "  --backend auto: the CPU path for every operation (--backend gpu uses this device)\n");
+                else
+                    std::printf("  --backend auto: the GPU path for %s; the CPU path for %s\n", gpu_ops.c_str(),
+                                cpu_ops.c_str());
                 return 0;
             }};
 }

@@ -57,7 +57,8 @@ int run_diffuse(const DiffuseOptions& o)
 
     std::unique_ptr<gpu::Context> context;
     std::vector<gpu::PassTime> times;
-    ops::Exec exec = o.backend.resolve(context);
+    BackendUse use = o.backend.resolve("diffuse", context);
+    ops::Exec& exec = use.exec;
     exec.pass_times = &times;
     ops::LaplaceParams params;
     params.tolerance = o.tolerance;
@@ -83,8 +84,8 @@ int run_diffuse(const DiffuseOptions& o)
     const ops::LaplaceReport& r = result.report;
     std::printf("%s: %dx%d, diffuse %s on %s, %d iterations, relative residual %.2e%s, %.1f ms", o.output.c_str(),
                 result.solution.width(), result.solution.height(), ops::laplace_method_name(r.method),
-                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", r.iterations,
-                r.relative_residual, r.converged ? "" : " (not converged)", ms);
+                use.decision.summary().c_str(), r.iterations, r.relative_residual,
+                r.converged ? "" : " (not converged)", ms);
     if (!times.empty()) {
         double gpu_ms = 0.0;
         for (const auto& t : times) gpu_ms += std::max(0.0, t.gpu_ms);

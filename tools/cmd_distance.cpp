@@ -91,7 +91,11 @@ int run_distance(const DistanceOptions& o)
 
     std::unique_ptr<gpu::Context> context;
     std::vector<gpu::PassTime> times;
-    ops::Exec exec = backend.resolve(context);
+    BackendUse use = backend.resolve("distance", context);
+    if (o.backend.name == "auto" && method != ops::DistanceMethod::exact)  // the method chose, not auto
+        use.decision.reason = std::string(ops::distance_method_name(method)) + " runs on the " +
+                              (method == ops::DistanceMethod::jfa ? "GPU only" : "CPU only");
+    ops::Exec& exec = use.exec;
     exec.pass_times = &times;
     ops::DistanceParams params;
     params.method = method;
@@ -119,8 +123,7 @@ int run_distance(const DistanceOptions& o)
 
     std::printf("%s: %dx%d, %sdistance %s on %s, %zu feature pixels, max %s%.2f px, %.1f ms", o.output.c_str(),
                 result.distance.width(), result.distance.height(), o.signed_distance ? "signed " : "",
-                ops::distance_method_name(method),
-                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", feature_count,
+                ops::distance_method_name(method), use.decision.summary().c_str(), feature_count,
                 o.signed_distance ? "|distance| " : "distance ", static_cast<double>(max_finite(result.distance)), ms);
     if (!times.empty()) {
         double gpu_ms = 0.0;

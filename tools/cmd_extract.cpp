@@ -32,7 +32,8 @@ int run_extract(const ExtractOptions& o)
     const io::LoadedImage in = io::read_image(o.input);
 
     std::unique_ptr<gpu::Context> context;
-    const ops::Exec exec = o.backend.resolve(context);
+    const BackendUse use = o.backend.resolve("extract", context);
+    const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
     const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
     std::vector<int> ids;
@@ -63,11 +64,11 @@ int run_extract(const ExtractOptions& o)
 
     std::string list;
     for (int id : f.regions) list += (list.empty() ? "" : ",") + std::to_string(id);
-    std::printf("%s: %zu of %zu regions selected (%s), outline %.2f px thick, fragment %dx%d at (%d, %d), "
-                "extracted on %s in %.1f ms\n",
-                o.input.c_str(), f.regions.size(), s.regions.size(), list.c_str(), f.outline_thickness,
-                x1 - x0 + 1, y1 - y0 + 1, x0, y0,
-                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", ms);
+    std::printf(
+        "%s: %zu of %zu regions selected (%s), outline %.2f px thick, fragment %dx%d at (%d, %d), "
+        "extracted on %s in %.1f ms\n",
+        o.input.c_str(), f.regions.size(), s.regions.size(), list.c_str(), f.outline_thickness, x1 - x0 + 1,
+        y1 - y0 + 1, x0, y0, use.decision.summary().c_str(), ms);
     return 0;
 }
 

@@ -45,7 +45,8 @@ int run_filter(const FilterOptions& o)
     const io::LoadedImage loaded = io::read_image(o.input);
     std::unique_ptr<gpu::Context> context;
     std::vector<gpu::PassTime> times;
-    ops::Exec exec = o.backend.resolve(context);
+    BackendUse use = o.backend.resolve("filter " + o.op, context);
+    ops::Exec& exec = use.exec;
     exec.pass_times = &times;
 
     const auto start = std::chrono::steady_clock::now();
@@ -74,9 +75,8 @@ int run_filter(const FilterOptions& o)
     }
     double gpu_ms = 0.0;
     for (const auto& t : times) gpu_ms += std::max(0.0, t.gpu_ms);
-    std::printf("%s: %dx%dx%d, %s on %s, %.1f ms", o.output.c_str(), result.width(), result.height(),
-                result.channels(), o.op.c_str(), exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu",
-                ms);
+    std::printf("%s: %dx%dx%d, %s on %s, %.1f ms", o.output.c_str(), result.width(), result.height(), result.channels(),
+                o.op.c_str(), use.decision.summary().c_str(), ms);
     if (!times.empty()) std::printf(" (GPU %.2f ms)", gpu_ms);
     std::printf("\n");
     return 0;

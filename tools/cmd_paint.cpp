@@ -43,7 +43,8 @@ int run_paint(const PaintOptions& o)
         if (scene.labels[i].kind == LabelKind::texture) textures[i] = io::read_image(scene.labels[i].texture).pixels;
 
     std::unique_ptr<gpu::Context> context;
-    const ops::Exec exec = o.backend.resolve(context);
+    const BackendUse use = o.backend.resolve("paint", context);
+    const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
     const ImageF grey = io::to_luminance(frame.pixels);  // RGBA line art composited on white paper
     const ImageI32 labels =
@@ -62,8 +63,7 @@ int run_paint(const PaintOptions& o)
         io::write_png(o.labels, pass, 16);
     }
     std::printf("%s: %dx%d, %zu labels, %zu scribbles, painted on %s in %.1f ms%s%s\n", o.output.c_str(), w, h,
-                scene.labels.size(), scene.scribbles.size(),
-                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", ms,
+                scene.labels.size(), scene.scribbles.size(), use.decision.summary().c_str(), ms,
                 o.labels.empty() ? "" : "; labels: ", o.labels.c_str());
     return 0;
 }

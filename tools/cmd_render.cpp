@@ -156,12 +156,13 @@ int run_render(RenderOptions o)
     }
 
     std::unique_ptr<gpu::Context> context;
-    const ops::Exec exec = o.backend.resolve(context);
+    const BackendUse use = o.backend.resolve("render", context);
+    const ops::Exec& exec = use.exec;
     track::SequenceParams sp;
     sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
     const std::vector<std::uint64_t> keys = o.cache.empty() ? std::vector<std::uint64_t>{} : track::chain_keys(o.scene, scene.frames, last);
     const bool tty = ::isatty(STDERR_FILENO) != 0;
-    const char* device = exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu";
+    const std::string device = use.decision.summary();
     const auto start = Clock::now();
     int frame_now = 1, rendered = 0;
     auto progress = [&](std::string_view stage) {
@@ -222,7 +223,7 @@ int run_render(RenderOptions o)
         const double frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         if (tty) std::fprintf(stderr, "\r%*s\r", 60, "");
         std::printf("%s: frame %d of %s (%dx%d, %zu labels) rendered on %s in %.0f ms (%s %.0f ms)%s%s%s\n", out.c_str(), k,
-                    sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device, frame_ms,
+                    sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device.c_str(), frame_ms,
                     k == 1 ? "paint" : cached ? "cached chain" : "registration + transfer + paint", chain_ms,
                     o.passes.empty() ? "" : "; passes in ", o.passes.c_str(), o.passes.empty() ? "" : "/");
         std::fflush(stdout);

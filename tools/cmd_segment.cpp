@@ -29,7 +29,8 @@ int run_segment(const SegmentOptions& o)
     require_extension(o.palette, ".json", "--palette");
     const io::LoadedImage in = io::read_image(o.input);
     std::unique_ptr<gpu::Context> context;
-    const ops::Exec exec = o.backend.resolve(context);
+    const BackendUse use = o.backend.resolve("segment", context);
+    const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
     const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -52,8 +53,8 @@ int run_segment(const SegmentOptions& o)
     int fg = 0;
     for (const auto& r : s.regions) fg += r.region_class == segment::RegionClass::foreground;
     std::printf("%s: %dx%d, sigma %.2f, %zu regions (%d foreground, %zu colours), segmented on %s in %.1f ms\n",
-                o.input.c_str(), w, h, s.sigma, s.regions.size(), fg, s.palette.size(),
-                exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", ms);
+                o.input.c_str(), w, h, s.sigma, s.regions.size(), fg, s.palette.size(), use.decision.summary().c_str(),
+                ms);
     return 0;
 }
 

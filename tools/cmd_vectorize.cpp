@@ -39,7 +39,8 @@ int run_vectorize(const VectorizeOptions& o)
     const io::LoadedImage in = io::read_image(o.input);
 
     std::unique_ptr<gpu::Context> context;
-    const ops::Exec exec = o.backend.resolve(context);
+    const BackendUse use = o.backend.resolve("vectorize", context);
+    const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
     const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
     const double segment_ms = ms_since(start);
@@ -67,8 +68,8 @@ int run_vectorize(const VectorizeOptions& o)
     std::printf(
         "%s: %dx%d, %ld paths, %ld Bezier segments, tolerance %.2f px; segmented on %s in %.1f ms, "
         "vectorized in %.1f ms\n",
-        o.output.c_str(), v.width, v.height, n.paths, n.segments, o.tolerance,
-        exec.backend == ops::Backend::gpu ? context->caps().name.c_str() : "cpu", segment_ms, vector_ms);
+        o.output.c_str(), v.width, v.height, n.paths, n.segments, o.tolerance, use.decision.summary().c_str(),
+        segment_ms, vector_ms);
     if (o.stats) {
         long layers[3] = {0, 0, 0};
         for (const vector::Shape& shape : v.shapes) ++layers[static_cast<int>(shape.layer)];

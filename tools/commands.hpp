@@ -6,12 +6,15 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "celkit/gpu/context.hpp"
 #include "celkit/ops/backend.hpp"
 #include "celkit/segment/segment.hpp"
+
+#include "backend_policy.hpp"
 
 namespace celkit::cli {
 
@@ -52,12 +55,22 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench animation` (bench_animation.cpp): frames 1..frames (>= 2) of the bundled sample (0: all).
 int run_bench_animation(int frames, int repeat);
 
-// Backend choice shared by the subcommands: "auto" (GPU when a Vulkan device exists, else CPU with a
-// note on stderr), "cpu" or "gpu". CELKIT_VALIDATION=1 turns the validation layer on.
+// What a command runs on and why; `decision.summary()` goes into its summary line.
+struct BackendUse {
+    ops::Exec exec;
+    BackendDecision decision;
+};
+
+// Backend choice shared by the subcommands: "auto", "cpu" or "gpu". CELKIT_VALIDATION=1 turns the
+// validation layer on.
 struct BackendChoice {
     std::string name = "auto";
     void add_option(CLI::App& command);
-    // Resolves the choice; creates the context for the GPU (kept in `context`).
+    // For a command running `operation` (a key of backend_policy.cpp's table): "auto" takes a GPU-type
+    // device, a CPU implementation of Vulkan only where the table says it is faster, else the CPU (with a
+    // note on stderr when Vulkan is unavailable). Creates the context for the GPU (kept in `context`).
+    BackendUse resolve(std::string_view operation, std::unique_ptr<gpu::Context>& context) const;
+    // For the benches, which time both paths side by side: the GPU whenever a Vulkan device exists.
     ops::Exec resolve(std::unique_ptr<gpu::Context>& context) const;
 };
 
