@@ -27,6 +27,8 @@ set(CELKIT_OPS_SOURCES
   src/ops/morph_gpu.cpp
   src/ops/filter_kernels.cpp
   src/ops/separable_cpu.cpp
+  src/ops/separable_fast.cpp
+  src/ops/separable_sweep.cpp
   src/ops/gaussian_blur_cpu.cpp
   src/ops/gaussian_blur_gpu.cpp
   src/ops/log_filter_cpu.cpp
@@ -79,6 +81,19 @@ target_link_libraries(celkit
   PUBLIC Vulkan::Vulkan
   PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json
           celkit_boost_graph)
+
+# The fast CPU filters' sweep loops (ops/separable_sweep.hpp) vectorise in every optimised build: GCC
+# 12's -O2 cost model skips loops that need an epilogue (RelWithDebInfo), so those two files ask for the
+# dynamic one. They are built once more for AVX2 + FMA, chosen at run time where the CPU has both; the
+# rest of the library stays at the baseline ISA.
+set(CELKIT_SWEEP_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>)
+set_source_files_properties(src/ops/separable_sweep.cpp PROPERTIES COMPILE_OPTIONS "${CELKIT_SWEEP_OPTIONS}")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(celkit PRIVATE src/ops/separable_sweep_avx2.cpp)
+  set_source_files_properties(src/ops/separable_sweep_avx2.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx2;-mfma;${CELKIT_SWEEP_OPTIONS}")
+  set_source_files_properties(src/ops/separable_sweep.cpp PROPERTIES COMPILE_DEFINITIONS CELKIT_HAVE_AVX2_SWEEPS)
+endif()
 
 # Vectorization to SVG (Sketching Cartoons by Example, section 2.6).
 target_sources(celkit PRIVATE

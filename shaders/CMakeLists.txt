@@ -2,12 +2,18 @@
 celkit_add_shaders(celkit_shaders
   conv_rows.comp
   conv_cols.comp
+  conv_cols_wide.comp
   log_rows.comp
   log_cols.comp
+  log_cols_wide.comp
   upsample4x.comp
+  log4x_rows.comp
+  log4x_cols.comp
+  log4x_cols_wide.comp
   log_negative_mask.comp
   segment_outline_inputs.comp
   copy_vec4.comp
+  fma_vec4.comp
   distance_columns.comp
   distance_rows.comp
   distance_jfa.comp

@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Horizontal pass of a separable convolution (Gaussian blur), clamp-to-edge borders.
+// Horizontal pass of a separable convolution (Gaussian blur), clamp-to-edge borders, into an image whose
+// rows are padded to whole vec4s (padded_vec4s): the outputs leave as vec4 stores.
 // Each invocation writes ROW_BLOCK consecutive outputs of one row from a sliding window held in
 // registers (vec4s shifted by one tap per step): 2r+ROW_BLOCK reads and 2r+1 weight reads for
 // ROW_BLOCK outputs instead of ROW_BLOCK(2r+1) of each. Memory reads, not arithmetic, dominate on
@@ -8,7 +9,7 @@
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Src { float src[]; };
-layout(std430, set = 0, binding = 1) writeonly buffer Dst { float dst[]; };
+layout(std430, set = 0, binding = 1) writeonly buffer Dst { vec4 dst[]; };  // padded rows
 layout(std430, set = 0, binding = 2) readonly buffer Weights { float weights[]; };
 layout(push_constant) uniform Push {
     int width, height, radius;
@@ -45,7 +46,7 @@ void main()
     } else {
         TAPS(weights[k])
     }
+    const int out_row = (int(gl_GlobalInvocationID.z) * pc.height + y) * padded_vec4s(pc.width) + x0 / 4;
     for (int i = 0; i < NV; ++i)
-        for (int j = 0; j < 4; ++j)
-            if (x0 + 4 * i + j < pc.width) dst[row + x0 + 4 * i + j] = acc[i][j];
+        if (x0 + 4 * i < pc.width) dst[out_row + i] = acc[i];
 }

@@ -1,59 +1,54 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Vertical pass of the separable LoG: response = g_y * second_rows + d_y * smooth_rows. Same sliding-
-// window scheme as conv_cols.comp (COL_BLOCK consecutive rows of one column per invocation, both
-// inputs' windows in registers, weights from push constants when they fit).
+// Vertical pass of the separable LoG, radius <= 8 (log_cols_wide.comp takes any radius): response =
+// g_y * second_rows + d_y * smooth_rows, from images with rows padded to whole vec4s. Streams down one
+// column per invocation like conv_cols.comp, both inputs' STREAM_TAPS windows in registers; weights from
+// the push constants (g half, d = g (alpha k^2 + beta), see log_rows.comp).
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Smooth { float smooth_rows[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Second { float second_rows[]; };
 layout(std430, set = 0, binding = 2) writeonly buffer Dst { float dst[]; };
-layout(std430, set = 0, binding = 3) readonly buffer Weights { float weights[]; };
+layout(std430, set = 0, binding = 3) readonly buffer Weights { float weights[]; };  // unused (inline)
 layout(push_constant) uniform Push {
     int width, height, radius;
-    // 1: g[r + i] = w[i] (symmetric half) and d[r + i] = g[r + i] * (w[26] * i^2 + w[27]) (the form of
-    // d in filter_kernels.hpp, coefficients fitted to the float weights on the host); 0: the buffer.
-    int inline_weights;
+    int inline_weights;  // always 1 here: w[i] = g at offset i, w[26], w[27] = alpha, beta
     float w[28];
 } pc;
-
-const int NV = COL_BLOCK / 4;
 
 void main()
 {
     const int x = int(gl_GlobalInvocationID.x);
-    const int y0 = int(gl_GlobalInvocationID.y) * COL_BLOCK;
+    const int run = stream_run(pc.height);
+    const int y0 = int(gl_GlobalInvocationID.y) * run;
     if (x >= pc.width || y0 >= pc.height) return;
-    const int w = pc.width, h = pc.height;
-    const int column = int(gl_GlobalInvocationID.z) * h * w + x;
-    const int r = pc.radius, taps = 2 * r + 1;
-    const int first = y0 - r;
-    vec4 ws[NV], wd[NV], acc[NV];  // windows of smooth_rows and second_rows
-    for (int i = 0; i < NV; ++i) {
-        const int p = first + 4 * i;
-        const ivec4 at = column + clamp(ivec4(p, p + 1, p + 2, p + 3), 0, h - 1) * w;
-        ws[i] = vec4(smooth_rows[at.x], smooth_rows[at.y], smooth_rows[at.z], smooth_rows[at.w]);
-        wd[i] = vec4(second_rows[at.x], second_rows[at.y], second_rows[at.z], second_rows[at.w]);
-        acc[i] = vec4(0.0);
+    const int h = pc.height, r = pc.radius, stride = 4 * padded_vec4s(pc.width);
+    const int column = int(gl_GlobalInvocationID.z) * h * stride + x;
+    const int out_column = int(gl_GlobalInvocationID.z) * h * pc.width + x;
+    const int skip = STREAM_TAPS - (2 * r + 1);  // leading slots without a tap (weight 0)
+    const int first = y0 - r - skip;
+    float wg[STREAM_TAPS], wd[STREAM_TAPS], ws[STREAM_TAPS], wsd[STREAM_TAPS];
+    for (int m = 0; m < STREAM_TAPS; ++m) {
+        const int k = m - skip - r;
+        wg[m] = m >= skip ? pc.w[abs(k)] : 0.0;
+        wd[m] = wg[m] * (pc.w[26] * float(k * k) + pc.w[27]);
+        if (m > 0) {
+            const int at = column + clamp_index(first + m - 1, h) * stride;
+            ws[m] = smooth_rows[at];
+            wsd[m] = second_rows[at];
+        }
     }
-#define TAPS(WG, WD)                                                                    \
-    for (int k = 0; k < taps; ++k) {                                                    \
-        const float wg = WG, wdk = WD;                                                  \
-        for (int i = 0; i < NV; ++i) acc[i] += wg * wd[i] + wdk * ws[i];                \
-        for (int i = 0; i < NV - 1; ++i) {                                              \
-            ws[i] = vec4(ws[i].yzw, ws[i + 1].x);                                       \
-            wd[i] = vec4(wd[i].yzw, wd[i + 1].x);                                       \
-        }                                                                               \
-        const int at = column + clamp_index(first + k + COL_BLOCK, h) * w;              \
-        ws[NV - 1] = vec4(ws[NV - 1].yzw, smooth_rows[at]);                             \
-        wd[NV - 1] = vec4(wd[NV - 1].yzw, second_rows[at]);                             \
+    const int rows = min(run, h - y0);
+    for (int j = 0; j < rows; ++j) {
+        for (int m = 0; m < STREAM_TAPS - 1; ++m) {
+            ws[m] = ws[m + 1];
+            wsd[m] = wsd[m + 1];
+        }
+        const int at = column + clamp_index(first + j + STREAM_TAPS - 1, h) * stride;
+        ws[STREAM_TAPS - 1] = smooth_rows[at];
+        wsd[STREAM_TAPS - 1] = second_rows[at];
+        float acc = 0.0;
+        for (int m = 0; m < STREAM_TAPS; ++m) acc += wg[m] * wsd[m] + wd[m] * ws[m];
+        dst[out_column + (y0 + j) * pc.width] = acc;
     }
-    if (pc.inline_weights != 0) {
-        TAPS(pc.w[abs(k - r)], wg * (pc.w[26] * float((k - r) * (k - r)) + pc.w[27]))
-    } else {
-        TAPS(weights[k], weights[taps + k])
-    }
-    for (int i = 0; i < NV; ++i)
-        for (int j = 0; j < 4; ++j)
-            if (y0 + 4 * i + j < h) dst[column + (y0 + 4 * i + j) * w] = acc[i][j];
 }

@@ -1,15 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Horizontal pass of the separable Laplacian of Gaussian: from one read of each tap, the Gaussian-
-// smoothed row (g) and the scaled second-derivative row (d), weights [g..., d...] (see log_filter.hpp).
+// smoothed row (g) and the scaled second-derivative row (d), weights [g..., d...] (see log_filter.hpp),
+// into images whose rows are padded to whole vec4s (vec4 stores).
 // Same sliding-window scheme as conv_rows.comp: ROW_BLOCK consecutive outputs per invocation from a
 // register window, weights from push constants when they fit (uniform loads there are cheap on
 // lavapipe, buffer loads inside a loop are per-lane).
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Src { float src[]; };
-layout(std430, set = 0, binding = 1) writeonly buffer Smooth { float smooth_rows[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer Second { float second_rows[]; };
+layout(std430, set = 0, binding = 1) writeonly buffer Smooth { vec4 smooth_rows[]; };  // padded rows
+layout(std430, set = 0, binding = 2) writeonly buffer Second { vec4 second_rows[]; };
 layout(std430, set = 0, binding = 3) readonly buffer Weights { float weights[]; };
 layout(push_constant) uniform Push {
     int width, height, radius;
@@ -52,10 +53,10 @@ void main()
     } else {
         TAPS(weights[k], weights[taps + k])
     }
+    const int out_row = (int(gl_GlobalInvocationID.z) * pc.height + y) * padded_vec4s(pc.width) + x0 / 4;
     for (int i = 0; i < NV; ++i)
-        for (int j = 0; j < 4; ++j)
-            if (x0 + 4 * i + j < pc.width) {
-                smooth_rows[row + x0 + 4 * i + j] = g[i][j];
-                second_rows[row + x0 + 4 * i + j] = d[i][j];
-            }
+        if (x0 + 4 * i < pc.width) {
+            smooth_rows[out_row + i] = g[i];
+            second_rows[out_row + i] = d[i];
+        }
 }

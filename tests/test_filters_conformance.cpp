@@ -1,5 +1,7 @@
 // CPU-vs-GPU conformance of every filter operator on lavapipe (or the chosen device) at sizes that are
-// not multiples of any workgroup size, validation layer on. Tolerance per sample:
+// not multiples of any workgroup size, validation layer on, against the plain CPU reference
+// (gaussian_blur_reference, log_filter_reference; the fast CPU path is tested against it in
+// test_filters_cpu.cpp). Tolerance per sample:
 // |gpu - cpu| <= 1e-5 * scale + 1e-4 * |cpu|, with scale = max(1, max |cpu|) (fp32, different
 // summation order and FMA contraction on the GPU).
 #include <gtest/gtest.h>
@@ -36,7 +38,7 @@ TEST_P(Conformance, GaussianBlur)
     for (int channels : {1, 3, 4}) {
         const ImageF img = test_image(w, h, channels, 11);
         for (float sigma : {0.8f, 2.5f}) {
-            const ImageF cpu = ops::gaussian_blur(img, {sigma}, Exec::cpu());
+            const ImageF cpu = ops::gaussian_blur_reference(img, {sigma});
             const ImageF gpu = ops::gaussian_blur(img, {sigma}, Exec::gpu(context()));
             EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h << "x" << channels << " sigma " << sigma;
         }
@@ -48,7 +50,7 @@ TEST_P(Conformance, Log)
     const auto [w, h] = GetParam();
     const ImageF img = test_image(w, h, 1, 12);
     for (float sigma : {0.7f, 1.5f, 4.0f}) {
-        const ImageF cpu = ops::log_filter(img, {sigma, 1}, Exec::cpu());
+        const ImageF cpu = ops::log_filter_reference(img, {sigma, 1});
         const ImageF gpu = ops::log_filter(img, {sigma, 1}, Exec::gpu(context()));
         EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h << " sigma " << sigma;
     }
@@ -58,7 +60,7 @@ TEST_P(Conformance, Log4x)
 {
     const auto [w, h] = GetParam();
     const ImageF img = test_image(w, h, 1, 13);
-    const ImageF cpu = ops::log_filter(img, {1.0f, 4}, Exec::cpu());
+    const ImageF cpu = ops::log_filter_reference(img, {1.0f, 4});
     const ImageF gpu = ops::log_filter(img, {1.0f, 4}, Exec::gpu(context()));
     EXPECT_EQ(gpu.width(), 4 * w);
     EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h;
@@ -71,11 +73,11 @@ TEST_F(GpuTest, LargeRadiiUseTheWeightsBuffer)
 {
     const ImageF img = test_image(333, 257, 2, 16);
     for (float sigma : {9.0f, 9.4f, 30.0f}) {  // gaussian radius 27 (inline), 29, 90
-        const ImageF cpu = ops::gaussian_blur(img, {sigma}, Exec::cpu());
+        const ImageF cpu = ops::gaussian_blur_reference(img, {sigma});
         EXPECT_TRUE(conforms(ops::gaussian_blur(img, {sigma}, Exec::gpu(context())), cpu)) << sigma;
     }
     for (float sigma : {6.25f, 6.3f, 20.0f}) {  // LoG radius 25 (inline), 26, 80
-        const ImageF cpu = ops::log_filter(img, {sigma, 1}, Exec::cpu());
+        const ImageF cpu = ops::log_filter_reference(img, {sigma, 1});
         EXPECT_TRUE(conforms(ops::log_filter(img, {sigma, 1}, Exec::gpu(context())), cpu)) << sigma;
     }
 }
@@ -85,11 +87,26 @@ TEST_F(GpuTest, Log4xBandedEqualsCpu)
     for (auto [w, h, band] : {std::tuple{17, 5, 3}, {333, 257, 50}}) {
         const ImageF img = test_image(w, h, 2, 15);
         ops::LogParams params{1.0f, 4};
-        const ImageF cpu = ops::log_filter(img, params, Exec::cpu());
+        const ImageF cpu = ops::log_filter_reference(img, params);
         params.gpu_band_rows = band;
         const ImageF gpu = ops::log_filter(img, params, Exec::gpu(context()));
         EXPECT_TRUE(conforms(gpu, cpu)) << w << "x" << h << " band " << band;
     }
+}
+
+// The 4x LoG's column pass streams up to 16 taps per phase (sigma <= 1.6) and takes a blocked kernel
+// beyond: sigma 0.5 (7 taps), 1.5 (15) and 2 (19), whole and in bands.
+TEST_F(GpuTest, Log4xEveryColumnKernelEqualsCpu)
+{
+    const ImageF img = test_image(61, 37, 1, 17);
+    for (float sigma : {0.5f, 1.5f, 2.0f})
+        for (int band : {0, 7}) {
+            ops::LogParams params{sigma, 4};
+            const ImageF cpu = ops::log_filter_reference(img, params);
+            params.gpu_band_rows = band;
+            EXPECT_TRUE(conforms(ops::log_filter(img, params, Exec::gpu(context())), cpu))
+                << "sigma " << sigma << " band " << band;
+        }
 }
 
 TEST_P(Conformance, LogNegativeMask)

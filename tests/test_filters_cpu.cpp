@@ -1,12 +1,16 @@
-// CPU reference filters against independent expectations: analytic Gaussian/LoG responses of Gaussian
-// blobs and lines (continuous formulas), brute-force 2D convolution, constants, linear ramps.
+// CPU filters against independent expectations: analytic Gaussian/LoG responses of Gaussian blobs and
+// lines (continuous formulas), brute-force 2D convolution, constants, linear ramps; and the fast path
+// against the plain reference (gaussian_blur_reference, log_filter_reference) with every sweep table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
 #include "celkit/ops/log_filter.hpp"
+#include "ops/separable_sweep.hpp"
 #include "test_util.hpp"
 
 namespace celkit::ops {
@@ -143,7 +147,7 @@ TEST(LogCpu, NegativeMaskCoversTheDarkLine)
     const ImageU8 mask = log_negative_mask_cpu(log_filter_cpu(img, {1.0f, 1}), {});
     for (int y = 0; y < 10; ++y) {
         EXPECT_EQ(mask.at(20, y), 1);
-        EXPECT_EQ(mask.at(5, y), 0);   // flat paper
+        EXPECT_EQ(mask.at(5, y), 0);  // flat paper
         EXPECT_EQ(mask.at(35, y), 0);
     }
 }
@@ -189,6 +193,97 @@ TEST(FilterCpu, RejectsBadParameters)
     EXPECT_THROW(log_filter_cpu(img, {-1.0f, 1}), InvalidArgument);
     EXPECT_THROW(log_filter_cpu(img, {1.0f, 2}), InvalidArgument);
     EXPECT_THROW(log_filter_cpu(img, {1000.0f, 1}), InvalidArgument);
+}
+
+// The fast path (fused rows ring, folded taps, polyphase 4x) against the plain reference, on every sweep
+// table this CPU runs. Tolerance per sample: |fast - ref| <= 2e-6 * scale + 2e-5 * |ref| with scale =
+// max(1, max |ref|): the same sums in another order, with FMA on AVX2 (float rounding, ~1e-7 seen).
+struct FastCase {
+    int w, h;
+};
+class FastEqualsReference : public ::testing::TestWithParam<FastCase> {
+protected:
+    void TearDown() override { detail::force_sweeps(nullptr); }
+    static std::vector<const detail::Sweeps*> tables()
+    {
+        std::vector<const detail::Sweeps*> t{&detail::sweeps_baseline()};
+        if (detail::sweeps_avx2() && &detail::sweeps() == detail::sweeps_avx2()) t.push_back(detail::sweeps_avx2());
+        return t;
+    }
+    static ::testing::AssertionResult close(const ImageF& fast, const ImageF& ref)
+    {
+        float scale = 1.0f;
+        for (float v : ref.data()) scale = std::max(scale, std::abs(v));
+        return images_near(fast, ref, 2e-6f * scale, 2e-5f);
+    }
+};
+
+TEST_P(FastEqualsReference, Gaussian)
+{
+    const auto [w, h] = GetParam();
+    const ImageF img = test_image(w, h, 3, 21);
+    for (const detail::Sweeps* table : tables()) {
+        detail::force_sweeps(table);
+        for (float sigma : {0.3f, 0.8f, 2.0f, 2.5f, 9.4f})
+            EXPECT_TRUE(close(gaussian_blur_cpu(img, {sigma}), gaussian_blur_reference(img, {sigma})))
+                << w << "x" << h << " sigma " << sigma << " " << table->isa;
+    }
+}
+
+TEST_P(FastEqualsReference, Log)
+{
+    const auto [w, h] = GetParam();
+    const ImageF img = test_image(w, h, 2, 22);
+    for (const detail::Sweeps* table : tables()) {
+        detail::force_sweeps(table);
+        for (float sigma : {0.7f, 1.5f, 2.0f, 4.0f})
+            EXPECT_TRUE(close(log_filter_cpu(img, {sigma, 1}), log_filter_reference(img, {sigma, 1})))
+                << w << "x" << h << " sigma " << sigma << " " << table->isa;
+    }
+}
+
+TEST_P(FastEqualsReference, Log4x)
+{
+    const auto [w, h] = GetParam();
+    const ImageF img = test_image(w, h, 1, 23);
+    for (const detail::Sweeps* table : tables()) {
+        detail::force_sweeps(table);
+        for (float sigma : {0.5f, 1.0f}) {
+            if (w * h > 100000 && sigma != 1.0f) continue;  // the reference takes ~0.5 s at 720x576
+            EXPECT_TRUE(close(log_filter_cpu(img, {sigma, 4}), log_filter_reference(img, {sigma, 4})))
+                << w << "x" << h << " sigma " << sigma << " " << table->isa;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(OddSizes, FastEqualsReference,
+                         ::testing::Values(FastCase{1, 1}, FastCase{17, 5}, FastCase{5, 17}, FastCase{333, 257},
+                                           FastCase{720, 576}),
+                         [](const auto& p) { return std::to_string(p.param.w) + "x" + std::to_string(p.param.h); });
+
+TEST(Polyphase4, EqualsUpsamplingThenFiltering1D)
+{
+    // One row: the dense kernel applied to the bilinearly upsampled row (clamped on the dense grid),
+    // in double, against the polyphase taps applied to the input (clamped on the input grid).
+    const std::vector<float> c = log_weights(4.0f).second;
+    const int r = static_cast<int>(c.size() / 2), n = 7;
+    const std::vector<double> in{0.3, -1.0, 2.0, 0.5, 0.25, 4.0, -0.75};
+    const auto at = [&](int i) { return in[static_cast<std::size_t>(std::clamp(i, 0, n - 1))]; };
+    const auto dense = [&](int x) {
+        x = std::clamp(x, 0, 4 * n - 1);
+        const double u = (x + 0.5) / 4 - 0.5;
+        const int x0 = static_cast<int>(std::floor(u));
+        return at(x0) * (1 - (u - x0)) + at(x0 + 1) * (u - x0);
+    };
+    const Polyphase4 p = polyphase4(c);
+    EXPECT_LE(p.lo, 0);
+    EXPECT_EQ(p.hi, -p.lo);  // phases mirror
+    for (int x = 0; x < 4 * n; ++x) {
+        double expect = 0.0, got = 0.0;
+        for (int o = -r; o <= r; ++o) expect += c[o + r] * dense(x + o);
+        for (int m = p.lo; m <= p.hi; ++m) got += p.taps[(x % 4) * p.count() + m - p.lo] * at(x / 4 + m);
+        EXPECT_NEAR(got, expect, 1e-6) << x;
+    }
 }
 
 }  // namespace

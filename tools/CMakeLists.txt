@@ -1,5 +1,5 @@
 # The `celkit` command line.
-add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp
+add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp bench_filters.cpp
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
   bench_animation.cpp cmd_segment.cpp bench_segment.cpp
   segment_choice.cpp cmd_extract.cpp cmd_compose.cpp
@@ -10,7 +10,7 @@ target_link_libraries(celkit_cli PRIVATE celkit CLI11::CLI11)
 target_compile_definitions(celkit_cli PRIVATE CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json"
   CELKIT_SAMPLE_CARTOON="${PROJECT_SOURCE_DIR}/assets/clipart/beethoveo_ganson.png")
 
-# Optional: OpenCV's distance transform as a yardstick in `celkit bench distance` (not required). The
+# Optional: OpenCV as a yardstick in `celkit bench distance` and `celkit bench filters` (not required). The
 # CMake package comes with Debian's libopencv-dev; libopencv-imgproc-dev alone ships headers and
 # libraries only, so look for those too.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
@@ -25,7 +25,7 @@ if(NOT OpenCV_FOUND)
   endif()
 endif()
 if(OpenCV_FOUND)
-  message(STATUS "celkit: OpenCV found, `bench distance` compares with cv::distanceTransform")
+  message(STATUS "celkit: OpenCV found, `bench distance` and `bench filters` compare with it")
   target_compile_definitions(celkit_cli PRIVATE CELKIT_HAVE_OPENCV)
   target_include_directories(celkit_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(celkit_cli PRIVATE ${OpenCV_LIBS})

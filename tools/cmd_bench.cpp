@@ -1,17 +1,11 @@
-// `celkit bench filters` (and the entry of `bench laplace` and `bench distance`, bench_laplace.cpp and
-// bench_distance.cpp): CPU reference vs GPU per operator and size, medians side by side. GPU time is
-// given twice: kernels only (timestamps, the cost inside a frame that keeps data on the GPU) and wall
-// clock of the whole call (upload, kernels, readback, submit and wait).
+// `celkit bench`: options and the entry of every bench (filters: bench_filters.cpp; laplace, distance,
+// paint, render, animation, segment, vectorize: bench_*.cpp).
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <sstream>
 
-#include "celkit/ops/gaussian_blur.hpp"
-#include "celkit/ops/log_filter.hpp"
+#include "bench_filters.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -35,30 +29,6 @@ struct BenchOptions {
     std::vector<std::string> images{CELKIT_SAMPLE_CARTOON};  // vectorize: before the generated sizes
     BackendChoice backend;
 };
-
-double wall_ms(const std::function<void()>& f)
-{
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// A cartoon-like grey test frame: flat regions, dark outlines, mild noise.
-ImageF bench_image(int w, int h)
-{
-    ImageF img(w, h, 1);
-    std::uint32_t state = 12345u;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            state = state * 1664525u + 1013904223u;
-            const float noise = static_cast<float>(state >> 8) / 16777216.0f * 0.04f;
-            const float dx = static_cast<float>(x - w / 2), dy = static_cast<float>(y - h / 2);
-            const float r = std::sqrt(dx * dx + dy * dy) / static_cast<float>(std::min(w, h));
-            const bool outline = std::abs(r - 0.3f) < 0.004f || (x % 97) < 2;
-            img.at(x, y) = (outline ? 0.05f : (r < 0.3f ? 0.7f : 0.95f)) + noise;
-        }
-    return img;
-}
 
 std::pair<int, int> parse_size(const std::string& s)
 {
@@ -97,57 +67,9 @@ int run_bench(const BenchOptions& o)
     std::unique_ptr<gpu::Context> context;
     const ops::Exec gpu_exec = o.backend.resolve(context);
     if (gpu_exec.backend != ops::Backend::gpu) throw Error("bench needs a Vulkan device (none found)");
-    const gpu::DeviceCaps& caps = context->caps();
-    std::printf("device: %s (%s), timestamps %s; CPU reference single-threaded; medians of %d runs\n\n",
-                caps.name.c_str(), gpu::device_type_name(caps.type), caps.timestamps ? "yes" : "no", o.repeat);
-    std::printf("%-10s %-9s %6s %11s %15s %13s %13s %12s\n", "size", "operator", "sigma", "CPU ms", "GPU kernels ms",
-                "GPU wall ms", "CPU/kernels", "CPU/wall");
-
-    struct Op {
-        const char* name;
-        float sigma;
-        std::function<ImageF(const ImageF&, const ops::Exec&)> run;
-    };
-    const float s = o.sigma;
-    const std::vector<Op> ops_list{
-        {"gaussian", s, [s](const ImageF& i, const ops::Exec& e) { return ops::gaussian_blur(i, {s}, e); }},
-        {"log", s,
-         [s](const ImageF& i, const ops::Exec& e) {
-             return ops::log_filter(i, {s, 1}, e);
-         }},
-        {"log4x", s / 2,
-         [s](const ImageF& i, const ops::Exec& e) {
-             return ops::log_filter(i, {s / 2, 4}, e);
-         }},
-    };
-    for (const std::string& size : o.sizes) {
-        const auto [w, h] = parse_size(size);
-        const ImageF img = bench_image(w, h);
-        for (const Op& op : ops_list) {
-            std::vector<double> cpu, gpu_wall, gpu_kernels;
-            op.run(img, gpu_exec);  // warm-up: pipeline compilation, first allocations
-            for (int r = 0; r < o.repeat; ++r) {
-                cpu.push_back(wall_ms([&] { op.run(img, ops::Exec::cpu()); }));
-                std::vector<gpu::PassTime> times;
-                const ops::Exec e = ops::Exec::gpu(*context, &times);
-                gpu_wall.push_back(wall_ms([&] { op.run(img, e); }));
-                double k = 0.0;
-                for (const auto& t : times)
-                    if (t.name != "upload" && t.name != "download") k += t.gpu_ms;
-                gpu_kernels.push_back(k);
-            }
-            const double c = median(cpu), gw = median(gpu_wall), gk = median(gpu_kernels);
-            char kernels[32] = "n/a", ratio[32] = "n/a";
-            if (caps.timestamps) {
-                std::snprintf(kernels, sizeof kernels, "%.2f", gk);
-                std::snprintf(ratio, sizeof ratio, "%.2fx", c / gk);
-            }
-            std::printf("%-10s %-9s %6.2f %11.2f %15s %13.2f %13s %11.2fx\n", size.c_str(), op.name, op.sigma, c,
-                        kernels, gw, ratio, c / gw);
-            std::fflush(stdout);
-        }
-    }
-    return 0;
+    std::vector<std::pair<int, int>> sizes;
+    for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
+    return run_bench_filters(sizes, o.repeat, o.sigma, *context);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 #include "celkit/gpu/kernels.hpp"
 
 #include "celkit/shaders/conv_cols.spv.h"
+#include "celkit/shaders/conv_cols_wide.spv.h"
 #include "celkit/shaders/copy_vec4.spv.h"
+#include "celkit/shaders/fma_vec4.spv.h"
 #include "celkit/shaders/distance_columns.spv.h"
 #include "celkit/shaders/distance_jfa.spv.h"
 #include "celkit/shaders/distance_rows.spv.h"
@@ -28,8 +30,12 @@
 #include "celkit/shaders/laplace_unpad.spv.h"
 #include "celkit/shaders/laplace_update.spv.h"
 #include "celkit/shaders/log_cols.spv.h"
+#include "celkit/shaders/log_cols_wide.spv.h"
 #include "celkit/shaders/log_negative_mask.spv.h"
 #include "celkit/shaders/log_rows.spv.h"
+#include "celkit/shaders/log4x_cols.spv.h"
+#include "celkit/shaders/log4x_cols_wide.spv.h"
+#include "celkit/shaders/log4x_rows.spv.h"
 #include "celkit/shaders/upsample4x.spv.h"
 #include "celkit/shaders/segment_outline_inputs.spv.h"
 
@@ -55,20 +61,27 @@ namespace {
 constexpr BindingKind B = BindingKind::storage_buffer;
 }
 
-// Filter passes: rows passes 8x8 (x lanes each own 16 outputs, so a 64-wide row of groups would span
-// 1024 pixels and leave lanes idle on narrow images), column passes 64 lanes along x (coalesced);
+// Filter passes: rows passes 8x8 (x lanes each own 32 outputs, so a 64-wide row of groups would span
+// 2048 pixels and leave lanes idle on narrow images), column passes 64 lanes along x (coalesced);
 // measured on lavapipe, where other shapes were within noise or slower.
 const KernelDecl conv_rows{"conv_rows", celkit_spirv_conv_rows, {B, B, B}, sizeof(FilterPush), {8, 8, 1}};
 const KernelDecl conv_cols{"conv_cols", celkit_spirv_conv_cols, {B, B, B}, sizeof(FilterPush), {64, 1, 1}};
+const KernelDecl conv_cols_wide{"conv_cols_wide", celkit_spirv_conv_cols_wide, {B, B, B}, sizeof(FilterPush), {64, 1, 1}};
 const KernelDecl log_rows{"log_rows", celkit_spirv_log_rows, {B, B, B, B}, sizeof(FilterPush), {8, 8, 1}};
 const KernelDecl log_cols{"log_cols", celkit_spirv_log_cols, {B, B, B, B}, sizeof(FilterPush), {64, 1, 1}};
+const KernelDecl log_cols_wide{"log_cols_wide", celkit_spirv_log_cols_wide, {B, B, B, B}, sizeof(FilterPush), {64, 1, 1}};
 const KernelDecl upsample4x{"upsample4x", celkit_spirv_upsample4x, {B, B}, sizeof(UpsamplePush), {16, 4, 1}};
+const KernelDecl log4x_rows{"log4x_rows", celkit_spirv_log4x_rows, {B, B, B, B}, sizeof(Log4xRowsPush), {8, 8, 1}};
+const KernelDecl log4x_cols{"log4x_cols", celkit_spirv_log4x_cols, {B, B, B, B}, sizeof(Log4xColsPush), {64, 1, 1}};
+const KernelDecl log4x_cols_wide{"log4x_cols_wide", celkit_spirv_log4x_cols_wide, {B, B, B, B}, sizeof(Log4xColsPush),
+                                 {64, 1, 1}};
 const KernelDecl log_negative_mask{"log_negative_mask", celkit_spirv_log_negative_mask, {B, B}, sizeof(MaskPush), {64, 1, 1}};
 
 
 const KernelDecl segment_outline_inputs{"segment_outline_inputs", celkit_spirv_segment_outline_inputs, {B, B, B, B},
                                       sizeof(SegmentInputsPush), {64, 1, 1}};
 const KernelDecl copy_vec4{"copy_vec4", celkit_spirv_copy_vec4, {B, B}, sizeof(CopyPush), {64, 1, 1}};
+const KernelDecl fma_vec4{"fma_vec4", celkit_spirv_fma_vec4, {B}, sizeof(FmaPush), {64, 1, 1}};
 
 // Distance passes: one lane per column / row (sequential scans along it), 64 lanes per group; JFA and
 // the signed combination one lane per pixel, 8 x 8.

@@ -68,4 +68,26 @@ LogWeights log_weights(float sigma)
     return w;
 }
 
+Polyphase4 polyphase4(const std::vector<float>& dense_kernel)
+{
+    const int r = static_cast<int>(dense_kernel.size() / 2);
+    // Dense sample X reads I at floor(u) and floor(u) + 1 with u = (X + 0.5) / 4 - 0.5 (fractions 1/8,
+    // 3/8, 5/8, 7/8: never exactly on an input sample).
+    auto left = [](int dense) { return static_cast<int>(std::floor((dense + 0.5) / 4.0 - 0.5)); };
+    Polyphase4 p;
+    p.lo = left(-r);
+    p.hi = left(3 + r) + 1;
+    std::vector<double> acc(static_cast<std::size_t>(4 * p.count()), 0.0);
+    for (int s = 0; s < 4; ++s)
+        for (int o = -r; o <= r; ++o) {
+            const double u = (s + o + 0.5) / 4.0 - 0.5;
+            const int x0 = left(s + o);
+            const double f = u - x0, c = dense_kernel[o + r];
+            acc[s * p.count() + x0 - p.lo] += c * (1.0 - f);
+            acc[s * p.count() + x0 + 1 - p.lo] += c * f;
+        }
+    p.taps.assign(acc.begin(), acc.end());
+    return p;
+}
+
 }  // namespace celkit::ops

@@ -1,7 +1,9 @@
-// GPU Gaussian blur: conv_rows into a scratch image, conv_cols into dst (shaders/conv_*.comp).
+// GPU Gaussian blur: conv_rows into a scratch image with vec4-padded rows, then conv_cols (streaming,
+// radius <= 8) or conv_cols_wide into dst (shaders/conv_*.comp).
 #include "celkit/gpu/kernels.hpp"
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
+#include "filter_gpu.hpp"
 #include "gpu_run.hpp"
 
 namespace celkit::ops {
@@ -14,7 +16,8 @@ void gaussian_blur_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::
     using gpu::Binding;
     const std::vector<float> g = gaussian_weights(params.sigma);
     const gpu::Buffer& weights = rec.constants(g);
-    const auto& tmp = rec.transient<gpu::GpuImage>(rec.context(), src.width(), src.height(), src.channels());
+    const auto& tmp =
+        rec.transient<gpu::GpuImage>(rec.context(), detail::padded_width(src.width()), src.height(), src.channels());
     const int r = filter_radius(params.sigma);
     k::FilterPush push{src.width(), src.height(), r, 0, {}};
     if (r <= k::kInlineGaussianRadius) {  // push constants: cheap uniform loads (see kernels.hpp)
@@ -26,12 +29,15 @@ void gaussian_blur_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::
     rec.dispatch(k::conv_rows,
                  {Binding::buffer(src.buffer(), Access::read), Binding::buffer(tmp.buffer(), Access::write),
                   Binding::buffer(weights, Access::read)},
-                 push, gpu::groups_for(k::conv_rows, w, h, c, {k::kRowOutputsPerInvocation, 1, 1}),
-                 "gaussian_rows");
-    rec.dispatch(k::conv_cols,
+                 push, gpu::groups_for(k::conv_rows, w, h, c, {k::kRowOutputsPerInvocation, 1, 1}), "gaussian_rows");
+    const bool stream = r <= k::kStreamColumnRadius;
+    const gpu::KernelDecl& cols = stream ? k::conv_cols : k::conv_cols_wide;
+    rec.dispatch(cols,
                  {Binding::buffer(tmp.buffer(), Access::read), Binding::buffer(dst.buffer(), Access::write),
                   Binding::buffer(weights, Access::read)},
-                 push, gpu::groups_for(k::conv_cols, w, h, c, {1, k::kColOutputsPerInvocation, 1}),
+                 push,
+                 stream ? gpu::groups_for(cols, w, detail::stream_invocations(rec.context().caps(), src.height()), c)
+                        : gpu::groups_for(cols, w, h, c, {1, k::kColOutputsPerInvocation, 1}),
                  "gaussian_cols");
 }
 

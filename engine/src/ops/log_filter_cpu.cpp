@@ -1,9 +1,11 @@
-// CPU reference LoG, 4x upsampling and the LoG-negative mask (definitions in log_filter.hpp).
+// CPU LoG (fast fused passes, and the reference), 4x upsampling and the LoG-negative mask (definitions
+// in log_filter.hpp).
 #include <cmath>
 
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/log_filter.hpp"
 #include "separable_cpu.hpp"
+#include "separable_fast.hpp"
 
 namespace celkit::ops {
 
@@ -49,6 +51,24 @@ ImageF upsample4x_cpu(const ImageF& image)
 }
 
 ImageF log_filter_cpu(const ImageF& image, const LogParams& params)
+{
+    check_sigma(params.sigma);
+    check_supersample(params.supersample);
+    const int s = params.supersample, w = image.width(), h = image.height();
+    const LogWeights lw = log_weights(params.sigma * static_cast<float>(s));
+    ImageF out(s * w, s * h, image.channels());
+    for (int c = 0; c < image.channels(); ++c) {
+        const float* src = image.plane(c).data();
+        float* dst = out.plane(c).data();
+        if (s == 1)
+            detail::log_plane(src, dst, w, h, lw.smooth, lw.second);
+        else
+            detail::log4x_plane(src, dst, w, h, lw.smooth, lw.second);
+    }
+    return out;
+}
+
+ImageF log_filter_reference(const ImageF& image, const LogParams& params)
 {
     check_sigma(params.sigma);
     check_supersample(params.supersample);

@@ -1,8 +1,8 @@
-// GPU outline inputs (segment/outline.hpp): per band of input rows, upsample4x, the LoG passes at 4x
-// sigma on the dense band, then segment_outline_inputs; one submit per band. Bands keep every dense
-// binding under maxStorageBufferRange (128 MiB on lavapipe: 2048x2048 at 4x is 256 MiB per plane) and
-// bound the staging memory; the halo of ceil(r/4) + 1 input rows makes each band equal to the same
-// rows of the whole-image result.
+// GPU outline inputs (segment/outline.hpp): per band of input rows, upsample4x (the dense intensity),
+// the 4x LoG from the input (ops::log4x_band_gpu), then segment_outline_inputs; one submit per band. Bands keep every
+// dense binding under maxStorageBufferRange (128 MiB on lavapipe: 2048x2048 at 4x is 256 MiB per plane) and bound the
+// staging memory; the halo of ceil(r/4) + 1 input rows makes each band equal to the same rows of the whole-image
+// result.
 #include <algorithm>
 #include <cstring>
 
@@ -71,12 +71,13 @@ OutlineInputs outline_inputs(const ImageF& luminance, const OutlineInputParams& 
             ctx, (pixels + 3) / 4 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
             gpu::MemoryUsage::device_local);
         if (s == 4) {
-            ops::upsample4x_band_gpu(rec, src, dense, a);
+            ops::upsample4x_band_gpu(rec, src, dense, a);              // the dense intensity itself is an output
+            ops::log4x_band_gpu(rec, src, response, a, params.sigma);  // upsampling folded into the taps
         } else {
             rec.copy(src.buffer(), VkDeviceSize(a) * w * sizeof(float), dense.buffer(), 0,
                      VkDeviceSize(b - a) * w * sizeof(float));
+            ops::log_filter_gpu(rec, dense, response, {dense_sigma, 1});
         }
-        ops::log_filter_gpu(rec, dense, response, {dense_sigma, 1});
         sharpen_and_mask_gpu(rec, dense, response, first_row, rows, sharpened, mask, params.threshold);
         const std::size_t offset = static_cast<std::size_t>(s) * y0 * dw;
         rec.download(dense.buffer(), std::as_writable_bytes(out.intensity.data().subspan(offset, pixels)),

@@ -26,10 +26,44 @@ static_assert(sizeof(FilterPush) == 128);
 inline constexpr int kInlineGaussianRadius = 27;
 inline constexpr int kInlineLogRadius = 25;
 
-// Rows passes: one invocation per 16 consecutive outputs of one row (ROW_BLOCK in common.glsl).
-inline constexpr std::uint32_t kRowOutputsPerInvocation = 16;
-// Column passes: one invocation per 16 consecutive rows of one column (COL_BLOCK in common.glsl).
+// Rows passes: one invocation per 32 consecutive outputs of one row (ROW_BLOCK in common.glsl), stored
+// as vec4s into intermediates whose rows are padded to whole vec4s.
+inline constexpr std::uint32_t kRowOutputsPerInvocation = 32;
+// Column passes: conv_cols and log_cols stream down one column per invocation for radius <=
+// kStreamColumnRadius (STREAM_TAPS in common.glsl; rows per invocation from the dispatch's y extent);
+// the *_wide passes take any radius, one invocation per 16 rows of a column (COL_BLOCK).
+inline constexpr int kStreamColumnRadius = 8;
 inline constexpr std::uint32_t kColOutputsPerInvocation = 16;
+
+// log4x_rows, log4x_cols: the 4x LoG with the bilinear upsampling folded into polyphase taps
+// (Polyphase4 in ops/filter_kernels.hpp); taps buffer of vec4s: [m] = phases 0-3 of the smooth kernel
+// at tap m, [count + m] = the second-derivative kernel's. The rows pass writes smooth_x and second_x at
+// input-row resolution (4W x rows), the column pass the dense rows of a band of input rows.
+struct Log4xRowsPush {
+    std::int32_t width, height;  // input image
+    std::int32_t lo, count;      // taps lo .. lo + count - 1
+    std::int32_t row0, rows;     // input rows row0 .. row0 + rows - 1
+    std::int32_t stride_rows;    // rows per plane of the outputs
+    std::int32_t pad0;
+};
+static_assert(sizeof(Log4xRowsPush) == 32);
+struct Log4xColsPush {
+    std::int32_t width, height;
+    std::int32_t lo, count;
+    std::int32_t src_row0, stride_rows;  // rows-pass outputs: row r = input row src_row0 + r
+    std::int32_t band_row0, band_rows;   // input rows whose dense rows are written
+    std::int32_t dst_base;               // vec4 index of dense row 4 band_row0 in the bound dst range
+    std::int32_t channel;
+    std::int32_t src_rows;  // rows the rows pass wrote
+    std::int32_t pad0;
+};
+static_assert(sizeof(Log4xColsPush) == 48);
+// vec4s of a dense row per log4x_rows invocation (UP_BLOCK). log4x_cols streams up to kLog4xStreamTaps
+// taps (MAX_TAPS; rows per invocation from the dispatch), log4x_cols_wide takes any count with
+// kLog4xWideColBlock input rows (4x as many dense rows) per invocation (DN_BLOCK).
+inline constexpr std::uint32_t kLog4xRowBlock = 32;
+inline constexpr int kLog4xStreamTaps = 16;
+inline constexpr std::uint32_t kLog4xWideColBlock = 8;
 
 struct UpsamplePush {
     std::int32_t width, height;  // whole input
@@ -56,6 +90,12 @@ struct CopyPush {
     std::int32_t count, row;  // vec4s to copy; invocations per row of the dispatch grid
 };
 static_assert(sizeof(CopyPush) == 8);
+
+struct FmaPush {
+    std::int32_t count, row, iters;  // invocations; per row of the dispatch grid; rounds of 8 vec4 FMAs
+    float b;
+};
+static_assert(sizeof(FmaPush) == 16);
 
 // Distance transforms (ops/distance.hpp, shaders/distance_*.comp).
 struct DistancePush {
@@ -106,14 +146,20 @@ inline constexpr std::uint32_t kLaplaceBlock = 4;
 // Largest coarsest level the one-workgroup dense solve takes (MAX_CELLS in laplace_coarse_solve.comp).
 inline constexpr int kLaplaceCoarseCells = 64;
 
-extern const KernelDecl conv_rows;          // src, dst, weights[2r+1]
-extern const KernelDecl conv_cols;          // src, dst, weights[2r+1]
-extern const KernelDecl log_rows;           // src, smooth, second, weights[2(2r+1)]
-extern const KernelDecl log_cols;           // smooth, second, dst, weights[2(2r+1)]
+extern const KernelDecl conv_rows;          // src, dst (padded rows), weights[2r+1]
+extern const KernelDecl conv_cols;          // src (padded rows), dst, weights (radius <= kStreamColumnRadius)
+extern const KernelDecl conv_cols_wide;     // src (padded rows), dst, weights[2r+1]
+extern const KernelDecl log_rows;           // src, smooth, second (padded rows), weights[2(2r+1)]
+extern const KernelDecl log_cols;           // smooth, second (padded rows), dst, weights (radius <= 8)
+extern const KernelDecl log_cols_wide;      // smooth, second (padded rows), dst, weights[2(2r+1)]
 extern const KernelDecl upsample4x;         // src (W x H), dst (4W x 4H)
+extern const KernelDecl log4x_rows;         // src (W x H), smooth, second (4W x rows), taps
+extern const KernelDecl log4x_cols;         // smooth, second, dst (dense rows of a band), taps (count <= 16)
+extern const KernelDecl log4x_cols_wide;    // same, any count
 extern const KernelDecl log_negative_mask;  // response, packed bytes
 extern const KernelDecl segment_outline_inputs;  // intensity, response -> sharpened, packed mask bytes
 extern const KernelDecl copy_vec4;              // src -> dst (bandwidth yardstick of the benches)
+extern const KernelDecl fma_vec4;               // -> dst (FMA-rate yardstick of `bench filters`)
 extern const KernelDecl distance_columns;       // features -> nearest feature row per column (1 lane/column)
 extern const KernelDecl distance_rows;          // near rows, scratch v, z -> distance, nearest (1 lane/row)
 extern const KernelDecl distance_jfa;           // features, seeds in -> seeds out | distance, nearest

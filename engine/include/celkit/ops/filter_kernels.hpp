@@ -31,4 +31,20 @@ struct LogWeights {
 };
 LogWeights log_weights(float sigma);
 
+// A dense-grid kernel c (2R+1 taps) applied after the bilinear 4x upsampling of log_filter.hpp, folded
+// into one kernel per output phase: along one axis, dense sample 4i+s of c * upsample4x(I) equals
+//   sum_{m=lo..hi} taps[s * count() + m - lo] * I[clamp(i + m)].
+// Exact up to rounding (dense clamp-to-edge equals the upsampling's own clamping extended past the
+// border), so the 4x LoG never materialises the unfiltered dense grid and filters with ~R/2 taps per
+// phase instead of 2R+1 (CPU fast path and GPU kernels). Phases mirror: taps_s[m] = taps_{3-s}[-m].
+struct Polyphase4 {
+    int lo = 0, hi = 0;
+    std::vector<float> taps;  // 4 phases x count(), phase-major
+    int count() const { return hi - lo + 1; }
+};
+Polyphase4 polyphase4(const std::vector<float>& dense_kernel);
+
+// The instruction set the CPU filters' inner loops run with here: "avx2+fma" or "baseline".
+const char* cpu_filter_isa();
+
 }  // namespace celkit::ops

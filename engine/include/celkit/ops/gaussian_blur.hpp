@@ -12,8 +12,10 @@ struct GaussianParams {
     float sigma = 1.0f;
 };
 
-// CPU reference.
+// CPU: fused, vectorised passes (ops/separable_fast.hpp).
 ImageF gaussian_blur_cpu(const ImageF& image, const GaussianParams& params);
+// CPU reference of the conformance tests: plain clamped 1D convolutions (separable_cpu.hpp).
+ImageF gaussian_blur_reference(const ImageF& image, const GaussianParams& params);
 // GPU path on resident images (dst has src's shape; may not alias src); records two passes.
 void gaussian_blur_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, const gpu::GpuImage& dst,
                        const GaussianParams& params);

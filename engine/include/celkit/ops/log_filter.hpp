@@ -22,17 +22,28 @@ struct LogParams {
     int supersample = 1;  // 1 or 4
     // GPU, supersample 4: input rows per band (0 = as many as one storage-buffer binding holds). Dense
     // grids larger than maxStorageBufferRange (128 MiB on lavapipe: 2048x2048 at 4x is 256 MiB) are
-    // filtered in bands with a halo of ceil(r/4) input rows and stitched by copies; same result.
+    // written in bands through windows of the output binding; same result.
     int gpu_band_rows = 0;
 };
 
 // Output size: input size times supersample; each channel filtered independently.
+// CPU: fused, vectorised passes; supersample 4 folds the upsampling into polyphase kernels
+// (filter_kernels.hpp, Polyphase4), so the unfiltered dense grid is never built.
 ImageF log_filter_cpu(const ImageF& image, const LogParams& params);
+// CPU reference of the conformance tests: upsample4x_cpu, then plain clamped 1D convolutions.
+ImageF log_filter_reference(const ImageF& image, const LogParams& params);
 void log_filter_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, const gpu::GpuImage& dst,
                     const LogParams& params);
 ImageF log_filter(const ImageF& image, const LogParams& params, const Exec& exec);
 
-// Bilinear 4x super-resolution used by supersample = 4 (exposed for tests and later pipelines).
+// The 4x LoG (sigma in input pixels) of input rows [row0, row0 + dst.height() / 4) into dst (4W wide):
+// equal to the same rows of the whole-image result (the taps clamp at the true image edges). Two
+// passes, log4x_rows and log4x_cols, per band of band_rows input rows (0: as many as a binding holds).
+void log4x_band_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, const gpu::GpuImage& dst, int row0, float sigma,
+                    int band_rows = 0);
+
+// Bilinear 4x super-resolution, the first step of supersample = 4 in the reference (exposed for tests
+// and the segmentation, which keeps the dense intensity).
 ImageF upsample4x_cpu(const ImageF& image);
 void upsample4x_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, const gpu::GpuImage& dst);
 // Input rows [row0, row0 + dst.height() / 4) only (dst is that band of the dense grid).
