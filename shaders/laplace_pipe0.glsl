@@ -54,7 +54,8 @@ uint left_word_of(uvec4 cur, int row_start, Lane l, bool loaded)
 // its words, the down weights of the row above and the word on its left.
 struct Row0 {
     vec4 wl, wr, wu, wd, d, inv_d;
-    vec4 on;  // 1 at free cells (with edges)
+    vec4 on;          // 1 at free cells (with edges)
+    float free_left;  // 1 when the cell left of the quad is free
 };
 
 Row0 row0(uvec4 cur, vec4 up_down_weights, uint left)
@@ -67,6 +68,7 @@ Row0 row0(uvec4 cur, vec4 up_down_weights, uint left)
     s.d = s.wl + s.wr + s.wu + s.wd;
     s.on = free_mask(cur) * vec4(greaterThan(s.d, vec4(0.0)));
     s.inv_d = s.on / max(s.d, vec4(1e-30));
+    s.free_left = is_free(left) ? 1.0 : 0.0;
     return s;
 }
 
@@ -74,6 +76,7 @@ Row0 empty_row0()
 {
     Row0 s;
     s.wl = s.wr = s.wu = s.wd = s.d = s.inv_d = s.on = vec4(0.0);
+    s.free_left = 0.0;
     return s;
 }
 
@@ -85,3 +88,72 @@ vec4 neighbours0(Row0 s, vec4 cur, vec4 up, vec4 down)
 
 // The components of a quad in row y that have colour `colour` (0 red: (x + y) even).
 vec4 colour_mask(int y, int colour) { return ((y + colour) & 1) == 0 ? vec4(1.0, 0.0, 1.0, 0.0) : vec4(0.0, 1.0, 0.0, 1.0); }
+
+// Prolongation weights computed where they are needed instead of read (laplace_pweights0.comp's
+// formulas and fp16 rounding, so they equal what the Galerkin setup used). A row's edge weights need
+// the rows above and below (their free cells); `pa`, `pb` per cell are: even-even (1, 0), odd-even the
+// left and right coarse neighbours, even-odd the upper and lower ones, odd-odd 0 (see centre_weights).
+float fp16(float v) { return unpackHalf2x16(packHalf2x16(vec2(v, 0.0))).x; }
+
+struct Couplings {
+    vec4 l, r, u, d;  // a_k = w_k for free neighbours
+};
+
+Couplings couplings0(Row0 s, Row0 up, Row0 down)
+{
+    Couplings a;
+    a.l = s.wl * vec4(s.free_left, s.on.xyz);
+    a.r = s.wr * vec4(s.on.yzw, subgroupShuffleDown(s.on.x, 1));
+    a.u = s.wu * up.on;
+    a.d = s.wd * down.on;
+    return a;
+}
+
+void edge_weights0(Row0 s, Row0 up, Row0 down, int y, out vec4 pa, out vec4 pb)
+{
+    const Couplings a = couplings0(s, up, down);
+    pa = vec4(0.0);
+    pb = vec4(0.0);
+    [[unroll]] for (int j = 0; j < 4; ++j) {
+        if (s.on[j] == 0.0) continue;
+        const bool odd_x = (j & 1) != 0, odd_y = (y & 1) != 0;
+        if (!odd_x && !odd_y) {
+            pa[j] = 1.0;
+        } else if (odd_x && !odd_y) {
+            const float ac = s.d[j] - a.u[j] - a.d[j];
+            if (ac > 1e-6 * s.d[j]) pa[j] = fp16(a.l[j] / ac), pb[j] = fp16(a.r[j] / ac);
+        } else if (!odd_x && odd_y) {
+            const float ac = s.d[j] - a.l[j] - a.r[j];
+            if (ac > 1e-6 * s.d[j]) pa[j] = fp16(a.u[j] / ac), pb[j] = fp16(a.d[j] / ac);
+        }
+    }
+}
+
+// The four cells' weights (to base, base + x, base + y, base + xy) of row y from its edge weights
+// (pa, pb) and those of the rows above and below.
+void cell_weights0(Row0 s, Row0 up, Row0 down, int y, vec4 pa, vec4 pb, vec4 pa_up, vec4 pb_up, vec4 pa_down,
+                   vec4 pb_down, out vec4 w[4])
+{
+    const Couplings a = couplings0(s, up, down);
+    const float pa_right = subgroupShuffleDown(pa.x, 1), pb_right = subgroupShuffleDown(pb.x, 1);
+    [[unroll]] for (int j = 0; j < 4; ++j) {
+        const bool odd_x = (j & 1) != 0, odd_y = (y & 1) != 0;
+        if (!odd_x && !odd_y) {
+            w[j] = vec4(pa[j], 0.0, 0.0, 0.0);
+        } else if (odd_x && !odd_y) {
+            w[j] = vec4(pa[j], pb[j], 0.0, 0.0);
+        } else if (!odd_x && odd_y) {
+            w[j] = vec4(pa[j], 0.0, pb[j], 0.0);
+        } else if (s.on[j] != 0.0 && s.d[j] > 0.0) {
+            // Left and up share this cell's base; right and down are one coarse cell over.
+            const float l0 = pa[j - 1], ly = pb[j - 1];
+            const float r0 = j == 3 ? pa_right : pa[j + 1], ry = j == 3 ? pb_right : pb[j + 1];
+            const vec4 v = vec4(a.l[j] * l0 + a.u[j] * pa_up[j], a.r[j] * r0 + a.u[j] * pb_up[j],
+                                a.l[j] * ly + a.d[j] * pa_down[j], a.r[j] * ry + a.d[j] * pb_down[j]) /
+                           s.d[j];
+            w[j] = vec4(fp16(v.x), fp16(v.y), fp16(v.z), fp16(v.w));
+        } else {
+            w[j] = vec4(0.0);
+        }
+    }
+}

@@ -1,8 +1,9 @@
 // The level-0 half of a V-cycle's way down, in one dispatch (laplace_pipe0.glsl): with mode bit 1 first
 // the conjugate-gradient update r -= alpha q (r_in -> r_out), then three red-black half-sweeps on
 // A z = r from z = 0 (red, black, red: the first needs no neighbours), the residual s = r - A z and its
-// restriction b_coarse = P^T s (laplace_pweights0.comp's weights). Writes z, r_out (with the update)
-// and the coarse right-hand side of the owned rows. Window: rows t - 4 .. t (slots 0 .. 4).
+// restriction b_coarse = P^T s, with the prolongation weights computed from the words as
+// laplace_pweights0.comp does (not read: 2 words per cell less). Writes z, r_out (with the update) and
+// the coarse right-hand side of the owned rows. Window: rows t - 4 .. t (slots 0 .. 4).
 #include "laplace_common.glsl"
 #include "laplace_state.glsl"
 
@@ -13,8 +14,7 @@ layout(std430, set = 0, binding = 2) readonly buffer RIn { vec4 r_in[]; };
 layout(std430, set = 0, binding = 3) readonly buffer Q { vec4 qv[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer ROut { vec4 r_out[]; };
 layout(std430, set = 0, binding = 5) writeonly buffer Z { vec4 zv[]; };
-layout(std430, set = 0, binding = 6) readonly buffer P { uvec4 pw[]; };  // two cells' weights per uvec4
-layout(std430, set = 0, binding = 7) writeonly buffer BC { float bc[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer BC { float bc[]; };
 
 #include "laplace_pipe0.glsl"
 
@@ -22,6 +22,7 @@ const int SLOTS = 5;
 Row0 rs[SLOTS];            // each row's stencil
 vec4 rv[SLOTS][CHANNELS];  // r
 vec4 zs[SLOTS][CHANNELS];  // z
+vec4 pa[SLOTS], pb[SLOTS];  // each row's edge prolongation weights (edge_weights0)
 vec3 acc_a[CHANNELS], acc_b[CHANNELS];  // restriction sums for coarse rows rr >> 1 and (rr >> 1) + 1
 
 void emit(int j, Lane l, int nq)
@@ -48,6 +49,7 @@ void main()
     const int ystart = max(l.y0 - 4, 0), yend = min(l.y1 + 3, pc.height);
     [[unroll]] for (int i = 0; i < SLOTS; ++i) {
         rs[i] = empty_row0();
+        pa[i] = pb[i] = vec4(0.0);
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = zs[i][c] = vec4(0.0);
     }
     [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c] = vec3(0.0);
@@ -55,6 +57,7 @@ void main()
     for (int t = max(ystart - 1, 0); t <= l.y1 + 2; ++t) {
         [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
             rs[i] = rs[i + 1];
+            pa[i] = pa[i + 1], pb[i] = pb[i + 1];
             [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = rv[i + 1][c], zs[i][c] = zs[i + 1][c];
         }
         // Row t: load, update r, red from z = 0 (exact everywhere: it needs no neighbour values).
@@ -75,6 +78,8 @@ void main()
                 if (fold && loaded && l.core && t >= l.y0 && t < l.y1) r_out[c * plane + o] = r;
             }
         }
+        // Row t - 1's edge prolongation weights (it has both neighbours now).
+        edge_weights0(rs[3], rs[2], rs[4], t - 1, pa[3], pb[3]);
         // Row t - 1: black; row t - 2: red.
         [[unroll]] for (int k = 1; k <= 2; ++k) {
             const int sl = 4 - k, y = t - k;
@@ -98,10 +103,9 @@ void main()
         const int rr = t - 3;
         if (rr >= max(l.y0 - 1, 0) && rr < l.y1) {
             const Row0 s = rs[1];
-            const int pi = 2 * (rr * nq + l.q);
-            const uvec4 p01 = l.valid ? pw[pi] : uvec4(0u), p23 = l.valid ? pw[pi + 1] : uvec4(0u);
-            const vec4 w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
-            const vec4 w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
+            vec4 w[4];
+            cell_weights0(rs[1], rs[0], rs[2], rr, pa[1], pb[1], pa[0], pb[0], pa[2], pb[2], w);
+            const vec4 w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
             [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
                 if (c >= pc.channels) break;
                 const vec4 z = zs[1][c];

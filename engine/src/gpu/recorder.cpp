@@ -74,7 +74,9 @@ Recorder::~Recorder()
 void Recorder::destroy()
 {
     VkDevice device = context_.device();
-    if (cmd_ && recording_) vkEndCommandBuffer(cmd_);
+    // A command buffer still recording is freed with its pool (ending it would validate bindings that may
+    // be gone when an exception unwinds the recording).
+    recording_ = false;
     for (VkDescriptorPool p : descriptor_pools_) vkDestroyDescriptorPool(device, p, nullptr);
     descriptor_pools_.clear();
     if (queries_) vkDestroyQueryPool(device, queries_, nullptr);

@@ -48,14 +48,13 @@ const Kernel<GridPush> pweights9{{"laplace_pweights9", celkit_spirv_laplace_pwei
 const Kernel<GridPush> galerkin0{{"laplace_galerkin0", celkit_spirv_laplace_galerkin0, {B, B, B}, kGrid, kRow}};
 const Kernel<GridPush> galerkin9{{"laplace_galerkin9", celkit_spirv_laplace_galerkin9, {B, B, B}, kGrid, kRow}};
 const Kernel<GridPush> coarse_solve{{"laplace_coarse",
-                               celkit_spirv_laplace_coarse,
-                               {B, B, B, B},
-                               kGrid,
-                               {static_cast<std::uint32_t>(kCoarseCells), 1, 1}}};
+                                     celkit_spirv_laplace_coarse,
+                                     {B, B, B, B},
+                                     kGrid,
+                                     {static_cast<std::uint32_t>(kCoarseCells), 1, 1}}};
 constexpr std::array<std::uint32_t, 3> kPipe{kPipeLanes, 1, 1};
-const Kernel<GridPush> pre0{{"laplace_pre0", celkit_spirv_laplace_pre0, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
-const Kernel<GridPush> pre0_c4{
-    {"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> pre0{{"laplace_pre0", celkit_spirv_laplace_pre0, {B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> pre0_c4{{"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post0{{"laplace_post0", celkit_spirv_laplace_post0, {B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post0_c4{
     {"laplace_post0_c4", celkit_spirv_laplace_post0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};

@@ -71,7 +71,7 @@ extern const Kernel<GridPush> galerkin9;  // a9, pw -> a9 of the next level
 extern const Kernel<GridPush> coarse_solve;   // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
 // Level-0 V-cycle halves and conjugate-gradient step, several half-sweeps per dispatch
 // (laplace_pipe0.glsl); _c4 for 3-4 channels. 64 lanes per workgroup, split into subgroups.
-extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, q, r out, z, pw, coarse b
+extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, q, r out, z, coarse b
 extern const Kernel<GridPush> post0, post0_c4;  // coef, r, z pre, pw, coarse x, z, partials
 extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, q, e, partials
 // Coarse-level V-cycle halves, two four-colour sweeps per dispatch (laplace_pipe9.glsl).

@@ -138,7 +138,7 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const
                {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read),
                 Binding::buffer(v.r_in, Access::read), Binding::buffer(v.q, Access::read),
                 Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
-                Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.b, Access::write)},
+                Binding::buffer(l1.b, Access::write)},
                push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");
     record_coarse(rec, args);
     run_groups(
