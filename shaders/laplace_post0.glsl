@@ -21,16 +21,8 @@ Row0 rs[SLOTS];
 vec4 rv[SLOTS][CHANNELS];
 vec4 zs[SLOTS][CHANNELS];
 
-// The coarse values a fine quad q interpolates from in coarse row y: cells 2q, 2q + 1, 2q + 2, from the
-// coarse quad q / 2 this lane loads and the next one, which the right lane loads (0 off the grid).
-vec3 coarse3(int c, int q, int y, bool valid)
-{
-    const int cq = quads_per_row(pc.cwidth);
-    const bool ok = valid && y < pc.cheight && (q >> 1) < cq;
-    const vec4 v = ok ? xc[c * plane_quads(pc.cwidth, pc.cheight) + y * cq + (q >> 1)] : vec4(0.0);
-    const float next = subgroupShuffleDown(v.x, 1);
-    return (q & 1) == 0 ? v.xyz : vec3(v.zw, next);
-}
+#define LAPLACE_PROLONGATION
+#include "laplace_transfer.glsl"
 
 void main()
 {
@@ -58,17 +50,12 @@ void main()
             w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
             w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
         }
-        const int j0 = t >> 1;
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
             if (c >= pc.channels) break;
             rv[5][c] = loaded ? r_in[c * plane + o] : vec4(0.0);
             vec4 z = loaded ? z_pre[c * plane + o] : vec4(0.0);
-            const vec3 ca = coarse3(c, l.q, j0, loaded), cb = coarse3(c, l.q, j0 + 1, loaded);
-            const float a0 = ca.x, a1 = ca.y, a2 = ca.z, b0 = cb.x, b1 = cb.y, b2 = cb.z;
-            if (loaded) {
-                z += vec4(dot(w0, vec4(a0, a1, b0, b1)), dot(w1, vec4(a0, a1, b0, b1)), dot(w2, vec4(a1, a2, b1, b2)),
-                          dot(w3, vec4(a1, a2, b1, b2)));
-            }
+            const vec4 correction = prolong_quad(c, l.q, t, loaded, w0, w1, w2, w3);
+            if (loaded) z += correction;
             zs[5][c] = z;
         }
         // Rows t - 1 .. t - 4: black, red, black, red.

@@ -23,22 +23,8 @@ Row0 rs[SLOTS];            // each row's stencil
 vec4 rv[SLOTS][CHANNELS];  // r
 vec4 zs[SLOTS][CHANNELS];  // z
 vec4 pa[SLOTS], pb[SLOTS];  // each row's edge prolongation weights (edge_weights0)
-vec3 acc_a[CHANNELS], acc_b[CHANNELS];  // restriction sums for coarse rows rr >> 1 and (rr >> 1) + 1
-
-void emit(int j, Lane l, int nq)
-{
-    const int cs = plane_cells(pc.cwidth, pc.cheight);
-    const bool owned = l.core && 2 * j >= l.y0 && 2 * j < l.y1 && j < pc.cheight;
-    [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
-        if (c >= pc.channels) break;
-        const float from_left = subgroupShuffleUp(acc_a[c].z, 1);
-        const int x0 = 2 * l.q;
-        if (owned) {
-            if (x0 < pc.cwidth) bc[c * cs + cell_index(x0, j, pc.cwidth)] = acc_a[c].x + from_left;
-            if (x0 + 1 < pc.cwidth) bc[c * cs + cell_index(x0 + 1, j, pc.cwidth)] = acc_a[c].y;
-        }
-    }
-}
+#define LAPLACE_RESTRICTION
+#include "laplace_transfer.glsl"
 
 void main()
 {
@@ -52,7 +38,7 @@ void main()
         pa[i] = pb[i] = vec4(0.0);
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = zs[i][c] = vec4(0.0);
     }
-    [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c] = vec3(0.0);
+    restriction_begin();
     int last_rr = -1;
     for (int t = max(ystart - 1, 0); t <= l.y1 + 2; ++t) {
         [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
@@ -110,17 +96,13 @@ void main()
                 if (c >= pc.channels) break;
                 const vec4 z = zs[1][c];
                 const vec4 res = s.on * (rv[1][c] - (s.d * z - neighbours0(s, z, zs[0][c], zs[2][c])));
-                acc_a[c] += vec3(w0.x * res.x + w1.x * res.y, w0.y * res.x + w1.y * res.y + w2.x * res.z + w3.x * res.w,
-                                 w2.y * res.z + w3.y * res.w);
-                acc_b[c] += vec3(w0.z * res.x + w1.z * res.y, w0.w * res.x + w1.w * res.y + w2.z * res.z + w3.z * res.w,
-                                 w2.w * res.z + w3.w * res.w);
+                restrict_quad(c, res, w0, w1, w2, w3);
             }
             if ((rr & 1) != 0) {  // coarse row rr >> 1 has all its fine rows
-                emit(rr >> 1, l, nq);
-                [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c], acc_b[c] = vec3(0.0);
+                emit_coarse_row(rr >> 1, l);
             }
             last_rr = rr;
         }
     }
-    if (last_rr >= 0 && (last_rr & 1) == 0) emit(last_rr >> 1, l, nq);  // the bottom row was even
+    if (last_rr >= 0 && (last_rr & 1) == 0) emit_coarse_row(last_rr >> 1, l);  // the bottom row was even
 }

@@ -19,22 +19,8 @@ const int SLOTS = 10;
 Row9 rs[SLOTS];
 vec4 bv[SLOTS][CHANNELS];
 vec4 xs[SLOTS][CHANNELS];
-vec3 acc_a[CHANNELS], acc_b[CHANNELS];
-
-void emit(int j, Lane l)
-{
-    const int cs = plane_cells(pc.cwidth, pc.cheight);
-    const bool owned = l.core && 2 * j >= l.y0 && 2 * j < l.y1 && j < pc.cheight;
-    [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
-        if (c >= pc.channels) break;
-        const float from_left = subgroupShuffleUp(acc_a[c].z, 1);
-        const int x0 = 2 * l.q;
-        if (owned) {
-            if (x0 < pc.cwidth) bc[c * cs + cell_index(x0, j, pc.cwidth)] = acc_a[c].x + from_left;
-            if (x0 + 1 < pc.cwidth) bc[c * cs + cell_index(x0 + 1, j, pc.cwidth)] = acc_a[c].y;
-        }
-    }
-}
+#define LAPLACE_RESTRICTION
+#include "laplace_transfer.glsl"
 
 void main()
 {
@@ -45,7 +31,7 @@ void main()
         rs[i] = empty_row9();
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = xs[i][c] = vec4(0.0);
     }
-    [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c] = vec3(0.0);
+    restriction_begin();
     int last_rr = -1;
     // Row ystart - 1 lends its entries (the next row's N, NW, NE) and nothing else.
     for (int t = max(ystart - 1, 0); t <= l.y1 + 7; ++t) {
@@ -94,17 +80,13 @@ void main()
                 if (c >= pc.channels) break;
                 const vec4 x = xs[1][c];
                 const vec4 res = mix(vec4(0.0), bv[1][c] - s.c * x - neighbours9(s, xs[0][c], x, xs[2][c]), bvec4(s.on));
-                acc_a[c] += vec3(w0.x * res.x + w1.x * res.y, w0.y * res.x + w1.y * res.y + w2.x * res.z + w3.x * res.w,
-                                 w2.y * res.z + w3.y * res.w);
-                acc_b[c] += vec3(w0.z * res.x + w1.z * res.y, w0.w * res.x + w1.w * res.y + w2.z * res.z + w3.z * res.w,
-                                 w2.w * res.z + w3.w * res.w);
+                restrict_quad(c, res, w0, w1, w2, w3);
             }
             if ((rr & 1) != 0) {
-                emit(rr >> 1, l);
-                [[unroll]] for (int c = 0; c < CHANNELS; ++c) acc_a[c] = acc_b[c], acc_b[c] = vec3(0.0);
+                emit_coarse_row(rr >> 1, l);
             }
             last_rr = rr;
         }
     }
-    if (last_rr >= 0 && (last_rr & 1) == 0) emit(last_rr >> 1, l);
+    if (last_rr >= 0 && (last_rr & 1) == 0) emit_coarse_row(last_rr >> 1, l);
 }

@@ -89,6 +89,16 @@ bool GpuSolve::Impl::running() const
     return std::any_of(state_.running, state_.running + 4, [](std::uint32_t v) { return v != 0; });
 }
 
+// Submits what is recorded (the true residual last) and reads the state: the relative residual.
+double GpuSolve::Impl::read_residual(LaplaceReport& report, int iterations)
+{
+    download_state();
+    flush();
+    report.relative_residual = relative();
+    report.iterations = iterations;
+    return report.relative_residual;
+}
+
 void GpuSolve::Impl::run_multigrid(LaplaceReport& report)
 {
     const int max_total = params_.max_iterations > 0 ? params_.max_iterations : 100;
@@ -130,11 +140,7 @@ void GpuSolve::Impl::run_multigrid(LaplaceReport& report)
             update(lp::VectorMode::add, c_.e, c_.dummy, c_.x, c_.dummy);
             record_true_residual(false);
         }
-        download_state();
-        flush();
-        const double rel = relative();
-        report.relative_residual = rel;
-        report.iterations = total;
+        const double rel = read_residual(report, total);
         if (rel <= params_.tolerance || outer + 1 >= kMaxOuter || total >= max_total || !(rel < 0.5 * previous)) break;
         previous = rel;
     }
@@ -166,11 +172,7 @@ void GpuSolve::Impl::run_jacobi(LaplaceReport& report)
             cur = &c_.x;
         }
         record_true_residual(false);
-        download_state();
-        flush();
-        const double rel = relative();
-        report.relative_residual = rel;
-        report.iterations = total;
+        const double rel = read_residual(report, total);
         if (rel <= params_.tolerance || total >= max_total || !std::isfinite(rel)) break;
     }
     report.converged = report.relative_residual <= params_.tolerance;

@@ -369,6 +369,7 @@ private:
     double relative() const;
 
     void download_state() { rec_.download(c_.state, std::as_writable_bytes(std::span<lp::State>(&state_, 1))); }
+    double read_residual(LaplaceReport& report, int iterations);
 
     bool running() const;
 
