@@ -32,45 +32,48 @@ void main()
     const int ci = cell_index(cx, cy, pc.cwidth);
     float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
     if (cx < pc.cwidth) {
+        // Every loop is unrolled: the windows stay in registers (llvmpipe spills dynamically indexed
+        // arrays to memory), and each term's coarse direction is a constant offset from (I, J), so its
+        // slot is known when compiling. Zero weights and cut couplings add zero terms instead of
+        // branching; the terms are summed in the order of the plain loops.
         const int fx0 = 2 * cx - 3, fy0 = 2 * cy - 3;
-        for (int v = 0; v < 6; ++v)
-            for (int u = 0; u < 6; ++u) {
+        [[unroll]] for (int v = 0; v < 6; ++v)
+            [[unroll]] for (int u = 0; u < 6; ++u) {
                 const int x = fx0 + u, y = fy0 + v;
                 const bool inside = x >= 0 && y >= 0 && x < pc.width && y < pc.height;
                 words[v][u] = inside ? coef[cell_index(x, y, pc.width)] : 0u;
                 if (u > 0 && v > 0) weights[v - 1][u - 1] = inside ? unpack_pweights(pw[cell_index(x, y, pc.width)]) : vec4(0.0);
             }
+        const bool right_ok = cx + 1 < pc.cwidth, down_ok = cy + 1 < pc.cheight;
         // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: words index (a + 2, b + 2), weights (a + 1, b + 1).
-        for (int b = 0; b < 3; ++b)
-            for (int a = 0; a < 3; ++a) {
-                const int ix = 2 * cx - 1 + a, iy = 2 * cy - 1 + b;
+        [[unroll]] for (int b = 0; b < 3; ++b)
+            [[unroll]] for (int a = 0; a < 3; ++a) {
                 const vec4 wi = weights[b + 1][a + 1];
-                const float p_i = wi[(cx - (ix >> 1)) + 2 * (cy - (iy >> 1))];
                 const uint word = words[b + 2][a + 2];
-                if (p_i == 0.0 || !is_free(word)) continue;
+                // i's weight towards (I, J): its base is (I - 1, .) for a = 0, (I, .) otherwise.
+                const float p_i = is_free(word) ? wi[(a == 0 ? 1 : 0) + 2 * (b == 0 ? 1 : 0)] : 0.0;
                 const vec2 own = edge_weights(word);
                 const float wl = edge_weights(words[b + 2][a + 1]).x, wu = edge_weights(words[b + 1][a + 2]).y;
                 // j = i and its four neighbours: (dx, dy) and the entry a_ij.
                 const ivec2 offs[5] = ivec2[5](ivec2(0, 0), ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
                 const float entry[5] = float[5](own.x + own.y + wl + wu, -wl, -own.x, -wu, -own.y);
-                for (int n = 0; n < 5; ++n) {
+                [[unroll]] for (int n = 0; n < 5; ++n) {
                     const int ua = a + 2 + offs[n].x, vb = b + 2 + offs[n].y;  // words index of j
-                    if (n > 0 && !is_free(words[vb][ua])) continue;  // only free neighbours are coupled
-                    const float a_ij = entry[n];
-                    if (a_ij == 0.0) continue;
+                    // Only free neighbours are coupled.
+                    const float a_ij = n == 0 || is_free(words[vb][ua]) ? entry[n] : 0.0;
                     const vec4 p_j = weights[vb - 1][ua - 1];
-                    const int jx = ix + offs[n].x, jy = iy + offs[n].y;
-                    const int bx = jx >> 1, by = jy >> 1;
+                    // j's base cell relative to (I, J): j = 2I - 1 + a + dx, so floor((a + dx - 1) / 2).
+                    const int bx = (a + offs[n].x + 1) / 2 - 1, by = (b + offs[n].y + 1) / 2 - 1;
                     [[unroll]] for (int k = 0; k < 4; ++k) {
-                        if (p_j[k] == 0.0) continue;
                         const int kx = bx + (k & 1), ky = by + (k >> 1);
-                        if (kx >= pc.cwidth || ky >= pc.cheight) continue;
-                        const int sl = slot(kx - cx, ky - cy);
-                        if (sl >= 0) acc[sl] += p_i * a_ij * p_j[k];
+                        const int sl = slot(kx, ky);
+                        if (sl < 0) continue;
+                        const bool inside = (kx < 1 || right_ok) && (ky < 1 || down_ok);
+                        acc[sl] += inside ? p_i * a_ij * p_j[k] : 0.0;
                     }
                 }
             }
     }
     const bool live = acc[A_C] > 0.0;
-    for (int k = 0; k < 5; ++k) ac[k * cs + ci] = live ? acc[k] : 0.0;
+    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cs + ci] = live ? acc[k] : 0.0;
 }

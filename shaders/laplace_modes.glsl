@@ -5,6 +5,10 @@
 #ifndef CELKIT_LAPLACE_MODES_GLSL
 #define CELKIT_LAPLACE_MODES_GLSL
 
+// Four-colour Gauss-Seidel sweeps per smoothing of a coarse level (laplace_pipe9.glsl); the sweeps
+// set the pipe kernels' halo (one quad and four rows per sweep).
+#define LAPLACE_COARSE_SWEEPS 2
+
 // laplace_pack.comp: what to write (bits).
 #define LAPLACE_PACK_FLAGS(X) \
     X(PackFlag, coef, 1)      \

@@ -13,7 +13,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_shuffle_relative : require
 
-const int HALO_QUADS = 2, HALO_ROWS = 8;
+const int STAGES = 4 * LAPLACE_COARSE_SWEEPS, HALO_QUADS = LAPLACE_COARSE_SWEEPS, HALO_ROWS = 4 * LAPLACE_COARSE_SWEEPS;
 
 struct Lane {
     int q;

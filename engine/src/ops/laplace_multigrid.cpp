@@ -71,7 +71,7 @@ Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
         level.pw = make_buffer(context, level.grid.plane_cells() * 8);
         if (l > 0) {
             level.x_pre = make_buffer(context, level.grid.plane_quads() * 16 * ch);
-            level.pipe = pipe_shape(context, level.grid, 2);
+            level.pipe = pipe_shape(context, level.grid, LAPLACE_COARSE_SWEEPS);
         }
     }
     factor_ = make_buffer(context, VkDeviceSize{kCoarseCells} * kCoarseCells * sizeof(float));
