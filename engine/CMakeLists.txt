@@ -61,6 +61,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/render/frame.cpp
   src/render/frame_cpu.cpp
   src/render/frame_gpu.cpp
+  src/render/problems_gpu.cpp
   src/track/lattice.cpp
   src/track/registration_cpu.cpp
   src/track/registration_gpu.cpp

@@ -19,7 +19,7 @@ celkit_add_shaders(celkit_shaders
   distance_rows.comp
   distance_jfa.comp
   distance_signed.comp
-laplace_pack.comp
+  laplace_pack.comp
   laplace_pweights0.comp
   laplace_pweights9.comp
   laplace_galerkin0.comp
@@ -35,13 +35,9 @@ laplace_pack.comp
   laplace_pre9_c4.comp
   laplace_post9.comp
   laplace_post9_c4.comp
-  laplace_smooth9.comp
   laplace_residual0.comp
   laplace_residual0_f64.comp
   laplace_residual0_x64.comp
-  laplace_residual9.comp
-  laplace_restrict.comp
-  laplace_prolong.comp
   laplace_update.comp
   laplace_refine.comp
   laplace_scalars.comp
@@ -51,6 +47,12 @@ laplace_pack.comp
   composite.comp
   normals_complete.comp
   rounding_weights.comp
+  surface_keys.comp
+  normal_problem.comp
+  normal_rim.comp
+  rounding_problem.comp
+  region_inradius.comp
+  region_anchor.comp
   compose_coords.comp
   pack_rgba8.comp
   pack_labels.comp

@@ -17,14 +17,6 @@
     X(PackFlag, initial, 8)   \
     X(PackFlag, unit_weights, 16)
 
-// laplace_smooth0.comp / laplace_smooth9.comp: red-black (level 0) or four-colour (coarse) Gauss-Seidel.
-//   first: the first colour from x = 0 (x = b / diagonal there, 0 elsewhere: every cell written);
-//   sweep: one colour in place; sweep_dot: level 0, a sweep plus the partial sums of r.r and r.z.
-#define LAPLACE_SMOOTH_MODES(X) \
-    X(SmoothMode, first, 0)     \
-    X(SmoothMode, sweep, 1)     \
-    X(SmoothMode, sweep_dot, 2)
-
 // laplace_pweights*.comp: edge and injection points first, then centre points (which use the edges').
 #define LAPLACE_PWEIGHTS_MODES(X) \
     X(PWeightsMode, edges, 0)     \
@@ -38,7 +30,7 @@
     X(ScalarsMode, alpha, 3)     \
     X(ScalarsMode, beta, 4)
 
-// laplace_vector.comp: vector updates on level 0.
+// laplace_update.comp and laplace_refine.comp: vector updates on level 0.
 //   p_first: p = z; p_update: p = z + beta p; cg_update: e += alpha p, r -= alpha q; add: x += e;
 //   x64_copy: x64 = x; x64_add: x64 += e; x64_round: x = x64.
 #define LAPLACE_VECTOR_MODES(X) \
@@ -58,7 +50,6 @@
 #ifndef __cplusplus
 #define LAPLACE_GLSL_CONST(type, name, value) const int type##_##name = value;
 LAPLACE_PACK_FLAGS(LAPLACE_GLSL_CONST)
-LAPLACE_SMOOTH_MODES(LAPLACE_GLSL_CONST)
 LAPLACE_PWEIGHTS_MODES(LAPLACE_GLSL_CONST)
 LAPLACE_SCALARS_MODES(LAPLACE_GLSL_CONST)
 LAPLACE_VECTOR_MODES(LAPLACE_GLSL_CONST)

@@ -11,6 +11,7 @@
 
 #include "celkit/render/normals.hpp"
 #include "celkit/render/rounding.hpp"
+#include "celkit/render/problems_gpu.hpp"
 #include "celkit/render/surface_gpu.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "gpu_test.hpp"
@@ -224,6 +225,93 @@ TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
     EXPECT_LE(max_diff(got_uv[1], cpu_uv(rounded, nullptr)), 1e-5);
     EXPECT_LE(max_diff(got_uv[2], cpu_uv(id, &coords)), 1e-5);
     EXPECT_LE(max_diff(got_uv[3], cpu_uv(rounded, &coords)), 1e-5);
+}
+
+// The device-built problems (render/problems_gpu.hpp) against normal_problem() and rounding_domain()
+// followed by apply_gauge(), on a 93 x 71 frame (its 6603 pixels end in a partial word of kinds):
+// a shaded wall behind everything (no silhouette of its own: the gauge anchors its first pixel), a
+// textured disc in front of it, a box in the wall's plane, one-pixel specks (regions of their own),
+// paper at the bottom and a disc-coloured region cut off by the box (two regions of one label).
+// Kinds and weights must be equal, values within 1e-5 (float sums of the Gaussian window), the
+// rounding scale within 1e-5 relative (the exact distance transform on both sides).
+TEST_F(RenderSurface, DeviceBuiltProblemsMatchTheCpuBuilders)
+{
+    const int w = 93, h = 71;
+    Label paper{"paper"}, wall{"wall"}, disc{"disc"}, box{"box"};
+    wall.kind = LabelKind::color;
+    disc.kind = LabelKind::texture;
+    box.kind = LabelKind::color;
+    const std::vector<Label> scene_labels{paper, wall, disc, box};
+    ImageI32 labels(w, h, 1, 1);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (std::hypot(x + 0.5f - 40.0f, y + 0.5f - 33.0f) < 22.0f) labels.at(x, y) = 2;
+            if (x >= 70 && y > 8 && y < 50) labels.at(x, y) = 3;
+            if (x >= 80 && y > 20 && y < 30) labels.at(x, y) = 2;  // inside the box: another disc region
+            if (y >= 64) labels.at(x, y) = 0;
+        }
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{5, 5}, {12, 58}, {88, 3}}) labels.at(x, y) = 3;
+    std::vector<DepthConstraint> depth(1);
+    depth[0].front = {40.0f, 33.0f};
+    depth[0].back = {2.0f, 2.0f};
+    const render::DepthLayers layers = render::resolve_depth(labels, scene_labels, depth);
+    ASSERT_GE(layers.label.size(), 7u);
+
+    const ops::GaugedProblem normal = ops::apply_gauge(render::normal_problem(layers, scene_labels), nullptr);
+    const float strength = 0.6f;
+    const render::RoundingDomain domain = render::rounding_domain(layers, scene_labels, strength);
+    ASSERT_GT(domain.problem.width(), 0);
+    const ImageF flat = render::identity_coords(w, h);
+    const ops::GaugedProblem rounding = ops::apply_gauge(domain.problem, &flat);
+    ASSERT_GE(normal.gauge_components, 1);  // the wall
+
+    gpu::Context& ctx = context();
+    const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    gpu::Buffer label_bits(ctx, labels.plane_size() * 4, usage, gpu::MemoryUsage::device_local);
+    gpu::Buffer normal_kinds(ctx, (labels.plane_size() + 3) / 4 * 4, usage, gpu::MemoryUsage::device_local);
+    gpu::Buffer rounding_kinds(ctx, (labels.plane_size() + 3) / 4 * 4, usage, gpu::MemoryUsage::device_local);
+    gpu::GpuImage g_weights(ctx, w, h, 2), g_values(ctx, w, h, 2), g_rvalues(ctx, w, h, 2), g_scale(ctx, w, h, 1);
+    render::GpuProblemBuilder builder(ctx);
+    gpu::Recorder rec(ctx);
+    rec.upload(label_bits, std::as_bytes(labels.data()));
+    const gpu::Buffer& flags = rec.constants(render::surface_flags(scene_labels));
+    builder.upload(rec, layers);
+    builder.normal_problem(rec, label_bits, flags, normal_kinds, g_weights, g_values);
+    builder.rounding_problem(rec, label_bits, flags, strength, rounding_kinds, g_rvalues, g_scale);
+    std::vector<std::uint8_t> got_kinds((labels.plane_size() + 3) / 4 * 4), got_rkinds(got_kinds.size());
+    rec.download(normal_kinds, std::as_writable_bytes(std::span<std::uint8_t>(got_kinds)));
+    rec.download(rounding_kinds, std::as_writable_bytes(std::span<std::uint8_t>(got_rkinds)));
+    ImageF got_weights, got_values, got_rvalues, got_scale;
+    gpu::download(rec, g_weights, got_weights);
+    gpu::download(rec, g_values, got_values);
+    gpu::download(rec, g_rvalues, got_rvalues);
+    gpu::download(rec, g_scale, got_scale);
+    rec.submit();
+
+    int normal_mismatch = 0, rounding_mismatch = 0, anchors = 0;
+    double value_err = 0.0, weight_err = 0.0, rvalue_err = 0.0, scale_err = 0.0;
+    const auto dirichlet = static_cast<std::uint8_t>(ops::PixelKind::dirichlet);
+    for (std::size_t i = 0; i < labels.plane_size(); ++i) {
+        normal_mismatch += got_kinds[i] != normal.problem.kind.data()[i];
+        rounding_mismatch += got_rkinds[i] != rounding.problem.kind.data()[i];
+        anchors += normal.problem.kind.data()[i] == dirichlet && render::normal_problem(layers, scene_labels).kind.data()[i] != dirichlet;
+        for (int c = 0; c < 2; ++c) {
+            weight_err = std::max(weight_err, double(std::abs(got_weights.plane(c)[i] - normal.problem.weights.plane(c)[i])));
+            if (normal.problem.kind.data()[i] == dirichlet)
+                value_err = std::max(value_err, double(std::abs(got_values.plane(c)[i] - normal.problem.values.plane(c)[i])));
+            if (rounding.problem.kind.data()[i] == dirichlet)
+                rvalue_err = std::max(rvalue_err, double(std::abs(got_rvalues.plane(c)[i] - rounding.problem.values.plane(c)[i])));
+        }
+        const float want = domain.scale.data()[i];
+        scale_err = std::max(scale_err, double(std::abs(got_scale.data()[i] - want)) / std::max(1.0f, want));
+    }
+    EXPECT_EQ(normal_mismatch, 0);
+    EXPECT_EQ(rounding_mismatch, 0);
+    EXPECT_EQ(anchors, normal.gauge_components);
+    EXPECT_EQ(weight_err, 0.0);
+    EXPECT_LE(value_err, 1e-5);
+    EXPECT_EQ(rvalue_err, 0.0);
+    EXPECT_LE(scale_err, 1e-5);
 }
 
 }  // namespace

@@ -272,7 +272,7 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
             for (int b = 0; b < (have_gpu ? 2 : 1); ++b) {
                 const render::FrameStats& s = b == 0 ? cpu[p].last : gpu[p].last;
                 for (const ops::LaplaceReport* r : {&s.normals, &s.rounding})
-                    if (r->free_pixels > 0 && !r->converged)
+                    if (r->free_pixels != 0 && !r->converged)
                         std::printf("  ! %s %s %s: %d iterations, relative residual %.2e > %.0e\n",
                                     b == 0 ? "CPU" : "GPU", kPhases[p], r == &s.normals ? "normals" : "rounding",
                                     r->iterations, r->relative_residual, render::RenderSettings::of(sc).tolerance);

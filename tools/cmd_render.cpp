@@ -232,11 +232,12 @@ int run_render(RenderOptions o)
             for (const render::StageTime& st : stats.stages) {
                 std::string note;
                 const ops::LaplaceReport* r = st.stage == "normals" ? &stats.normals : st.stage == "rounding" ? &stats.rounding : nullptr;
-                if (r && r->free_pixels > 0) {
+                if (r && r->free_pixels != 0) {  // -1: solved on the device, which counts no pixels
                     char buf[160];
-                    std::snprintf(buf, sizeof buf, "%s, %d iterations, relative residual %.2e (2-norm), %d free pixels",
-                                  ops::laplace_method_name(r->method), r->iterations, r->relative_residual, r->free_pixels);
+                    std::snprintf(buf, sizeof buf, "%s, %d iterations, relative residual %.2e (2-norm)",
+                                  ops::laplace_method_name(r->method), r->iterations, r->relative_residual);
                     note = buf;
+                    if (r->free_pixels > 0) note += ", " + std::to_string(r->free_pixels) + " free pixels";
                 }
                 char gpu_ms[32] = "-";
                 if (st.gpu_ms >= 0.0) std::snprintf(gpu_ms, sizeof gpu_ms, "%.1f", st.gpu_ms);

@@ -260,7 +260,7 @@ void controls_panel(Look& look, Editor& ed, const Scene& scene, const Frame* sho
         }
         const auto solve = [](const char* name, const ops::LaplaceReport& r, bool reused) {
             if (reused) ImGui::Text("%s: reused", name);
-            else if (r.free_pixels > 0) ImGui::Text("%s: %d cycles, residual %.1e", name, r.iterations, r.relative_residual);
+            else if (r.free_pixels != 0) ImGui::Text("%s: %d cycles, residual %.1e", name, r.iterations, r.relative_residual);
         };
         solve("normals", shown->stats.normals, shown->stats.normals_reused);
         solve("rounding", shown->stats.rounding, shown->stats.rounding_reused);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "celkit/gpu/context.hpp"
+#include "celkit/gpu/gpu_image.hpp"
 #include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
@@ -34,12 +35,12 @@ struct Field {  // one unsigned transform's outputs
 
 class GpuDistance {
 public:
-    GpuDistance(gpu::Context& context, gpu::Recorder& rec, const ImageU8& features, const DistanceParams& params)
-        : context_(context), rec_(rec), params_(params), width_(features.width()), height_(features.height())
+    // `features`: one byte per pixel, 4 per word, alive until the recording is submitted.
+    GpuDistance(gpu::Recorder& rec, const Buffer& features, int width, int height, const DistanceParams& params)
+        : context_(rec.context()), rec_(rec), params_(params), width_(width), height_(height), features_(features)
     {
         const VkDeviceSize n = cells();
-        features_ = make_buffer(context, (n + 3) / 4 * 4);
-        rec.upload(features_, std::as_bytes(features.data()));
+        gpu::Context& context = context_;
         if (params.method == DistanceMethod::exact) {
             near_row_ = make_buffer(context, n * 4);
             v_ = make_buffer(context, n * 4);
@@ -55,11 +56,17 @@ public:
     Field run(bool invert)
     {
         Field f{make_buffer(context_, cells() * 4), make_buffer(context_, params_.nearest ? cells() * 8 : 16)};
-        if (params_.method == DistanceMethod::exact)
-            exact(invert, f);
-        else
-            jfa(invert, f);
+        run(invert, f.dist, f.nearest);
         return f;
+    }
+
+    // Into the given buffers (`nearest` is not written without params.nearest).
+    void run(bool invert, const Buffer& dist, const Buffer& nearest)
+    {
+        if (params_.method == DistanceMethod::exact)
+            exact(invert, dist, nearest);
+        else
+            jfa(invert, dist, nearest);
     }
 
     void combine_signed(const Field& outside, const Field& inside)
@@ -74,7 +81,7 @@ public:
     }
 
 private:
-    void exact(bool invert, const Field& f)
+    void exact(bool invert, const Buffer& dist, const Buffer& nearest)
     {
         const k::DistancePush columns{width_, height_, invert ? 1 : 0, 0};
         rec_.dispatch(k::distance_columns, {Binding::buffer(features_, Access::read), Binding::buffer(near_row_, Access::read_write)},
@@ -82,20 +89,20 @@ private:
         const k::DistancePush rows{width_, height_, params_.nearest ? 1 : 0, 0};
         rec_.dispatch(k::distance_rows,
                       {Binding::buffer(near_row_, Access::read), Binding::buffer(v_, Access::read_write),
-                       Binding::buffer(z_, Access::read_write), Binding::buffer(f.dist, Access::write),
-                       Binding::buffer(f.nearest, Access::write)},
+                       Binding::buffer(z_, Access::read_write), Binding::buffer(dist, Access::write),
+                       Binding::buffer(nearest, Access::write)},
                       rows, gpu::groups_for(k::distance_rows, static_cast<std::uint32_t>(height_)), "distance_rows");
     }
 
-    void jfa(bool invert, const Field& f)
+    void jfa(bool invert, const Buffer& dist, const Buffer& nearest)
     {
         const auto groups = gpu::groups_for(k::distance_jfa, static_cast<std::uint32_t>(width_), static_cast<std::uint32_t>(height_));
         k::JfaPush push{width_, height_, 0, 0, invert ? 1 : 0, params_.nearest ? 1 : 0, 0, 0};
-        auto pass = [&](int mode, int step, int from, const Field* out) {
+        auto pass = [&](int mode, int step, int from, bool out) {
             push.mode = mode;
             push.step = step;
-            const Buffer& dummy_dist = out ? out->dist : seeds_[from];
-            const Buffer& dummy_near = out ? out->nearest : seeds_[from];
+            const Buffer& dummy_dist = out ? dist : seeds_[from];
+            const Buffer& dummy_near = out ? nearest : seeds_[from];
             rec_.dispatch(k::distance_jfa,
                           {Binding::buffer(features_, Access::read), Binding::buffer(seeds_[from], Access::read),
                            Binding::buffer(seeds_[1 - from], Access::write), Binding::buffer(dummy_dist, Access::write),
@@ -103,24 +110,25 @@ private:
                           push, groups, mode == 0 ? "jfa_init" : mode == 1 ? "jfa_step" : "jfa_finish");
         };
         // Seeds ping-pong: init writes seeds_[1]; each step reads `cur` and writes the other.
-        pass(0, 0, 0, nullptr);
+        pass(0, 0, 0, false);
         int cur = 1;
         int step = 1;
         while (step * 2 < std::max(width_, height_)) step *= 2;
         for (; step >= 1; step /= 2) {
-            pass(1, step, cur, nullptr);
+            pass(1, step, cur, false);
             cur = 1 - cur;
         }
-        pass(1, 1, cur, nullptr);  // JFA+1: one more step of 1 fixes most of the remaining errors
+        pass(1, 1, cur, false);  // JFA+1: one more step of 1 fixes most of the remaining errors
         cur = 1 - cur;
-        pass(2, 0, cur, &f);
+        pass(2, 0, cur, true);
     }
 
     gpu::Context& context_;
     gpu::Recorder& rec_;
     const DistanceParams& params_;
     int width_, height_;
-    Buffer features_, near_row_, v_, z_;
+    const Buffer& features_;
+    Buffer near_row_, v_, z_;
     Buffer seeds_[2];
 };
 
@@ -141,7 +149,9 @@ DistanceResult distance_transform_gpu(const ImageU8& features, const DistancePar
                                    : "distance: every pixel is a feature, so the signed transform has no outside "
                                      "(use allow_empty for -inf inside)");
     gpu::Recorder rec(context, pass_times ? 64u : 0u);
-    GpuDistance transform(context, rec, features, params);
+    Buffer mask = make_buffer(context, (features.data().size() + 3) / 4 * 4);
+    rec.upload(mask, std::as_bytes(features.data()));
+    GpuDistance transform(rec, mask, features.width(), features.height(), params);
     const Field outside = transform.run(false);
     Field inside;
     if (params.signed_distance) {
@@ -158,6 +168,22 @@ DistanceResult distance_transform_gpu(const ImageU8& features, const DistancePar
     auto times = rec.submit();
     if (pass_times) pass_times->insert(pass_times->end(), times.begin(), times.end());
     return result;
+}
+
+void distance_transform_gpu(gpu::Recorder& rec, const gpu::Buffer& features, const gpu::GpuImage& distance)
+{
+    const int w = distance.width(), h = distance.height();
+    if (distance.channels() != 1) throw InvalidArgument("distance: the device distance image must have 1 channel");
+    if (w > 65535 || h > 32767) throw InvalidArgument("distance: the GPU transforms take images up to 65535 x 32767 pixels");
+    if (features.size() < (static_cast<VkDeviceSize>(w) * static_cast<VkDeviceSize>(h) + 3) / 4 * 4)
+        throw InvalidArgument("distance: the device features need one byte per pixel of the distance image");
+    DistanceParams params;
+    params.nearest = false;
+    // The scratch buffers live as long as the recording.
+    const DistanceParams& kept = rec.transient<DistanceParams>(params);
+    auto& transform = rec.transient<GpuDistance>(rec, features, w, h, kept);
+    const Buffer& nearest = rec.transient<Buffer>(make_buffer(rec.context(), 16));
+    transform.run(false, distance.buffer(), nearest);
 }
 
 }  // namespace celkit::ops

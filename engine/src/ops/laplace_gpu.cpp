@@ -89,7 +89,9 @@ LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplacePara
     // Without a cache of the caller's, the recording keeps the solver's buffers alive (the copy into
     // io.solution reads them after this returns).
     LaplaceGpuCache& cache = io.cache ? *io.cache : rec.transient<LaplaceGpuCache>();
-    GpuSolve solve(rec, gauged.problem, p, box, io.weights, io.weights_key, io.initial, cache, pass_times);
+    const Level0Source source{w,       h, channels, &gauged.problem, nullptr, io.weights ? &io.weights->buffer() : nullptr,
+                              nullptr, io.weights_key};
+    GpuSolve solve(rec, source, p, box, io.initial, cache, pass_times);
     if (gauged.free_pixels > 0) {
         const LaplaceReport solved = solve.run();
         report.iterations = solved.iterations;
@@ -101,6 +103,56 @@ LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplacePara
         solve.record_dirichlet_only();  // the packed Dirichlet values are the solution
         report.converged = true;
     }
+    solve.record_unpad(*io.solution);
+    return report;
+}
+
+LaplaceReport solve_laplace_gpu(const LaplaceDeviceProblem& problem, const LaplaceParams& params, gpu::Recorder& rec,
+                                const LaplaceDeviceIo& io, std::vector<gpu::PassTime>* pass_times)
+{
+    const int w = problem.width, h = problem.height, channels = problem.channels;
+    if (w <= 0 || h <= 0 || channels < 1 || channels > 4)
+        throw InvalidArgument("laplace: a device problem needs a size and 1 to 4 channels");
+    if (params.method != LaplaceMethod::multigrid && params.method != LaplaceMethod::jacobi)
+        throw InvalidArgument(std::string("laplace: method ") + laplace_method_name(params.method) +
+                              " runs on the CPU backend (GPU: multigrid or jacobi)");
+    if (!(params.tolerance > 0.0)) throw InvalidArgument("laplace: tolerance must be positive");
+    const auto cells = static_cast<VkDeviceSize>(w) * static_cast<VkDeviceSize>(h);
+    auto image = [&](const gpu::GpuImage* g, int min_channels, int max_channels, const char* what) {
+        if (!g || g->width() != w || g->height() != h || g->channels() < min_channels || g->channels() > max_channels)
+            throw InvalidArgument(std::string("laplace: the device problem's ") + what + " image must be " +
+                                  std::to_string(w) + "x" + std::to_string(h) + " with " +
+                                  std::to_string(min_channels) + (min_channels == max_channels ? "" : "+") +
+                                  " channels");
+    };
+    if (!problem.kinds || problem.kinds->size() < (cells + 3) / 4 * 4)
+        throw InvalidArgument("laplace: the device problem's kinds need one byte per pixel");
+    image(problem.weights, 2, 2, "weights");
+    image(problem.values, channels, channels, "values");
+    image(io.solution, channels, 4, "solution");
+    if (io.initial) image(io.initial, channels, channels, "initial");
+    if (params.initial) throw InvalidArgument("laplace: a device problem takes its initial guess on the device");
+    if (problem.x0 < 0 || problem.y0 < 0 || problem.box_width < 0 || problem.box_height < 0 ||
+        problem.x0 + problem.box_width > w || problem.y0 + problem.box_height > h)
+        throw InvalidArgument("laplace: the device problem's box leaves the frame");
+    LaplaceReport report;
+    report.method = params.method;
+    report.free_pixels = report.gauge_components = -1;
+    if (problem.box_width == 0 || problem.box_height == 0) {
+        report.converged = true;
+        return report;
+    }
+    LaplaceGpuCache& cache = io.cache ? *io.cache : rec.transient<LaplaceGpuCache>();
+    const Level0Source source{w, h, channels, nullptr, problem.kinds, &problem.weights->buffer(),
+                              &problem.values->buffer(), problem.key};
+    GpuSolve solve(rec, source, params, Box{problem.x0, problem.y0, problem.box_width, problem.box_height}, io.initial,
+                   cache, pass_times);
+    const LaplaceReport solved = solve.run();
+    report.iterations = solved.iterations;
+    report.relative_residual = solved.relative_residual;
+    report.mixed_precision = solved.mixed_precision;
+    report.levels = solved.levels;
+    report.converged = solved.converged;
     solve.record_unpad(*io.solution);
     return report;
 }
@@ -128,8 +180,9 @@ LaplaceResult solve_laplace_gpu(const LaplaceProblem& problem, const LaplacePara
     }
     gpu::Recorder rec(context, pass_times ? 4096u : 0u);
     LaplaceGpuCache local;
-    GpuSolve solve(rec, gauged.problem, params, Box{0, 0, problem.width(), problem.height()}, nullptr, 0, nullptr,
-                   cache ? *cache : local, pass_times);
+    const Level0Source source{problem.width(), problem.height(), problem.channels(), &gauged.problem};
+    GpuSolve solve(rec, source, params, Box{0, 0, problem.width(), problem.height()}, nullptr, cache ? *cache : local,
+                   pass_times);
     LaplaceResult result;
     result.report = solve.run();
     result.solution = solve.download();

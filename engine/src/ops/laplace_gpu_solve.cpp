@@ -3,10 +3,9 @@
 
 namespace celkit::ops {
 
-GpuSolve::GpuSolve(gpu::Recorder& rec, const LaplaceProblem& problem, const LaplaceParams& params, Box box,
-                   const gpu::GpuImage* weights, std::uint64_t weights_key, const gpu::GpuImage* initial,
-                   LaplaceGpuCache& cache, std::vector<gpu::PassTime>* times)
-    : impl_(std::make_unique<Impl>(rec, problem, params, box, weights, weights_key, initial, cache, times))
+GpuSolve::GpuSolve(gpu::Recorder& rec, const Level0Source& source, const LaplaceParams& params, Box box,
+                   const gpu::GpuImage* initial, LaplaceGpuCache& cache, std::vector<gpu::PassTime>* times)
+    : impl_(std::make_unique<Impl>(rec, source, params, box, initial, cache, times))
 {
 }
 GpuSolve::~GpuSolve() = default;

@@ -20,6 +20,18 @@ struct Box {
     int x0 = 0, y0 = 0, width = 0, height = 0;
 };
 
+// Where level 0 comes from: a gauged, full-frame host problem (uploaded by the setup), or a problem
+// built on the device.
+struct Level0Source {
+    int width = 0, height = 0, channels = 0;  // the full frame
+    const LaplaceProblem* host = nullptr;     // or null: `kinds` and `values` hold the problem
+    const gpu::Buffer* kinds = nullptr;       // device: PixelKind bytes, 4 per word, gauged
+    const gpu::Buffer* weights = nullptr;     // right, down planes (replaces host->weights when set)
+    const gpu::Buffer* values = nullptr;      // device: the Dirichlet values, `channels` planes
+    std::uint64_t key = 0;                    // names the device inputs' operator (0: never cached)
+    bool has_rhs() const { return host && !host->rhs.empty(); }
+};
+
 struct LaplaceGpuCache::Impl {
     std::uint64_t key = 0;
     bool valid = false;  // coef and the hierarchy hold the operator `key`
@@ -39,11 +51,9 @@ struct LaplaceGpuCache::Impl {
 
 class GpuSolve {
 public:
-    // `problem` is gauged and full-frame; the level is `box`. Device inputs may replace the weights
-    // (then `weights_key` names them) and the initial guess.
-    GpuSolve(gpu::Recorder& rec, const LaplaceProblem& problem, const LaplaceParams& params, Box box,
-             const gpu::GpuImage* weights, std::uint64_t weights_key, const gpu::GpuImage* initial,
-             LaplaceGpuCache& cache, std::vector<gpu::PassTime>* times);
+    // The level is `box` of the source's frame; a device initial guess may replace params.initial.
+    GpuSolve(gpu::Recorder& rec, const Level0Source& source, const LaplaceParams& params, Box box,
+             const gpu::GpuImage* initial, LaplaceGpuCache& cache, std::vector<gpu::PassTime>* times);
     ~GpuSolve();
     // Solves; the solution is left in the cache's level-0 vector x (box layout, Dirichlet values in place).
     LaplaceReport run();

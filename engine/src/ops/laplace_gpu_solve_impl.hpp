@@ -44,21 +44,17 @@ class GpuSolve::Impl {
     }
 
 public:
-    // `problem` is gauged and full-frame; the level is `box`. Device inputs may replace the weights
-    // (then `weights_key` names them) and the initial guess.
-    Impl(gpu::Recorder& rec, const LaplaceProblem& problem, const LaplaceParams& params, Box box,
-         const gpu::GpuImage* weights, std::uint64_t weights_key, const gpu::GpuImage* initial, LaplaceGpuCache& cache,
-         std::vector<gpu::PassTime>* times)
+    Impl(gpu::Recorder& rec, const Level0Source& source, const LaplaceParams& params, Box box,
+         const gpu::GpuImage* initial, LaplaceGpuCache& cache, std::vector<gpu::PassTime>* times)
         : rec_(rec),
           context_(rec.context()),
-          problem_(problem),
+          in_(source),
           params_(params),
           box_(box),
-          device_weights_(weights),
           device_initial_(initial),
           times_(times),
           c_(cache.impl()),
-          channels_(problem.channels())
+          channels_(source.channels)
     {
         const auto& caps = context_.caps();
         if (!caps.subgroup_arithmetic || !lp::pipe_supported(context_))
@@ -75,7 +71,7 @@ public:
                                   std::to_string(params.fp32_floor) + " or use the CPU backend");
         grid_ = {box.width, box.height};
         check_fits();
-        prepare(weights_key);
+        prepare();
     }
 
     // Solves; the solution is left in the level-0 vector x (box layout, Dirichlet values in place).
@@ -96,7 +92,7 @@ public:
     void record_unpad(const gpu::GpuImage& solution)
     {
         const lp::WindowPush push{grid_.width, grid_.height, channels_,        0,
-                                  box_.x0,     box_.y0,      problem_.width(), problem_.height()};
+                                  box_.x0,     box_.y0,      in_.width,   in_.height};
         lp::run(rec_, lp::unpad,
                 {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.x, Access::read),
                  Binding::buffer(solution.buffer(), Access::read_write)},
@@ -135,7 +131,7 @@ private:
     }
 
     // The cache's level 0 for this problem: the same operator reuses the packed words and the hierarchy.
-    void prepare(std::uint64_t weights_key)
+    void prepare()
     {
         std::uint64_t key = 0xcbf29ce484222325ull;
         const std::int32_t shape[8] = {box_.x0,
@@ -143,15 +139,15 @@ private:
                                        box_.width,
                                        box_.height,
                                        channels_,
-                                       problem_.width(),
+                                       in_.width,
                                        static_cast<std::int32_t>(params_.method),
                                        0};
         key = hash_bytes(key, std::as_bytes(std::span<const std::int32_t>(shape)));
-        key = hash_bytes(key, std::as_bytes(problem_.kind.data()));
-        if (device_weights_)
-            key = weights_key ? hash_bytes(key, std::as_bytes(std::span<const std::uint64_t>(&weights_key, 1))) : 0;
+        if (in_.host) key = hash_bytes(key, std::as_bytes(in_.host->kind.data()));
+        if (in_.weights || !in_.host)
+            key = in_.key ? hash_bytes(key, std::as_bytes(std::span<const std::uint64_t>(&in_.key, 1))) : 0;
         else
-            key = hash_bytes(key, std::as_bytes(problem_.weights.data()));
+            key = hash_bytes(key, std::as_bytes(in_.host->weights.data()));
         const bool layout_ok = c_.grid.width == grid_.width && c_.grid.height == grid_.height &&
                                c_.channels == channels_ && c_.method == params_.method && (!mixed_ || c_.mixed);
         if (!layout_ok) {
@@ -190,7 +186,7 @@ private:
             }
             c_.partials = lp::make_buffer(context_, VkDeviceSize{std::max(c_.groups0, c_.pipe_groups)} * 2 * 16);
         }
-        if (!problem_.rhs.empty() && c_.g.size() < vector_bytes()) c_.g = lp::make_buffer(context_, vector_bytes());
+        if (in_.has_rhs() && c_.g.size() < vector_bytes()) c_.g = lp::make_buffer(context_, vector_bytes());
         hit_ = layout_ok && c_.valid && key != 0 && key == c_.key;
         c_.valid = false;  // until the setup below has run
         c_.key = key;
@@ -215,32 +211,40 @@ public:
     // without free pixels.
     void record_setup(bool solving = true)
     {
-        const std::size_t count = problem_.kind.plane_size();
+        const std::size_t count = static_cast<std::size_t>(in_.width) * static_cast<std::size_t>(in_.height);
         const lp::WindowPush base{grid_.width, grid_.height, channels_,        0,
-                                  box_.x0,     box_.y0,      problem_.width(), problem_.height()};
+                                  box_.x0,     box_.y0,      in_.width,   in_.height};
         const Buffer* kind = &c_.dummy;
         const Buffer* weights = &c_.dummy;
         int flags = 0;
+        const LaplaceProblem* host = in_.host;
         if (!hit_) {
-            kind = &rec_.transient<Buffer>(lp::make_buffer(context_, (count + 3) / 4 * 4));
-            rec_.upload(*kind, std::as_bytes(problem_.kind.data()));
-            if (device_weights_) {
-                weights = &device_weights_->buffer();
-            } else if (problem_.weights.empty()) {
+            if (host) {
+                kind = &rec_.transient<Buffer>(lp::make_buffer(context_, (count + 3) / 4 * 4));
+                rec_.upload(*kind, std::as_bytes(host->kind.data()));
+            } else {
+                kind = in_.kinds;
+            }
+            if (in_.weights) {
+                weights = in_.weights;
+            } else if (host->weights.empty()) {
                 flags |= static_cast<int>(lp::PackFlag::unit_weights);
             } else {
                 weights = &rec_.transient<Buffer>(lp::make_buffer(context_, count * 2 * sizeof(float)));
-                rec_.upload(*weights, std::as_bytes(problem_.weights.data()));
+                rec_.upload(*weights, std::as_bytes(host->weights.data()));
             }
             flags |= static_cast<int>(lp::PackFlag::coef);
         }
         const VkDeviceSize input_bytes = count * static_cast<std::size_t>(channels_) * sizeof(float);
-        const Buffer& values = rec_.transient<Buffer>(lp::make_buffer(context_, input_bytes));
-        rec_.upload(values, std::as_bytes(problem_.values.data()));
+        const Buffer* values = in_.values;
+        if (host) {
+            values = &rec_.transient<Buffer>(lp::make_buffer(context_, input_bytes));
+            rec_.upload(*values, std::as_bytes(host->values.data()));
+        }
         const Buffer* rhs = &c_.dummy;
-        if (!problem_.rhs.empty()) {
+        if (in_.has_rhs()) {
             rhs = &rec_.transient<Buffer>(lp::make_buffer(context_, input_bytes));
-            rec_.upload(*rhs, std::as_bytes(problem_.rhs.data()));
+            rec_.upload(*rhs, std::as_bytes(host->rhs.data()));
             flags |= static_cast<int>(lp::PackFlag::rhs);
         }
         auto pack = [&](int mode, const Buffer& initial) {
@@ -248,7 +252,7 @@ public:
             p.mode = mode;
             lp::run(rec_, lp::pack,
                     {Binding::buffer(*kind, Access::read), Binding::buffer(*weights, Access::read),
-                     Binding::buffer(values, Access::read), Binding::buffer(*rhs, Access::read),
+                     Binding::buffer(*values, Access::read), Binding::buffer(*rhs, Access::read),
                      Binding::buffer(initial, Access::read),
                      Binding::buffer(c_.coef,
                                      mode & static_cast<int>(lp::PackFlag::coef) ? Access::read_write : Access::read),
@@ -284,7 +288,7 @@ public:
     }
 
 private:
-    const Buffer& g() const { return problem_.rhs.empty() ? c_.dummy : c_.g; }
+    const Buffer& g() const { return in_.has_rhs() ? c_.g : c_.dummy; }
 
     // The scalars from partial sums of the level-0 quad kernels (`pipe`: of the pipe kernels); with
     // `indirect`, skipped once the iteration has converged.
@@ -316,7 +320,7 @@ private:
                 {Binding::buffer(c_.coef, Access::read), Binding::buffer(g(), Access::read),
                  Binding::buffer(of_x64 ? c_.x64 : c_.x, Access::read), Binding::buffer(c_.r, Access::write),
                  Binding::buffer(c_.partials, Access::write)},
-                push0(static_cast<int>(lp::ResidualMode::with_norm), problem_.rhs.empty() ? 0 : 1),
+                push0(static_cast<int>(lp::ResidualMode::with_norm), in_.has_rhs() ? 1 : 0),
                 lp::quad_groups(k.decl, grid_), "laplace_residual");
     }
 
@@ -378,10 +382,9 @@ private:
     void run_jacobi(LaplaceReport& report);
     gpu::Recorder& rec_;
     gpu::Context& context_;
-    const LaplaceProblem& problem_;
+    Level0Source in_;
     const LaplaceParams& params_;
     Box box_;
-    const gpu::GpuImage* device_weights_;
     const gpu::GpuImage* device_initial_;
     std::vector<gpu::PassTime>* times_;
     LaplaceGpuCache::Impl& c_;

@@ -16,17 +16,13 @@
 #include "celkit/shaders/laplace_pre0_c4.spv.h"
 #include "celkit/shaders/laplace_pre9.spv.h"
 #include "celkit/shaders/laplace_pre9_c4.spv.h"
-#include "celkit/shaders/laplace_prolong.spv.h"
 #include "celkit/shaders/laplace_pweights0.spv.h"
 #include "celkit/shaders/laplace_pweights9.spv.h"
 #include "celkit/shaders/laplace_refine.spv.h"
 #include "celkit/shaders/laplace_residual0.spv.h"
 #include "celkit/shaders/laplace_residual0_f64.spv.h"
 #include "celkit/shaders/laplace_residual0_x64.spv.h"
-#include "celkit/shaders/laplace_residual9.spv.h"
-#include "celkit/shaders/laplace_restrict.spv.h"
 #include "celkit/shaders/laplace_scalars.spv.h"
-#include "celkit/shaders/laplace_smooth9.spv.h"
 #include "celkit/shaders/laplace_unpad.spv.h"
 #include "celkit/shaders/laplace_update.spv.h"
 
@@ -64,15 +60,11 @@ const Kernel<GridPush> pre9{{"laplace_pre9", celkit_spirv_laplace_pre9, {B, B, B
 const Kernel<GridPush> pre9_c4{{"laplace_pre9_c4", celkit_spirv_laplace_pre9_c4, {B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post9{{"laplace_post9", celkit_spirv_laplace_post9, {B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post9_c4{{"laplace_post9_c4", celkit_spirv_laplace_post9_c4, {B, B, B, B, B, B}, kGrid, kPipe}};
-const Kernel<GridPush> smooth9{{"laplace_smooth9", celkit_spirv_laplace_smooth9, {B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> residual0{{"laplace_residual0", celkit_spirv_laplace_residual0, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> residual0_f64{
     {"laplace_residual0_f64", celkit_spirv_laplace_residual0_f64, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> residual0_x64{
     {"laplace_residual0_x64", celkit_spirv_laplace_residual0_x64, {B, B, B, B, B}, kGrid, kTile}};
-const Kernel<GridPush> residual9{{"laplace_residual9", celkit_spirv_laplace_residual9, {B, B, B, B}, kGrid, kTile}};
-const Kernel<GridPush> restrict_{{"laplace_restrict", celkit_spirv_laplace_restrict, {B, B, B}, kGrid, kRow}};
-const Kernel<GridPush> prolong{{"laplace_prolong", celkit_spirv_laplace_prolong, {B, B, B}, kGrid, kRow}};
 const Kernel<GridPush> update{{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> refine{{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kGrid, kTile}};
 const Kernel<ScalarsPush> scalars{

@@ -12,7 +12,6 @@ namespace celkit::ops::laplace {
 
 #define CELKIT_LAPLACE_ENUM_VALUE(type, name, value) name = value,
 enum class PackFlag : std::int32_t { LAPLACE_PACK_FLAGS(CELKIT_LAPLACE_ENUM_VALUE) };
-enum class SmoothMode : std::int32_t { LAPLACE_SMOOTH_MODES(CELKIT_LAPLACE_ENUM_VALUE) };
 enum class PWeightsMode : std::int32_t { LAPLACE_PWEIGHTS_MODES(CELKIT_LAPLACE_ENUM_VALUE) };
 enum class ScalarsMode : std::int32_t { LAPLACE_SCALARS_MODES(CELKIT_LAPLACE_ENUM_VALUE) };
 enum class VectorMode : std::int32_t { LAPLACE_VECTOR_MODES(CELKIT_LAPLACE_ENUM_VALUE) };
@@ -81,13 +80,9 @@ inline constexpr std::uint32_t kPipeLanes = 64;
 // Pipe kernel modes (bits of GridPush::mode; param = rows per workgroup, even).
 inline constexpr std::int32_t kPipeFold = 2;   // pre0: r -= alpha q first
 inline constexpr std::int32_t kPipeFirst = 2;  // cg0: the first direction p = z
-extern const Kernel<GridPush> smooth9;         // a9, b, x
 extern const Kernel<GridPush> residual0;       // coef, g, x -> r, partials (fp32)
 extern const Kernel<GridPush> residual0_f64;   // same, fp64 arithmetic
 extern const Kernel<GridPush> residual0_x64;   // same, fp64 x
-extern const Kernel<GridPush> residual9;       // a9, b, x -> s
-extern const Kernel<GridPush> restrict_;       // s, pw -> coarse b (one lane per coarse cell)
-extern const Kernel<GridPush> prolong;         // pw, coarse x, fine x (one lane per fine cell)
 extern const Kernel<GridPush> update;          // state, a, b, e, r
 extern const Kernel<GridPush> refine;          // e, x, x64
 extern const Kernel<ScalarsPush> scalars;      // partials, state, indirect args (one workgroup)

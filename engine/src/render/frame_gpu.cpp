@@ -12,6 +12,7 @@
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/render/gradient.hpp"
 #include "celkit/render/normals.hpp"
+#include "celkit/render/problems_gpu.hpp"
 #include "celkit/render/rounding.hpp"
 #include "celkit/render/surface_gpu.hpp"
 #include "frame_plan.hpp"
@@ -27,6 +28,10 @@ struct FrameRenderer::GpuResident {
     std::unique_ptr<gpu::GpuImage> ink, depth, blurred, nxy, normals, scale, weights, rounded, coords, uv, gradient,
         base;
     std::unique_ptr<gpu::GpuImage> color, shade, ao, base_out;
+    // The solves' problems, built here from the resident labels and the layers (render/problems_gpu.hpp).
+    std::unique_ptr<GpuProblemBuilder> builder;
+    std::unique_ptr<gpu::Buffer> normal_kinds, rounding_kinds;
+    std::unique_ptr<gpu::GpuImage> normal_weights, normal_values, rounding_values;
     float blurred_radius = -1.0f;                // the occlusion radius `blurred` holds the depth blur of (-1: none)
     std::unique_ptr<gpu::Buffer> labels, flags;  // flags: surface_flags() of the renderer's labels
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
@@ -90,6 +95,13 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         g->scale = image(1), g->weights = image(2), g->rounded = image(2), g->coords = image(2), g->uv = image(2);
         g->gradient = image(4), g->base = image(4), g->color = image(3), g->shade = image(3), g->ao = image(1);
         g->base_out = image(4);
+        g->normal_weights = image(2), g->normal_values = image(2), g->rounding_values = image(2);
+        const VkDeviceSize kind_bytes = (labels.plane_size() + 3) / 4 * 4;
+        for (auto* kinds : {&g->normal_kinds, &g->rounding_kinds})
+            *kinds = std::make_unique<gpu::Buffer>(ctx, kind_bytes,
+                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                   gpu::MemoryUsage::device_local);
+        g->builder = std::make_unique<GpuProblemBuilder>(ctx);
         g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                                   gpu::MemoryUsage::device_local);
@@ -115,8 +127,11 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     const bool reuse_normals = plan.same_surface && g.nxy_valid;
     const bool reuse_rounding = plan.same_surface && plan.same_strength && g.rounded_valid;
     const bool reuse_gradient = plan.same_surface && g.gradient_valid;
-    RoundingDomain domain = reuse_rounding ? RoundingDomain{} : rounding_domain(in.layers, labels_, plan.strength);
-    const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
+    // rounding_domain()'s condition: a rounding strength and a texture region.
+    bool textured_region = false;
+    for (const int l : in.layers.label)
+        textured_region = textured_region || labels_[static_cast<std::size_t>(l)].kind == LabelKind::texture;
+    const bool rounded_any = reuse_rounding || (plan.strength > 0.0f && textured_region);
     const bool same_ink =
         std::equal(in.ink.data().begin(), in.ink.data().end(), g.ink_host.data().begin(), g.ink_host.data().end());
     // Everything but the composite resident (a light, ambient or occlusion change)?
@@ -136,33 +151,45 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         if (!same_ink) gpu::upload(*rec, *g.ink, expand_to_rgb(in.ink));
         gpu::upload(*rec, *g.depth, out.depth);
         rec->upload(*g.labels, std::as_bytes(labels.data()));
+        const bool build_rounding = !reuse_rounding && rounded_any;
+        if (!reuse_normals || build_rounding) g.builder->upload(*rec, in.layers);
+        // The operators are functions of the surface (and the strength): the generation names them.
+        const std::uint64_t surface_key = g.surface_generation * 0x9e3779b97f4a7c15ull + 1;
 
         stages.start("normals");
         if (!reuse_normals) {
             ops::LaplaceParams np = params;
             np.initial = nullptr;
+            g.builder->normal_problem(*rec, *g.labels, flags, *g.normal_kinds, *g.normal_weights, *g.normal_values);
+            const std::array<int, 4> box = label_box(labels, labels_, false);
+            const ops::LaplaceDeviceProblem problem{w,      h,      2,      g.normal_kinds.get(), g.normal_weights.get(),
+                                                    g.normal_values.get(), box[0], box[1], box[2], box[3],
+                                                    surface_key};
             st.normals = ops::solve_laplace_gpu(
-                normal_problem(in.layers, labels_), np, *rec,
-                {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(), &g.normals_solver}, &times);
+                problem, np, *rec, {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(), &g.normals_solver}, &times);
         }
         complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
         stages.finish("normals");
 
         stages.start("rounding");
-        if (!reuse_rounding && rounded_any) {
-            gpu::upload(*rec, *g.scale, domain.scale);
+        if (build_rounding) {
+            g.builder->rounding_problem(*rec, *g.labels, flags, plan.strength, *g.rounding_kinds, *g.rounding_values,
+                                        *g.scale);
             rounding_weights_gpu(*rec, *g.labels, flags, *g.scale, *g.normals, *g.weights);
-            // Cold: from the flat coordinates (the solution at strength 0); warm: from the last ones.
-            const ImageF flat = identity_coords(w, h);
             ops::LaplaceParams rp = params;
-            rp.initial = warm_rounded ? nullptr : &flat;
+            rp.initial = nullptr;
             // The weights are a function of the surface and the strength: that pair names them.
             std::uint32_t strength_bits = 0;
             std::memcpy(&strength_bits, &plan.strength, sizeof strength_bits);
             const std::uint64_t key = (g.surface_generation << 32) ^ strength_bits ^ 0x9e3779b97f4a7c15ull;
+            const std::array<int, 4> box = label_box(labels, labels_, true);
+            const ops::LaplaceDeviceProblem problem{w,      h,      2,      g.rounding_kinds.get(), g.weights.get(),
+                                                    g.rounding_values.get(), box[0], box[1], box[2], box[3], key};
+            // Cold: from the flat coordinates (the solution at strength 0: the problem's values are
+            // the identity everywhere); warm: from the last ones.
             st.rounding = ops::solve_laplace_gpu(
-                domain.problem, rp, *rec,
-                {g.weights.get(), warm_rounded ? g.rounded.get() : nullptr, g.rounded.get(), &g.rounding_solver, key},
+                problem, rp, *rec,
+                {nullptr, warm_rounded ? g.rounded.get() : g.rounding_values.get(), g.rounded.get(), &g.rounding_solver},
                 &times);
         }
         if (in.coords) gpu::upload(*rec, *g.coords, *in.coords);

@@ -65,7 +65,7 @@ ops::LaplaceProblem normal_problem(const DepthLayers& layers, const std::vector<
                     gx += wgt * static_cast<float>(dx);
                     gy += wgt * static_cast<float>(dy);
                 }
-            const float len = std::hypot(gx, gy);
+            const float len = std::sqrt(gx * gx + gy * gy);  // as normal_rim.comp (no overflow: |g| < 1000)
             p.values.at(x, y, 0) = len > 1e-6f ? gx / len : 0.0f;
             p.values.at(x, y, 1) = len > 1e-6f ? gy / len : 0.0f;
         }

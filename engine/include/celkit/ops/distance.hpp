@@ -18,6 +18,12 @@
 #include "celkit/core/image.hpp"
 #include "celkit/ops/backend.hpp"
 
+namespace celkit::gpu {
+class Buffer;
+class GpuImage;
+class Recorder;
+}  // namespace celkit::gpu
+
 namespace celkit::ops {
 
 enum class DistanceMethod { exact, jfa, chamfer };
@@ -45,5 +51,11 @@ DistanceResult distance_transform(const ImageU8& features, const DistanceParams&
 DistanceResult distance_transform_cpu(const ImageU8& features, const DistanceParams& params);
 DistanceResult distance_transform_gpu(const ImageU8& features, const DistanceParams& params, gpu::Context& context,
                                       std::vector<gpu::PassTime>* pass_times = nullptr);
+
+// The exact unsigned transform on device-resident data, recorded into `rec` (for pipelines that keep a
+// frame on the GPU): `features` holds one byte per pixel of `distance` (non-zero = feature, 4 per
+// 32-bit word); `distance` (1 channel) receives the distances, +inf everywhere without a feature.
+// Nothing is read back.
+void distance_transform_gpu(gpu::Recorder& rec, const gpu::Buffer& features, const gpu::GpuImage& distance);
 
 }  // namespace celkit::ops

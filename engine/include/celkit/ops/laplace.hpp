@@ -31,6 +31,7 @@
 #include "celkit/ops/backend.hpp"
 
 namespace celkit::gpu {
+class Buffer;
 class GpuImage;
 }
 
@@ -149,6 +150,26 @@ struct LaplaceDeviceIo {
     std::uint64_t weights_key = 0;
 };
 LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Recorder& rec,
+                                const LaplaceDeviceIo& io, std::vector<gpu::PassTime>* pass_times = nullptr);
+
+// A problem built on the device, for pipelines whose problems come from resident images (the render
+// builds its own from the resident labels: render/problems_gpu.hpp): full-frame buffers, gauged already
+// (every component of non-outside pixels holds a Dirichlet pixel, as apply_gauge() leaves it) and without
+// a right-hand side. The level is the box [x0, x0 + box_width) x [y0, y0 + box_height), which must
+// hold every non-outside pixel. `key` names the contents of the kinds and weights: a cache hit needs
+// the same non-zero key. The weights are rounded to fp16 as they are packed, as apply_gauge() rounds them.
+struct LaplaceDeviceProblem {
+    int width = 0, height = 0, channels = 0;
+    const gpu::Buffer* kinds = nullptr;      // PixelKind bytes, 4 per 32-bit word
+    const gpu::GpuImage* weights = nullptr;  // 2 channels: right and down edge weights
+    const gpu::GpuImage* values = nullptr;   // `channels` channels: the Dirichlet values
+    int x0 = 0, y0 = 0, box_width = 0, box_height = 0;
+    std::uint64_t key = 0;
+};
+// Solves it into io.solution as the entry above does (io.weights is not used; a device initial guess
+// gives the anchors nothing: the builder set their values). The device counts no pixels for the host:
+// the report's free_pixels and gauge_components are -1.
+LaplaceReport solve_laplace_gpu(const LaplaceDeviceProblem& problem, const LaplaceParams& params, gpu::Recorder& rec,
                                 const LaplaceDeviceIo& io, std::vector<gpu::PassTime>* pass_times = nullptr);
 
 // ---- shared by both backends and the tests ----

@@ -1,0 +1,43 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// The gauge of the render's device-built problems (ops/laplace.hpp apply_gauge, the CPU reference):
+// a component of non-outside pixels is one region here (edges join same-region pixels only), so a
+// region without a Dirichlet pixel gets its first pixel in scan order as its anchor, turned Dirichlet
+// at the value the builder wrote there. With pc.mode 1 the rounding scale is written too,
+// scale = strength * radius[region] at textured pixels, 0 elsewhere; with pc.mode 2 the first
+// invocation writes the indirect command of normal_rim.comp (64 lanes per group) from the rim list.
+// One word of kinds (4 pixels) per invocation.
+#include "problem_common.glsl"
+
+layout(std430, set = 0, binding = 0) readonly buffer Region { int region[]; };
+layout(std430, set = 0, binding = 1) buffer Kinds { uint kinds[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Dirichlet { uint has_dirichlet[]; };
+layout(std430, set = 0, binding = 3) readonly buffer First { uint first[]; };
+layout(std430, set = 0, binding = 4) readonly buffer Radius { float radius[]; };  // mode 1
+layout(std430, set = 0, binding = 5) writeonly buffer Scale { float scale[]; };   // mode 1
+layout(std430, set = 0, binding = 6) readonly buffer Rim { uint rim[]; };         // mode 2
+layout(std430, set = 0, binding = 7) writeonly buffer Args { uint args[]; };      // mode 2
+
+void main()
+{
+    const int word = word_index();
+    if (word < 0) return;
+    if (pc.mode == 2 && word == 0) {
+        args[0] = (rim[0] + 63u) / 64u;
+        args[1] = 1u;
+        args[2] = 1u;
+    }
+    const int n = pc.width * pc.height;
+    uint packed = kinds[word];
+    [[unroll]] for (int j = 0; j < 4; ++j) {
+        const int i = 4 * word + j;
+        if (i >= n) break;
+        const int r = region[i];
+        const uint kind = (packed >> (8 * j)) & 0xffu;
+        if (kind == KIND_FREE && has_dirichlet[r] == 0u && first[r] == uint(i))
+            packed = (packed & ~(0xffu << (8 * j))) | (KIND_DIRICHLET << (8 * j));
+        if (pc.mode == 1) scale[i] = kind != KIND_OUTSIDE ? pc.strength * radius[r] : 0.0;
+    }
+    kinds[word] = packed;
+}
