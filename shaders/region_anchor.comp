@@ -5,8 +5,9 @@
 // a component of non-outside pixels is one region here (edges join same-region pixels only), so a
 // region without a Dirichlet pixel gets its first pixel in scan order as its anchor, turned Dirichlet
 // at the value the builder wrote there. With pc.mode 1 the rounding scale is written too,
-// scale = strength * radius[region] at textured pixels, 0 elsewhere; with pc.mode 2 the first
-// invocation writes the indirect command of normal_rim.comp (64 lanes per group) from the rim list.
+// scale = strength * radius[region] at textured pixels, 0 elsewhere, and with pc.mode 3 only the
+// scale (a new strength on a built domain); with pc.mode 2 the first invocation writes the indirect
+// command of normal_rim.comp (64 lanes per group) from the rim list.
 // One word of kinds (4 pixels) per invocation.
 #include "problem_common.glsl"
 
@@ -35,9 +36,9 @@ void main()
         if (i >= n) break;
         const int r = region[i];
         const uint kind = (packed >> (8 * j)) & 0xffu;
-        if (kind == KIND_FREE && has_dirichlet[r] == 0u && first[r] == uint(i))
+        if (pc.mode != 3 && kind == KIND_FREE && has_dirichlet[r] == 0u && first[r] == uint(i))
             packed = (packed & ~(0xffu << (8 * j))) | (KIND_DIRICHLET << (8 * j));
-        if (pc.mode == 1) scale[i] = kind != KIND_OUTSIDE ? pc.strength * radius[r] : 0.0;
+        if (pc.mode == 1 || pc.mode == 3) scale[i] = kind != KIND_OUTSIDE ? pc.strength * radius[r] : 0.0;
     }
-    kinds[word] = packed;
+    if (pc.mode != 3) kinds[word] = packed;
 }

@@ -277,7 +277,11 @@ TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)
         render::FrameRenderer fresh2(s.labels, assets_for(s.labels), exec);
         EXPECT_LT(max_abs_diff(q.ao, fresh2.render(1, s.lineart, s.label_image, s.depth, st).ao), 1e-6f);
         st.rounding.strength = 0.9f;  // a new rounding solve, warm-started from the last coordinates
-        (void)r.render(1, s.lineart, s.label_image, s.depth, st, &rerounded);
+        const render::FramePasses pr = r.render(1, s.lineart, s.label_image, s.depth, st, &rerounded);
+        // The same coordinates as a cold render at that strength (the GPU rescales the domain it built
+        // for 0.8): within the solves' tolerance, 0.01 px as expect_passes_match() allows.
+        render::FrameRenderer fresh3(s.labels, assets_for(s.labels), exec);
+        EXPECT_LT(max_abs_diff(pr.uv, fresh3.render(1, s.lineart, s.label_image, s.depth, st).uv), 0.01f);
         EXPECT_TRUE(rerounded.normals_reused);
         EXPECT_FALSE(rerounded.rounding_reused);
         EXPECT_TRUE(rerounded.rounding.converged);

@@ -40,6 +40,7 @@ struct FrameRenderer::GpuResident {
     // The solvers' hierarchies: a solve of the same operator skips the multigrid setup.
     ops::LaplaceGpuCache normals_solver, rounding_solver, gradient_solver;
     std::uint64_t surface_generation = 0;  // changes with the surface (names the rounding weights' contents)
+    std::uint64_t rounding_domain_generation = 0;  // the surface rounding_kinds and the builder's inradius are of (0: none)
 };
 
 // Here, where GpuResident is complete (the members' clean-up needs it).
@@ -143,6 +144,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     if (reuse_normals) st.normals.converged = true;
     if (reuse_rounding || !rounded_any) st.rounding.converged = true;
     const gpu::Buffer& flags = *g.flags;
+    bool rounding_built = false;
     if (!resident) {
         // Until the final submit succeeds nothing resident is trusted.
         const bool warm_nxy = plan.same_frame && g.nxy_valid, warm_rounded = plan.same_frame && g.rounded_valid;
@@ -152,7 +154,8 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         gpu::upload(*rec, *g.depth, out.depth);
         rec->upload(*g.labels, std::as_bytes(labels.data()));
         const bool build_rounding = !reuse_rounding && rounded_any;
-        if (!reuse_normals || build_rounding) g.builder->upload(*rec, in.layers);
+        const bool same_domain = build_rounding && g.rounding_domain_generation == g.surface_generation;
+        if (!reuse_normals || (build_rounding && !same_domain)) g.builder->upload(*rec, in.layers);
         // The operators are functions of the surface (and the strength): the generation names them.
         const std::uint64_t surface_key = g.surface_generation * 0x9e3779b97f4a7c15ull + 1;
 
@@ -173,8 +176,14 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
 
         stages.start("rounding");
         if (build_rounding) {
-            g.builder->rounding_problem(*rec, *g.labels, flags, plan.strength, *g.rounding_kinds, *g.rounding_values,
-                                        *g.scale);
+            // A new strength on the same surface only rescales the domain built for it.
+            g.rounding_domain_generation = 0;  // until the submit succeeds
+            rounding_built = true;
+            if (same_domain)
+                g.builder->rounding_scale(*rec, plan.strength, *g.rounding_kinds, *g.scale);
+            else
+                g.builder->rounding_problem(*rec, *g.labels, flags, plan.strength, *g.rounding_kinds,
+                                            *g.rounding_values, *g.scale);
             rounding_weights_gpu(*rec, *g.labels, flags, *g.scale, *g.normals, *g.weights);
             ops::LaplaceParams rp = params;
             rp.initial = nullptr;
@@ -243,6 +252,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     if (!resident) {
         g.nxy_valid = true;
         g.rounded_valid = rounded_any;
+        if (rounding_built) g.rounding_domain_generation = g.surface_generation;
         g.gradient_valid = in.gradient.width() != 0;
         g.ink_host = in.ink;
         if (!read_back_) g.normals_host = g.uv_host = ImageF();

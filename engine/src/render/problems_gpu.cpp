@@ -211,6 +211,20 @@ void GpuProblemBuilder::rounding_problem(gpu::Recorder& rec, const gpu::Buffer& 
                  anchor, groups, "region_anchor");
 }
 
+void GpuProblemBuilder::rounding_scale(gpu::Recorder& rec, float strength, const gpu::Buffer& kinds,
+                                       const gpu::GpuImage& scale)
+{
+    if (width_ == 0) throw InvalidArgument("render: the problem builder has no layers uploaded");
+    check_image(scale, width_, height_, 1, "rounding scale");
+    const auto [push, groups] = word_grid(width_, height_, 3, strength);
+    rec.dispatch(region_anchor,
+                 {Binding::buffer(region_, Access::read), Binding::buffer(kinds, Access::read),
+                  Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
+                  Binding::buffer(radius_, Access::read), Binding::buffer(scale.buffer(), Access::write),
+                  Binding::buffer(rim_, Access::read), Binding::buffer(args_, Access::read)},
+                 push, groups, "region_anchor");
+}
+
 std::array<int, 4> label_box(const ImageI32& labels, const std::vector<Label>& scene_labels, bool textured)
 {
     const int w = labels.width(), h = labels.height();

@@ -38,6 +38,10 @@ public:
     void rounding_problem(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags, float strength,
                           const gpu::Buffer& kinds, const gpu::GpuImage& values, const gpu::GpuImage& scale);
 
+    // The scale of the last rounding_problem() at another strength: its domain (kinds, values, the
+    // regions' inradius) stands while the layers do.
+    void rounding_scale(gpu::Recorder& rec, float strength, const gpu::Buffer& kinds, const gpu::GpuImage& scale);
+
 private:
     gpu::Context& context_;
     int width_ = 0, height_ = 0, regions_ = 0;
