@@ -257,6 +257,30 @@ TEST_F(RenderFrame, LayersToggleOffAndBackOn)
     }
 }
 
+// The GPU renderer with host solves (the viewer's choice on a CPU-type device): the same passes as
+// the CPU backend (the same direct solves; the rest on the device), cold, then at a new rounding
+// strength (normals reused, rounding re-solved on the host from the kept normals) and for the next
+// frame (warm starts from the kept host solutions).
+TEST_F(RenderFrame, HostSolvesOnTheGpuBackendMatchTheCpuBackend)
+{
+    const Synthetic s = synthetic();
+    render::RenderSettings st = settings();
+    render::FrameRenderer cpu(s.labels, assets_for(s.labels), ops::Exec::cpu());
+    render::FrameRenderer hybrid(s.labels, assets_for(s.labels), gpu());
+    hybrid.set_host_solves(true);
+    render::FrameStats stats;
+    expect_passes_match(cpu.render(1, s.lineart, s.label_image, s.depth, st),
+                        hybrid.render(1, s.lineart, s.label_image, s.depth, st, &stats));
+    EXPECT_EQ(stats.normals.method, ops::LaplaceMethod::direct);
+    st.rounding.strength = 0.5f;
+    expect_passes_match(cpu.render(1, s.lineart, s.label_image, s.depth, st),
+                        hybrid.render(1, s.lineart, s.label_image, s.depth, st, &stats));
+    EXPECT_TRUE(stats.normals_reused);
+    EXPECT_FALSE(stats.rounding_reused);
+    expect_passes_match(cpu.render(2, s.lineart, s.label_image, s.depth, st),
+                        hybrid.render(2, s.lineart, s.label_image, s.depth, st));
+}
+
 TEST_F(RenderFrame, ReRenderingReusesAndWarmStarts)
 {
     const Synthetic s = synthetic();

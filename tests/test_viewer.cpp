@@ -1,8 +1,10 @@
 // celkit-viewer end to end: run under Xvfb (xvfb-run, installed by tools/setup.sh) on the Vulkan device
 // with the validation layer on (the viewer exits 3 on any validation error), its --screenshot of frames
-// 1 and 3 of the bundled sample against `celkit render` of the same frame. Both render on the GPU
-// through the same FrameRenderer and chain, and the viewer shows the frame at zoom 1 in the window's
-// top-left corner: the image area must match within 1/255 per channel (the UI panel below it excluded).
+// 1 and 3 of the bundled sample against `celkit render --backend gpu` of the same frame. Both render
+// through the same FrameRenderer and chain on the GPU (the viewer's solves on the host for frame 1,
+// --solves auto on lavapipe, and on the device for frame 3), and the viewer shows the frame at zoom 1 in
+// the window's top-left corner: the image area must match within 1/255 per channel (the UI panel
+// below it excluded).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,7 +60,8 @@ TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
         const fs::path ref = dir_ / ("ref" + std::to_string(frame) + ".png");
         const std::string viewer = xvfb() +
                                    CELKIT_VIEWER_PATH + " " + scene + " --chain-backend gpu --frame " +
-                                   std::to_string(frame) + " --screenshot " + shot.string() + log("viewer.txt");
+                                   std::to_string(frame) + (frame == 3 ? " --solves gpu" : " --solves auto") +
+                                   " --screenshot " + shot.string() + log("viewer.txt");
         ASSERT_EQ(run(viewer), 0) << viewer;
         const std::string render = std::string("CELKIT_VALIDATION=1 ") + CELKIT_CLI_PATH + " render " + scene +
                                    " --backend gpu --frame " + std::to_string(frame) + " -o " + ref.string() + log("render.txt");

@@ -40,6 +40,10 @@ constexpr std::array measures{
     CpuDeviceMeasure{"extract", 4.08, "celkit extract, the bundled cartoon with beethoven/head.json: 1110 vs 4526 ms"},
     CpuDeviceMeasure{"compose", 3.33, "celkit compose, beethoven/composition.json: 4228 vs 14099 ms"},
     CpuDeviceMeasure{"vectorize", 2.64, "celkit vectorize, the bundled cartoon: 533 vs 1405 ms"},
+    // The viewer renders on the device and asks only where its frames' solves run (celkit-viewer --solves).
+    CpuDeviceMeasure{"render solves", 2.61,
+                     "bench render 720x576 cold frame: normals + rounding solves 605 ms on the device (multigrid, "
+                     "problems built there) vs 231 ms on the host (Eigen direct), at commit 5f5e2c1"},
     CpuDeviceMeasure{"render", 7.67,
                      "celkit render, the bundled character frame 1: 420 vs 3221 ms; bench render 720x576 cold "
                      "frame: 388 vs 4801 ms"},

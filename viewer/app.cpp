@@ -17,6 +17,7 @@
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/gpu/check.hpp"
+#include "backend_policy.hpp"
 #include "frame_worker.hpp"
 #include "presenter.hpp"
 #include "script.hpp"
@@ -279,7 +280,9 @@ struct Bench {
     Clock::time_point started = Clock::now(), t0 = Clock::now(), last_draw = Clock::now();
     double first_ms = 0.0;
     std::vector<double> scrub_ms, light_ms, loop_ms;
+    std::vector<double> scrub_chain_ms;   // the chain step of each scrubbed-to frame
     render::FrameStats last_stats;
+    render::FrameStats scrub_stats;       // the render of the last scrubbed-to frame
 };
 
 double median(std::vector<double> v)
@@ -305,6 +308,7 @@ void bench_step(Bench& b, bool shown_current, int& target, Look& look, int n, co
         b.phase = last_scrub > 1 ? 1 : 2;
     } else if (b.phase == 1) {
         b.scrub_ms.push_back(ms(b.t0, now));
+        if (frame) b.scrub_chain_ms.push_back(frame->chain_ms), b.scrub_stats = frame->stats;
         if (target >= last_scrub) b.phase = 2;
     } else if (b.phase == 2) {
         if (b.step > 0) b.light_ms.push_back(ms(b.t0, now));
@@ -330,6 +334,14 @@ void bench_report(const Bench& b, const gpu::Context& context, int fw, int fh, V
         std::printf("  not-yet-cached frame on screen (chain step + render), %d     %8.1f ms  (min %.1f, max %.1f)\n",
                     static_cast<int>(b.scrub_ms.size()), median(b.scrub_ms), *std::min_element(b.scrub_ms.begin(), b.scrub_ms.end()),
                     *std::max_element(b.scrub_ms.begin(), b.scrub_ms.end()));
+    if (!b.scrub_chain_ms.empty()) {
+        std::printf("    of which the chain step                                   %8.1f ms\n", median(b.scrub_chain_ms));
+        for (const render::StageTime& t : b.scrub_stats.stages) {
+            char gpu_ms[32] = "-";
+            if (t.gpu_ms >= 0.0) std::snprintf(gpu_ms, sizeof gpu_ms, "%.1f ms", t.gpu_ms);
+            std::printf("    last scrubbed-to render: %-10s %7.1f ms wall, GPU %s\n", t.stage.c_str(), t.wall_ms, gpu_ms);
+        }
+    }
     std::vector<double> sorted = b.light_ms;
     std::sort(sorted.begin(), sorted.end());
     std::printf("  light drag: change to frame on screen (re-shade), %d steps  %8.1f ms  (p90 %.1f)\n",
@@ -462,8 +474,17 @@ int run_app(const AppOptions& options)
         glfwSetFramebufferSizeCallback(window.handle, [](GLFWwindow* w, int, int) {
             static_cast<Presenter*>(glfwGetWindowUserPointer(w))->resized();
         });
-        auto worker_owner = std::make_unique<FrameWorker>(scene, std::move(assets), context, chain);
+        // Where the frames' solves run: the policy of --backend auto for "render solves".
+        const gpu::DeviceInfo device{context.device_index(), context.caps().name, context.caps().type, true};
+        const cli::BackendDecision solves =
+            cli::decide_backend(options.solves, "render solves", {device}, device.index);
+        std::printf("celkit-viewer: solves on %s\n", solves.backend == ops::Backend::cpu ? ("the host: " + solves.reason).c_str()
+                                                                                         : ("the device: " + solves.summary()).c_str());
+        std::fflush(stdout);
+        auto worker_owner =
+            std::make_unique<FrameWorker>(scene, std::move(assets), context, chain, solves.backend == ops::Backend::cpu);
         FrameWorker& worker = *worker_owner;
+        worker.set_on_ready([] { glfwPostEmptyEvent(); });
         int current = options.frame;
         worker.set_playhead(current);
         Look look = worker.look();
@@ -482,8 +503,10 @@ int run_app(const AppOptions& options)
         ed.label = scene.labels.size() > 1 ? 1 : 0;
 
         while (!glfwWindowShouldClose(window.handle)) {
-            if (options.bench) glfwPollEvents();
-            else glfwWaitEventsTimeout(playing || next_action < script.size() ? 0.005 : 1.0 / 30.0);
+            // Input and finished frames (the worker's on_ready) wake the loop; otherwise it redraws at
+            // 10 fps (the status line), leaving the cores to the worker: on a CPU device the UI's
+            // drawing competes with the frames it waits for. The benchmark waits the same way.
+            glfwWaitEventsTimeout(playing || next_action < script.size() ? 0.005 : 0.1);
             int ww = 0, wh = 0;
             glfwGetFramebufferSize(window.handle, &ww, &wh);
             if (ww == 0 || wh == 0) continue;  // minimised

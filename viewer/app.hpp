@@ -19,6 +19,7 @@ struct AppOptions {
     double timeout_s = 600.0;          // --screenshot gives up after this long
     bool validation = false;           // Vulkan validation layer on (CELKIT_VALIDATION=1)
     bool bench = false;                // --bench: measure the interactive loop, print, exit
+    std::string solves = "auto";       // where the frames' Laplace solves run: auto, cpu (host) or gpu
 };
 
 // Runs the window until it is closed (or the screenshot is written); returns the exit status. Errors

@@ -11,7 +11,8 @@
 
 namespace celkit::viewer {
 
-FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec)
+FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec,
+                         bool host_solves)
     : scene_(std::make_shared<const Scene>(std::move(scene))), context_(context), chain_exec_(chain_exec)
 {
     const Scene& s = *scene_;
@@ -24,6 +25,8 @@ FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& 
     background_ = std::make_unique<render::FrameRenderer>(s.labels, std::move(assets), ops::Exec::gpu(context_));
     interactive_->set_read_back(false);
     background_->set_read_back(false);
+    interactive_->set_host_solves(host_solves);
+    background_->set_host_solves(host_solves);
     const std::size_t n = s.frames.size();
     states_.resize(n);
     frames_.resize(n);
@@ -166,6 +169,12 @@ void FrameWorker::run()
             status_.error = "frame " + std::to_string(target) + ": " + e.what();
             status_.computing = 0;
         }
+        std::function<void()> notify;
+        {
+            std::lock_guard lock(mutex_);
+            notify = on_ready_;
+        }
+        if (notify) notify();
     }
 }
 
@@ -256,6 +265,12 @@ void FrameWorker::compute(int index)
     slot = std::move(frame);
     status_.computing = 0;
     status_.stage.clear();
+}
+
+void FrameWorker::set_on_ready(std::function<void()> on_ready)
+{
+    std::lock_guard lock(mutex_);
+    on_ready_ = std::move(on_ready);
 }
 
 }  // namespace celkit::viewer

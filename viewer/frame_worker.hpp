@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -53,10 +54,16 @@ struct Frame {
 
 class FrameWorker {
 public:
-    FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec);
+    // host_solves: the renderers solve on the host (render::FrameRenderer::set_host_solves).
+    FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec,
+                bool host_solves = false);
     ~FrameWorker();  // stops the worker (after its current stage) and joins it
     FrameWorker(const FrameWorker&) = delete;
     FrameWorker& operator=(const FrameWorker&) = delete;
+
+    // Called on the worker thread (no lock held) whenever a frame is published or the worker fails:
+    // the UI's wake-up (glfwPostEmptyEvent), so it can sleep while waiting. Set before set_playhead.
+    void set_on_ready(std::function<void()> on_ready);
 
     int frame_count() const { return frame_count_; }
     int width() const { return width_; }
@@ -114,6 +121,7 @@ private:
     std::uint64_t version_ = 1;
     bool stop_ = false;
     Status status_;
+    std::function<void()> on_ready_;
     std::thread thread_;
 };
 

@@ -35,6 +35,12 @@ int main(int argc, char** argv)
     app.add_option("--chain-backend", chain, "where the animation chain (registration, transfer, repaint) runs; rendering is always on the GPU")
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
+    app.add_option("--solves", o.solves,
+                   "where each frame's normal and rounding solves run: gpu (the device), cpu (the host, Eigen's "
+                   "direct solves; the other passes stay on the device) or auto (the host when the device is a CPU "
+                   "implementation of Vulkan, where the benches measured the host faster)")
+        ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
+        ->capture_default_str();
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -37,6 +37,7 @@ struct FrameRenderer::GpuResident {
     std::vector<std::unique_ptr<ops::GpuTexture>> textures;  // per label; null unless a texture label
     std::unique_ptr<ops::GpuTexture> envmap;                 // the matcap, or 1x1 white
     ImageF ink_host, normals_host, uv_host;                  // what the device holds, as last read back
+    ImageF host_nxy, host_rounded;  // with host solves: the solutions nxy and rounded hold (warm starts)
     // The solvers' hierarchies: a solve of the same operator skips the multigrid setup.
     ops::LaplaceGpuCache normals_solver, rounding_solver, gradient_solver;
     std::uint64_t surface_generation = 0;  // changes with the surface (names the rounding weights' contents)
@@ -125,7 +126,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                 g.textures[l] = std::make_unique<ops::GpuTexture>(*rec, assets_.textures[l]);
         g.envmap = std::make_unique<ops::GpuTexture>(*rec, cp.envmap ? *cp.envmap : white_texture());
     }
-    const bool reuse_normals = plan.same_surface && g.nxy_valid;
+    const bool reuse_normals = plan.same_surface && g.nxy_valid && (!host_solves_ || !g.host_nxy.empty());
     const bool reuse_rounding = plan.same_surface && plan.same_strength && g.rounded_valid;
     const bool reuse_gradient = plan.same_surface && g.gradient_valid;
     // rounding_domain()'s condition: a rounding strength and a texture region.
@@ -145,6 +146,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     if (reuse_rounding || !rounded_any) st.rounding.converged = true;
     const gpu::Buffer& flags = *g.flags;
     bool rounding_built = false;
+    if (!host_solves_) g.host_nxy = g.host_rounded = ImageF();
     if (!resident) {
         // Until the final submit succeeds nothing resident is trusted.
         const bool warm_nxy = plan.same_frame && g.nxy_valid, warm_rounded = plan.same_frame && g.rounded_valid;
@@ -155,12 +157,19 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         rec->upload(*g.labels, std::as_bytes(labels.data()));
         const bool build_rounding = !reuse_rounding && rounded_any;
         const bool same_domain = build_rounding && g.rounding_domain_generation == g.surface_generation;
-        if (!reuse_normals || (build_rounding && !same_domain)) g.builder->upload(*rec, in.layers);
+        if (!host_solves_ && (!reuse_normals || (build_rounding && !same_domain))) g.builder->upload(*rec, in.layers);
         // The operators are functions of the surface (and the strength): the generation names them.
         const std::uint64_t surface_key = g.surface_generation * 0x9e3779b97f4a7c15ull + 1;
 
         stages.start("normals");
-        if (!reuse_normals) {
+        if (!reuse_normals && host_solves_) {
+            ops::LaplaceParams np = params;
+            np.initial = warm_nxy && !g.host_nxy.empty() ? &g.host_nxy : nullptr;
+            ops::LaplaceResult r = ops::solve_laplace_cpu(normal_problem(in.layers, labels_), np);
+            st.normals = r.report;
+            g.host_nxy = std::move(r.solution);
+            gpu::upload(*rec, *g.nxy, g.host_nxy);
+        } else if (!reuse_normals) {
             ops::LaplaceParams np = params;
             np.initial = nullptr;
             g.builder->normal_problem(*rec, *g.labels, flags, *g.normal_kinds, *g.normal_weights, *g.normal_values);
@@ -175,7 +184,19 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         stages.finish("normals");
 
         stages.start("rounding");
-        if (build_rounding) {
+        if (build_rounding && host_solves_) {
+            // rounding_problem() as the CPU backend builds it: the normals completed on the host.
+            RoundingDomain domain = rounding_domain(in.layers, labels_, plan.strength);
+            domain.problem.weights =
+                rounding_weights(domain, complete_normals(g.host_nxy, shaded_mask(in.layers, labels_)));
+            const ImageF flat = identity_coords(w, h);
+            ops::LaplaceParams rp = params;
+            rp.initial = warm_rounded && !g.host_rounded.empty() ? &g.host_rounded : &flat;
+            ops::LaplaceResult r = ops::solve_laplace_cpu(domain.problem, rp);
+            st.rounding = r.report;
+            g.host_rounded = std::move(r.solution);
+            gpu::upload(*rec, *g.rounded, g.host_rounded);
+        } else if (build_rounding) {
             // A new strength on the same surface only rescales the domain built for it.
             g.rounding_domain_generation = 0;  // until the submit succeeds
             rounding_built = true;

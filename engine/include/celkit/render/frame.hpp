@@ -116,6 +116,11 @@ public:
     // GPU backend: whether render() reads the passes back into FramePasses (default true). Without,
     // FramePasses holds only the host-side labels and depth; the frame stays in gpu_passes().
     void set_read_back(bool read_back) { read_back_ = read_back; }
+    // GPU backend: solve the normal and rounding problems on the host (Eigen's direct solves, as the
+    // CPU backend does) and upload the solutions; every other pass stays on the device, so the passes
+    // remain resident for re-shading. For devices where the host solves faster (a CPU implementation
+    // of Vulkan: the viewer's choice, see its --solves). Default false.
+    void set_host_solves(bool host) { host_solves_ = host; }
     // The passes of the last successful GPU render; all null on the CPU backend or before a render.
     GpuFramePasses gpu_passes() const;
 
@@ -129,6 +134,7 @@ private:
     void render_gpu(const Inputs& in, const Plan& plan, FramePasses& out, Stages& stages);  // frame_gpu.cpp
 
     bool read_back_ = true;
+    bool host_solves_ = false;
     std::vector<Label> labels_;
     SceneAssets assets_;
     ops::Exec exec_;
