@@ -6,6 +6,9 @@
 //   VectorMode_p_update:  e = a + beta e     (p = z + beta p)
 //   VectorMode_cg_update: e += alpha a, r -= alpha b   (a = p, b = q)
 //   VectorMode_add:       e += a             (x += correction)
+//   VectorMode_cg_finish_either: e += alpha (a or b): the direction the last step wrote, a = p after an
+//                         even count of steps, b = p2 after an odd one (GpuSolve's ping-pong; the
+//                         iteration stops before its step, so steps = 1 + max(iterations - 1, 0))
 #include "laplace_common.glsl"
 #include "laplace_state.glsl"
 
@@ -21,6 +24,7 @@ void main()
     const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
     if (y >= pc.height || q0 >= nq) return;
     const int row = y * nq, q1 = min(q0 + BLOCK, nq);
+    const int steps = 1 + max(int(state.counters.x) - 1, 0);
     for (int q = q0; q < q1; ++q) {
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
@@ -33,6 +37,8 @@ void main()
                 const float alpha = state.alpha[c];
                 e[k] += alpha * av[k];
                 r[k] -= alpha * bv[k];
+            } else if (pc.mode == VectorMode_cg_finish_either) {
+                e[k] += state.alpha[c] * ((steps & 1) != 0 ? bv[k] : av[k]);
             } else {
                 e[k] += av[k];
             }

@@ -348,6 +348,91 @@ TEST_F(LaplaceGpu, DeviceResidentSolveMatchesTheHostSolve)
     EXPECT_THROW(ops::solve_laplace_gpu(pattern, {}, *rec, {&one, nullptr, &solution}), InvalidArgument);
 }
 
+// A problem built on the device (ops::LaplaceDeviceProblem: kinds, weights and values in device
+// buffers, gauged already) against Eigen's direct solve of the same gauged problem (range error 1e-4 at
+// tolerance 1e-5): solved checking back, and deferred into the caller's one submit, whose report
+// arrives with that submit. A budget too small for the tolerance is reported as not converged, with
+// its residual, never as converged; a problem of Dirichlet pixels only writes their values.
+TEST_F(LaplaceGpu, DeviceProblemSolvesInTheCallersOneSubmit)
+{
+    const int w = 149, h = 97;
+    LaplaceProblem p = cartoon_problem(w, h, 2, 7);
+    p.rhs = ImageF();  // device problems are Laplace problems
+    const ops::GaugedProblem gauged = ops::apply_gauge(p, nullptr);
+    ASSERT_GE(gauged.gauge_components, 1);
+    const auto reference = ops::solve_laplace_cpu(gauged.problem, {});
+    const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    gpu::Buffer kinds(context(), (p.kind.plane_size() + 3) / 4 * 4, usage, gpu::MemoryUsage::device_local);
+    gpu::GpuImage weights(context(), w, h, 2), values(context(), w, h, 2), solution(context(), w, h, 2);
+    const ops::LaplaceDeviceProblem device{w, h, 2, &kinds, &weights, &values, 0, 0, w, h, 0};
+    auto upload = [&](gpu::Recorder& rec, const LaplaceProblem& q) {
+        rec.upload(kinds, std::as_bytes(q.kind.data()));
+        gpu::upload(rec, weights, q.weights);
+        gpu::upload(rec, values, q.values);
+    };
+    ops::LaplaceGpuCache cache;
+    {  // checking back
+        gpu::Recorder rec(context());
+        upload(rec, gauged.problem);
+        const ops::LaplaceReport r = ops::solve_laplace_gpu(device, {}, rec, {nullptr, nullptr, &solution, &cache});
+        ImageF got;
+        gpu::download(rec, solution, got);
+        rec.submit();
+        EXPECT_TRUE(r.converged);
+        EXPECT_EQ(r.free_pixels, -1);
+        EXPECT_GT(rec.submits(), 1u);
+        EXPECT_LE(range_error(p, got, reference.solution), 1e-4);
+    }
+    for (const bool cached : {false, true}) {  // deferred, on a fresh hierarchy and on the cached one
+        SCOPED_TRACE(cached ? "cached" : "fresh");
+        ops::LaplaceGpuCache fresh;
+        gpu::Recorder rec(context());
+        upload(rec, gauged.problem);
+        ops::LaplaceReport late;
+        const ops::LaplaceReport now = ops::solve_laplace_gpu(
+            device, {}, rec, {nullptr, nullptr, &solution, cached ? &cache : &fresh, 0, &late});
+        EXPECT_EQ(now.iterations, -1);  // known after the submit
+        ImageF got;
+        gpu::download(rec, solution, got);
+        rec.submit();
+        EXPECT_EQ(rec.submits(), 1u);
+        EXPECT_TRUE(late.converged);
+        EXPECT_GE(late.iterations, 1);
+        EXPECT_LE(late.relative_residual, 1e-5);
+        EXPECT_LE(range_error(p, got, reference.solution), 1e-4);
+    }
+    {  // a budget of one iteration: not converged, and says so
+        ops::LaplaceParams one;
+        one.max_iterations = 1;
+        ops::LaplaceGpuCache fresh;
+        gpu::Recorder rec(context());
+        upload(rec, gauged.problem);
+        ops::LaplaceReport late;
+        (void)ops::solve_laplace_gpu(device, one, rec, {nullptr, nullptr, &solution, &fresh, 0, &late});
+        rec.submit();
+        EXPECT_FALSE(late.converged);
+        EXPECT_GT(late.relative_residual, 1e-5);
+        EXPECT_EQ(late.iterations, 1);
+    }
+    {  // Dirichlet pixels only
+        LaplaceProblem only = gauged.problem;
+        for (auto& k : only.kind.data()) k = k == kOutside ? kOutside : kDirichlet;
+        gpu::Recorder rec(context());
+        upload(rec, only);
+        ops::LaplaceReport late;
+        (void)ops::solve_laplace_gpu(device, {}, rec, {nullptr, nullptr, &solution, nullptr, 0, &late});
+        ImageF got;
+        gpu::download(rec, solution, got);
+        rec.submit();
+        EXPECT_TRUE(late.converged);
+        for (int c = 0; c < 2; ++c)
+            for (std::size_t i = 0; i < only.kind.plane_size(); ++i)
+                if (only.kind.data()[i] == kDirichlet) {
+                    ASSERT_EQ(got.plane(c)[i], only.values.plane(c)[i]) << i;
+                }
+    }
+}
+
 TEST_F(LaplaceGpu, TightToleranceWithoutFloat64IsRefusedOrMet)
 {
     const LaplaceProblem p = cartoon_problem(40, 30, 1, 2);

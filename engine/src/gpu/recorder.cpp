@@ -454,6 +454,9 @@ std::vector<PassTime> Recorder::execute()
     }
     readbacks_.clear();
     staging_.clear();
+    const std::vector<std::function<void()>> done = std::move(after_submit_);
+    after_submit_.clear();
+    for (const auto& f : done) f();
 
     std::vector<PassTime> times;
     if (queries_ && query_count_ > 1) {

@@ -147,6 +147,11 @@ LaplaceReport solve_laplace_gpu(const LaplaceDeviceProblem& problem, const Lapla
                               &problem.values->buffer(), problem.key};
     GpuSolve solve(rec, source, params, Box{problem.x0, problem.y0, problem.box_width, problem.box_height}, io.initial,
                    cache, pass_times);
+    if (io.deferred && solve.run_deferred(io.deferred)) {
+        io.deferred->free_pixels = io.deferred->gauge_components = -1;
+        solve.record_unpad(*io.solution);
+        return *io.deferred;
+    }
     const LaplaceReport solved = solve.run();
     report.iterations = solved.iterations;
     report.relative_residual = solved.relative_residual;

@@ -148,6 +148,57 @@ void GpuSolve::Impl::run_multigrid(LaplaceReport& report)
     c_.last_iterations = total;
 }
 
+bool GpuSolve::Impl::can_defer() const
+{
+    return params_.method == LaplaceMethod::multigrid && !mixed_;
+}
+
+// The whole solve for the caller's one submit: a budget of iterations sized to the cached operator's
+// last solve (the device skips those past convergence), the last step on the device's own count, the
+// correction, the true residual and the state's download; the report is completed after that submit.
+void GpuSolve::Impl::run_deferred(LaplaceReport* out)
+{
+    const int max_total = params_.max_iterations > 0 ? params_.max_iterations : 100;
+    const int budget = std::min(std::clamp(c_.last_iterations + 2, 4, 10), max_total);
+    record_setup();
+    p_cur_ = &c_.p;
+    recorded_ = 0;
+    record_pcg_start(kInnerMargin * params_.tolerance, 0.0, budget);
+    record_pcg_iterations(budget, budget);
+    update(lp::VectorMode::cg_finish_either, c_.p, c_.p2, c_.e, c_.dummy);
+    update(lp::VectorMode::add, c_.e, c_.dummy, c_.x, c_.dummy);
+    record_true_residual(false);
+    auto state = std::make_shared<lp::State>();
+    rec_.download(c_.state, std::as_writable_bytes(std::span<lp::State>(state.get(), 1)));
+    LaplaceGpuCache::Impl* cache = &c_;
+    gpu::TrafficCounters* traffic = &context_.traffic();
+    const gpu::TrafficSnapshot per_iteration = iteration_traffic_;
+    const bool setup = setup_recorded_;
+    const int channels = channels_;
+    const double tolerance = params_.tolerance;
+    *out = LaplaceReport{};
+    out->method = params_.method;
+    out->levels = c_.mg ? c_.mg->levels() : 1;
+    out->iterations = -1;  // until the submit
+    rec_.after_submit([=] {
+        const int executed = static_cast<int>(state->counters[0]);
+        gpu::TrafficSnapshot skipped = per_iteration;
+        const auto n = static_cast<std::uint64_t>(std::max(budget - executed, 0));
+        skipped.dispatches *= n, skipped.bytes_read *= n, skipped.bytes_written *= n;
+        traffic->remove(skipped);
+        double worst = 0.0;
+        for (int c = 0; c < channels; ++c) {
+            const double base = state->cnorm[c] > 0.0f ? state->cnorm[c] : 1.0;
+            worst = std::max(worst, std::sqrt(std::max(0.0, static_cast<double>(state->rr0[c])) / base));
+        }
+        out->iterations = executed;
+        out->relative_residual = worst;
+        out->converged = worst <= tolerance;
+        cache->last_iterations = executed;
+        if (setup) cache->valid = true;
+    });
+}
+
 void GpuSolve::Impl::run_jacobi(LaplaceReport& report)
 {
     const int max_total = params_.max_iterations > 0 ? params_.max_iterations : 20000;

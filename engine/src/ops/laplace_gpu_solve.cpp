@@ -13,6 +13,12 @@ LaplaceReport GpuSolve::run()
 {
     return impl_->run();
 }
+bool GpuSolve::run_deferred(LaplaceReport* out)
+{
+    if (!impl_->can_defer()) return false;
+    impl_->run_deferred(out);
+    return true;
+}
 void GpuSolve::record_dirichlet_only()
 {
     impl_->record_setup(false);

@@ -57,6 +57,9 @@ public:
     ~GpuSolve();
     // Solves; the solution is left in the cache's level-0 vector x (box layout, Dirichlet values in place).
     LaplaceReport run();
+    // fp32 multigrid: records the whole solve for the caller's submit, which completes *out (run()
+    // otherwise). Returns false (nothing recorded) where the solve needs the host between its steps.
+    bool run_deferred(LaplaceReport* out);
     // Only the packed level (its Dirichlet values), for a problem without free pixels.
     void record_dirichlet_only();
     // Records the solution's copy into a full-frame device image (free and Dirichlet pixels).

@@ -379,6 +379,13 @@ private:
 
     void run_multigrid(LaplaceReport& report);
 
+public:
+    // One-submit solves (run_deferred): fp32 multigrid only.
+    bool can_defer() const;
+    void run_deferred(LaplaceReport* out);
+
+private:
+
     void run_jacobi(LaplaceReport& report);
     gpu::Recorder& rec_;
     gpu::Context& context_;

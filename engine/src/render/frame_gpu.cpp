@@ -147,6 +147,10 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     const gpu::Buffer& flags = *g.flags;
     bool rounding_built = false;
     if (!host_solves_) g.host_nxy = g.host_rounded = ImageF();
+    // fp32 solves go into the frame's one submit (LaplaceDeviceIo::deferred); a solve that needs more
+    // than its budget sends the frame round again, checking back (below).
+    const bool defer = defer_solves_ && params.method == ops::LaplaceMethod::multigrid &&
+                       params.tolerance >= params.fp32_floor;
     if (!resident) {
         // Until the final submit succeeds nothing resident is trusted.
         const bool warm_nxy = plan.same_frame && g.nxy_valid, warm_rounded = plan.same_frame && g.rounded_valid;
@@ -177,8 +181,10 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
             const ops::LaplaceDeviceProblem problem{w,      h,      2,      g.normal_kinds.get(), g.normal_weights.get(),
                                                     g.normal_values.get(), box[0], box[1], box[2], box[3],
                                                     surface_key};
-            st.normals = ops::solve_laplace_gpu(
-                problem, np, *rec, {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(), &g.normals_solver}, &times);
+            st.normals = ops::solve_laplace_gpu(problem, np, *rec,
+                                                {nullptr, warm_nxy ? g.nxy.get() : nullptr, g.nxy.get(),
+                                                 &g.normals_solver, 0, defer ? &st.normals : nullptr},
+                                                &times);
         }
         complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
         stages.finish("normals");
@@ -217,10 +223,10 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                                                     g.rounding_values.get(), box[0], box[1], box[2], box[3], key};
             // Cold: from the flat coordinates (the solution at strength 0: the problem's values are
             // the identity everywhere); warm: from the last ones.
-            st.rounding = ops::solve_laplace_gpu(
-                problem, rp, *rec,
-                {nullptr, warm_rounded ? g.rounded.get() : g.rounding_values.get(), g.rounded.get(), &g.rounding_solver},
-                &times);
+            st.rounding = ops::solve_laplace_gpu(problem, rp, *rec,
+                                                 {nullptr, warm_rounded ? g.rounded.get() : g.rounding_values.get(),
+                                                  g.rounded.get(), &g.rounding_solver, 0, defer ? &st.rounding : nullptr},
+                                                 &times);
         }
         if (in.coords) gpu::upload(*rec, *g.coords, *in.coords);
         compose_coords_gpu(*rec, *g.labels, flags, rounded_any ? g.rounded.get() : nullptr,
@@ -268,6 +274,18 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     g.valid = false;  // until the submit succeeds
     const std::vector<gpu::PassTime> last = rec->submit();
     times.insert(times.end(), last.begin(), last.end());
+    if (defer && !(st.normals.converged && st.rounding.converged)) {
+        // A deferred solve stopped at its budget: the frame again, with solves that check back.
+        defer_solves_ = false;
+        try {
+            render_gpu(in, plan, out, stages);
+        } catch (...) {
+            defer_solves_ = true;
+            throw;
+        }
+        defer_solves_ = true;
+        return;
+    }
     g.blurred_radius = cp.occlusion_radius;
     g.valid = true;
     if (!resident) {

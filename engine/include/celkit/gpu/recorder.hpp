@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <span>
@@ -118,6 +119,10 @@ public:
     // A storage buffer holding `values`, uploaded in this recording (filter weights and the like).
     const Buffer& constants(std::span<const float> values);
 
+    // Runs `done` once the next submit() or flush() has completed this recording's work and downloads
+    // (in the order given): for work whose results the host reads only after the caller's submit.
+    void after_submit(std::function<void()> done) { after_submit_.push_back(std::move(done)); }
+
     // Ends recording, submits once, waits, completes downloads; returns one entry per timed pass.
     std::vector<PassTime> submit();
     // submit(), then recording goes on in this recorder (transients stay alive until the final submit).
@@ -161,6 +166,7 @@ private:
         std::span<std::byte> dst;
     };
     std::vector<Readback> readbacks_;
+    std::vector<std::function<void()>> after_submit_;
     std::unordered_set<const void*> written_;  // resources written since the last barrier
     std::unordered_set<const void*> read_;     // resources read since the last barrier
     std::size_t barriers_ = 0;

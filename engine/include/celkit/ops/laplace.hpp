@@ -148,6 +148,12 @@ struct LaplaceDeviceIo {
     const gpu::GpuImage* solution = nullptr;
     LaplaceGpuCache* cache = nullptr;
     std::uint64_t weights_key = 0;
+    // One submit (device problems, fp32 multigrid: tolerance >= fp32_floor): the solve records a budget
+    // of iterations sized to the cached operator's last solve, which the device stops at convergence,
+    // and never flushes; the report goes to *deferred once the caller has submitted (until then its
+    // iterations are -1). A solve that needed more is reported not converged: re-solve it without.
+    // Other solves ignore this and report as usual.
+    LaplaceReport* deferred = nullptr;
 };
 LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplaceParams& params, gpu::Recorder& rec,
                                 const LaplaceDeviceIo& io, std::vector<gpu::PassTime>* pass_times = nullptr);

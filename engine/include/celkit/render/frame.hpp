@@ -135,6 +135,7 @@ private:
 
     bool read_back_ = true;
     bool host_solves_ = false;
+    bool defer_solves_ = true;  // GPU: solves in the frame's one submit (off for a frame's second try)
     std::vector<Label> labels_;
     SceneAssets assets_;
     ops::Exec exec_;
