@@ -42,12 +42,25 @@ bool same(const Image<T>* a, const Image<T>& b)
 
 }  // namespace
 
-void FrameRenderer::Stages::finish(const char* name)
+void FrameRenderer::Stages::finish(const char* name, std::size_t recorded)
 {
     const double wall = std::chrono::duration<double, std::milli>(Clock::now() - t0_).count();
     stats_.stages.push_back({name, wall, exec_.backend == ops::Backend::gpu ? gpu_sum(times_) : -1.0});
     if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times_.begin(), times_.end());
     times_.clear();
+    if (first_ != kNone && recorded != kNone && recorded >= first_)
+        marks_.push_back({stats_.stages.size() - 1, first_, recorded});
+    first_ = kNone;
+}
+
+void FrameRenderer::Stages::attribute(const std::vector<gpu::PassTime>& one_submit)
+{
+    for (const Mark& m : marks_) {
+        const auto from = one_submit.begin() + static_cast<std::ptrdiff_t>(std::min(m.first, one_submit.size()));
+        const auto to = one_submit.begin() + static_cast<std::ptrdiff_t>(std::min(m.last, one_submit.size()));
+        stats_.stages[m.stage].gpu_ms = gpu_sum(std::vector<gpu::PassTime>(from, to));
+    }
+    marks_.clear();
 }
 
 ImageF lineart_of(const ImageF& pixels)

@@ -165,7 +165,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         // The operators are functions of the surface (and the strength): the generation names them.
         const std::uint64_t surface_key = g.surface_generation * 0x9e3779b97f4a7c15ull + 1;
 
-        stages.start("normals");
+        stages.start("normals", rec->passes_recorded());
         if (!reuse_normals && host_solves_) {
             ops::LaplaceParams np = params;
             np.initial = warm_nxy && !g.host_nxy.empty() ? &g.host_nxy : nullptr;
@@ -187,9 +187,9 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                                                 &times);
         }
         complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
-        stages.finish("normals");
+        stages.finish("normals", rec->passes_recorded());
 
-        stages.start("rounding");
+        stages.start("rounding", rec->passes_recorded());
         if (build_rounding && host_solves_) {
             // rounding_problem() as the CPU backend builds it: the normals completed on the host.
             RoundingDomain domain = rounding_domain(in.layers, labels_, plan.strength);
@@ -231,10 +231,10 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         if (in.coords) gpu::upload(*rec, *g.coords, *in.coords);
         compose_coords_gpu(*rec, *g.labels, flags, rounded_any ? g.rounded.get() : nullptr,
                            in.coords ? g.coords.get() : nullptr, *g.uv);
-        stages.finish("rounding");
+        stages.finish("rounding", rec->passes_recorded());
 
         if (in.gradient.width() != 0) {
-            stages.start("gradients");
+            stages.start("gradients", rec->passes_recorded());
             if (!reuse_gradient) {
                 // The labels' own colours where no stop reaches, then the solve on top.
                 gpu::upload(*rec, *g.gradient, gradient_base(in.layers, labels_, in.gradient, ImageF(w, h, 3, 0.0f)));
@@ -242,13 +242,13 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                                              {nullptr, nullptr, g.gradient.get(), &g.gradient_solver}, &times);
             }
             rec->copy(g.gradient->buffer(), 0, g.base->buffer(), 0, g.base->buffer().size());
-            stages.finish("gradients");
+            stages.finish("gradients", rec->passes_recorded());
         } else {
             rec->fill(g.base->buffer(), 0);
         }
     }
 
-    stages.start("composite");
+    stages.start("composite", rec->passes_recorded());
     if (!resident)
         for (std::size_t l = 0; l < labels_.size(); ++l)
             if (g.textures[l])
@@ -276,6 +276,8 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     times.insert(times.end(), last.begin(), last.end());
     if (defer && !(st.normals.converged && st.rounding.converged)) {
         // A deferred solve stopped at its budget: the frame again, with solves that check back.
+        stages.finish("composite", last.size());
+        stages.attribute(last);
         defer_solves_ = false;
         try {
             render_gpu(in, plan, out, stages);
@@ -300,7 +302,8 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         out.normals = g.normals_host;
         out.uv = g.uv_host;
     }
-    stages.finish("composite");
+    stages.finish("composite", last.size());
+    if (rec->submits() == 1) stages.attribute(last);
 }
 
 }  // namespace celkit::render

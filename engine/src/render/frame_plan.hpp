@@ -54,19 +54,31 @@ public:
         return e;
     }
     std::vector<gpu::PassTime>* times() { return &times_; }
-    void start(const char* name)
+    // `recorded`: on the GPU, the passes recorded so far in the frame's recording
+    // (Recorder::passes_recorded()), so attribute() can give the stage its passes' GPU time.
+    void start(const char* name, std::size_t recorded = kNone)
     {
         if (progress_) progress_(name);
         t0_ = Clock::now();
+        first_ = recorded;
     }
-    void finish(const char* name);
+    void finish(const char* name, std::size_t recorded = kNone);
+    // A frame recorded into one submit returns every pass's time only at its end: each stage started
+    // and finished with pass counts gets the GPU time of its own passes from `one_submit`.
+    void attribute(const std::vector<gpu::PassTime>& one_submit);
     FrameStats& stats() { return stats_; }
 
 private:
     FrameStats& stats_;
     const ops::Exec& exec_;
     const std::function<void(std::string_view)>& progress_;
+    static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+    struct Mark {
+        std::size_t stage, first, last;  // stats_.stages index; passes [first, last) of the recording
+    };
     std::vector<gpu::PassTime> times_;
+    std::vector<Mark> marks_;
+    std::size_t first_ = kNone;
     Clock::time_point t0_;
 };
 

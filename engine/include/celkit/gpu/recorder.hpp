@@ -128,6 +128,8 @@ public:
     // submit(), then recording goes on in this recorder (transients stay alive until the final submit).
     std::vector<PassTime> flush();
     std::size_t submits() const { return submits_; }
+    // Passes recorded since the last submit or flush: their index in what the next one returns.
+    std::size_t passes_recorded() const { return timed_names_.size(); }
     std::size_t barrier_count() const { return barriers_; }
 
 private:
