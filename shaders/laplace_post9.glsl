@@ -1,7 +1,7 @@
 // A coarse level's part of the V-cycle's way up, in one dispatch (laplace_pipe9.glsl): x = x_pre +
 // P x_coarse (this level's prolongation weights), then two sweeps of four-colour Gauss-Seidel in the
 // reverse order (colours 3 2 1 0 3 2 1 0, the adjoint of the way down). Writes x of the owned rows.
-// Window: rows t - 9 .. t (slots 0 .. 9). Included with CHANNELS 2 or 4.
+// Window: rows t - STAGES - 1 .. t (slots 0 .. SLOTS - 1). Included with CHANNELS 2 or 4.
 #define LAPLACE_STENCIL9_QUADS
 #include "laplace_common.glsl"
 
@@ -15,7 +15,7 @@ layout(std430, set = 0, binding = 5) writeonly buffer X { vec4 xv[]; };
 #include "laplace_stencil9.glsl"
 #include "laplace_pipe9.glsl"
 
-const int SLOTS = STAGES + 2;
+const int SLOTS = STAGES + 2;  // rows t - STAGES - 1 .. t
 Row9 rs[SLOTS];
 vec4 bv[SLOTS][CHANNELS];
 vec4 xs[SLOTS][CHANNELS];
@@ -23,66 +23,55 @@ vec4 xs[SLOTS][CHANNELS];
 #define LAPLACE_PROLONGATION
 #include "laplace_transfer.glsl"
 
-int nq, plane, ystart, yend;
-Lane l;
-
-// One step of the walk at row t, whose parity tp is a constant (see laplace_pre9.glsl).
-void step(int t, const int tp)
-{
-    [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
-        rs[i] = rs[i + 1];
-        [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = bv[i + 1][c], xs[i][c] = xs[i + 1][c];
-    }
-    const bool loaded = t < yend && l.valid, entries_only = t < ystart;
-    const bool values = loaded && !entries_only;
-    const int o = t * nq + l.q;
-    rs[SLOTS - 1] = load_row9(l.q, t, loaded, nq, plane, rs[SLOTS - 2]);
-    vec4 w0 = vec4(0.0), w1 = vec4(0.0), w2 = vec4(0.0), w3 = vec4(0.0);
-    if (values) {
-        const uvec4 p01 = pw[2 * o], p23 = pw[2 * o + 1];
-        w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
-        w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
-    }
-    [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
-        if (c >= pc.channels) break;
-        bv[SLOTS - 1][c] = values ? b[c * plane + o] : vec4(0.0);
-        vec4 x = values ? x_pre[c * plane + o] : vec4(0.0);
-        const vec4 correction = prolong_quad(c, l.q, t, values, w0, w1, w2, w3);
-        if (values) x += correction;
-        xs[SLOTS - 1][c] = x;
-    }
-    // Stages 1 .. 8 (colours 3 2 1 0 3 2 1 0) at rows t - 1 .. t - 8.
-    [[unroll]] for (int k = 1; k <= STAGES; ++k) {
-        const int sl = SLOTS - 1 - k, y = t - k, yp = (tp + k) & 1, colour = 3 - ((k - 1) & 3);
-        if (yp != (colour >> 1) || y < ystart || y >= yend) continue;
-        const bvec4 m = bvec4(vec4(colour9(yp, colour)) * rs[sl].on);
-        [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
-            if (c >= pc.channels) break;
-            const vec4 cur = xs[sl][c];
-            const vec4 v = (bv[sl][c] - neighbours9(rs[sl], xs[sl - 1][c], cur, xs[sl + 1][c])) * rs[sl].inv_c;
-            xs[sl][c] = mix(cur, v, m);
-        }
-    }
-    const int y = t - STAGES;
-    if (l.core && y >= l.y0 && y < l.y1)
-        [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
-            if (c >= pc.channels) break;
-            xv[c * plane + y * nq + l.q] = xs[1][c];
-        }
-}
-
 void main()
 {
-    nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
-    l = lane_of(nq, pc.param);
-    ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
+    const Lane l = lane_of(nq, pc.param);
+    const int ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
     [[unroll]] for (int i = 0; i < SLOTS; ++i) {
         rs[i] = empty_row9();
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = xs[i][c] = vec4(0.0);
     }
-    // In pairs of rows from an even one (ystart is even); a step past row y1 + 7 changes nothing.
-    for (int t = max(ystart - 2, 0); t <= l.y1 + STAGES - 1; t += 2) {
-        step(t, 0);
-        step(t + 1, 1);
+    for (int t = max(ystart - 1, 0); t <= l.y1 + STAGES - 1; ++t) {
+        [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
+            rs[i] = rs[i + 1];
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = bv[i + 1][c], xs[i][c] = xs[i + 1][c];
+        }
+        const bool loaded = t < yend && l.valid, entries_only = t < ystart;
+        const bool values = loaded && !entries_only;
+        const int o = t * nq + l.q;
+        rs[SLOTS - 1] = load_row9(l.q, t, loaded, nq, plane, rs[SLOTS - 2]);
+        vec4 w0 = vec4(0.0), w1 = vec4(0.0), w2 = vec4(0.0), w3 = vec4(0.0);
+        if (values) {
+            const uvec4 p01 = pw[2 * o], p23 = pw[2 * o + 1];
+            w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
+            w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
+        }
+        [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+            if (c >= pc.channels) break;
+            bv[SLOTS - 1][c] = values ? b[c * plane + o] : vec4(0.0);
+            vec4 x = values ? x_pre[c * plane + o] : vec4(0.0);
+            const vec4 correction = prolong_quad(c, l.q, t, values, w0, w1, w2, w3);
+            if (values) x += correction;
+            xs[SLOTS - 1][c] = x;
+        }
+        // Stages 1 .. STAGES (colours 3 2 1 0 3 2 1 0) at rows t - 1 .. t - STAGES.
+        [[unroll]] for (int k = 1; k <= STAGES; ++k) {
+            const int sl = SLOTS - 1 - k, y = t - k;
+            if (y < ystart || y >= yend) continue;
+            const bvec4 m = bvec4(vec4(colour9(y, 3 - ((k - 1) & 3))) * rs[sl].on);
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                const vec4 cur = xs[sl][c];
+                const vec4 v = (bv[sl][c] - neighbours9(rs[sl], xs[sl - 1][c], cur, xs[sl + 1][c])) * rs[sl].inv_c;
+                xs[sl][c] = mix(cur, v, m);
+            }
+        }
+        const int y = t - STAGES;
+        if (l.core && y >= l.y0 && y < l.y1)
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                xv[c * plane + y * nq + l.q] = xs[1][c];
+            }
     }
 }

@@ -3,9 +3,11 @@
 # whole wall time with --backend cpu and --backend gpu, alternating, median of N runs (default 5), and
 # the ratio gpu / cpu. Run from the repository root after building the release preset, on an idle
 # machine; paste the figures into both places by hand (the table is reviewed, not generated).
-#   tools/measure_backend_policy.sh [runs]
+#   tools/measure_backend_policy.sh [runs [operation ...]]   e.g. 5 diffuse render
 set -euo pipefail
 runs=${1:-5}
+shift $(( $# > 0 ? 1 : 0 ))
+only=("$@")
 celkit=build/release/tools/celkit
 [[ -x $celkit ]] || { echo "measure_backend_policy.sh: build the release preset first ($celkit is missing)" >&2; exit 1; }
 out=$(mktemp -d)
@@ -38,6 +40,11 @@ ms() {  # wall milliseconds of one run
 median() { sort -n | awk '{v[NR]=$1} END {print v[int((NR + 1) / 2)]}'; }
 printf '%-16s %8s %8s %7s\n' operation "cpu ms" "gpu ms" ratio
 for i in "${!names[@]}"; do
+  if ((${#only[@]})); then
+    keep=0
+    for o in "${only[@]}"; do [[ $o == "${names[$i]}" ]] && keep=1; done
+    ((keep)) || continue
+  fi
   : >"$out/cpu" ; : >"$out/gpu"
   for ((k = 0; k < runs; ++k)); do
     ms "${cmds[$i]}" cpu >>"$out/cpu"
