@@ -12,41 +12,39 @@ namespace {
 
 // Every operation a command runs, on Mesa lavapipe 22.3.6 (LLVM 15, 2 cores shared with the CPU path):
 // the ratio is the whole command's wall time with --backend gpu over --backend cpu, medians of 5
-// interleaved runs (a command pays the device and pipeline set-up once, so it is the figure `auto`
-// decides by), with the bench's steady-state figures beside it; every pair reads CPU vs lavapipe. `auto`
-// runs the GPU path on a CPU-type device only where the ratio is below 0.9 (gpu_faster); today that is
-// nowhere. Measured 2026-12-17 at commit 7b0a3b3 plus the filter rewrite then in progress (the fast CPU
-// filters), on a loaded machine (load average 4-6).
+// alternating runs (tools/measure_backend_policy.sh; a command pays the device and pipeline set-up
+// once, so it is the figure `auto` decides by), with a bench's steady-state figures beside some; every
+// pair reads CPU vs lavapipe. `auto` runs the GPU path on a CPU-type device only where the ratio is
+// below 0.9 (gpu_faster); today that is nowhere. Measured 2026-12-17 at commit c88e696 (diffuse and
+// render at 2351112, after the coarse kernels' compile-time fix), load average about 1.
 // Re-measure an entry, here and in the README's table, whenever the kernels or the CPU path of its
-// operation change: the Laplace solver (diffuse, render) and the filters are being rewritten.
+// operation change.
 constexpr std::array measures{
-    CpuDeviceMeasure{"filter gaussian", 3.55,
-                     "celkit filter gaussian --sigma 2, 720x576 frame: 33 vs 117 ms; bench filters 720x576: "
-                     "CPU 1.1 ms, GPU wall 23.5 ms"},
-    CpuDeviceMeasure{"filter log", 3.78,
-                     "celkit filter log --sigma 2, 720x576 frame: 37 vs 140 ms; bench filters: 2.0 vs 34.9 ms"},
-    CpuDeviceMeasure{"filter log4x", 2.48,
-                     "celkit filter log4x --sigma 1, 720x576 frame: 307 vs 762 ms; bench filters: 22.5 vs 618 ms"},
+    CpuDeviceMeasure{"filter gaussian", 3.28,
+                     "celkit filter gaussian --sigma 2, 720x576 frame: 47 vs 154 ms; bench filters 720x576: "
+                     "CPU 1.2 ms, GPU wall 19.2 ms"},
+    CpuDeviceMeasure{"filter log", 3.34,
+                     "celkit filter log --sigma 2, 720x576 frame: 50 vs 167 ms; bench filters: 2.2 vs 25.5 ms"},
+    CpuDeviceMeasure{"filter log4x", 1.63,
+                     "celkit filter log4x --sigma 1, 720x576 frame: 414 vs 673 ms; bench filters: 14.7 vs 174 ms"},
     // The exact transform: jfa runs on the GPU only, chamfer on the CPU only.
-    CpuDeviceMeasure{"distance", 2.22,
-                     "celkit distance, 720x576 frame: 64 vs 142 ms; bench distance 720x576: 17.6 vs 96.1 ms"},
-    CpuDeviceMeasure{"diffuse", 11.8,
-                     "celkit diffuse, diffuse_holes.png 160x120: 55 vs 651 ms; bench laplace --methods multigrid "
-                     "direct 720x576: direct 615 ms, multigrid cold 8754 ms"},
-    CpuDeviceMeasure{"paint", 1.71, "celkit paint, the bundled character scene 720x576: 147 vs 251 ms"},
-    CpuDeviceMeasure{"segment", 2.98,
-                     "celkit segment, the bundled cartoon 587x576: 698 vs 2079 ms; bench segment 720x576: 788 vs "
-                     "2308 ms"},
-    CpuDeviceMeasure{"extract", 4.08, "celkit extract, the bundled cartoon with beethoven/head.json: 1110 vs 4526 ms"},
-    CpuDeviceMeasure{"compose", 3.33, "celkit compose, beethoven/composition.json: 4228 vs 14099 ms"},
-    CpuDeviceMeasure{"vectorize", 2.64, "celkit vectorize, the bundled cartoon: 533 vs 1405 ms"},
+    CpuDeviceMeasure{"distance", 2.12,
+                     "celkit distance, 720x576 frame: 95 vs 201 ms; bench distance 720x576: 8.3 vs 16.1 ms"},
+    CpuDeviceMeasure{"diffuse", 12.6,
+                     "celkit diffuse, diffuse_holes.png 160x120: 61 vs 769 ms (pipeline compilation dominates); "
+                     "bench laplace --methods multigrid direct 720x576: direct 455 ms, multigrid cold 1035 ms"},
+    CpuDeviceMeasure{"paint", 1.52, "celkit paint, the bundled character scene 720x576: 215 vs 326 ms"},
+    CpuDeviceMeasure{"segment", 1.63, "celkit segment, the bundled cartoon 587x576: 629 vs 1023 ms"},
+    CpuDeviceMeasure{"extract", 2.60, "celkit extract, the bundled cartoon with beethoven/head.json: 841 vs 2183 ms"},
+    CpuDeviceMeasure{"compose", 1.92, "celkit compose, beethoven/composition.json: 3432 vs 6597 ms"},
+    CpuDeviceMeasure{"vectorize", 1.76, "celkit vectorize, the bundled cartoon: 720 vs 1267 ms"},
     // The viewer renders on the device and asks only where its frames' solves run (celkit-viewer --solves).
-    CpuDeviceMeasure{"render solves", 2.61,
-                     "bench render 720x576 cold frame: normals + rounding solves 605 ms on the device (multigrid, "
-                     "problems built there) vs 231 ms on the host (Eigen direct), at commit 5f5e2c1"},
-    CpuDeviceMeasure{"render", 7.67,
-                     "celkit render, the bundled character frame 1: 420 vs 3221 ms; bench render 720x576 cold "
-                     "frame: 388 vs 4801 ms"},
+    CpuDeviceMeasure{"render solves", 3.38,
+                     "bench render 720x576 cold frame: normals + rounding solves 750 ms on the device (multigrid, "
+                     "problems built there) vs 222 ms on the host (Eigen direct)"},
+    CpuDeviceMeasure{"render", 3.51,
+                     "celkit render, the bundled character frame 1: 484 vs 1701 ms; bench render 720x576 cold "
+                     "frame: 261 vs 899 ms"},
 };
 
 const CpuDeviceMeasure& measure_of(std::string_view operation, std::span<const CpuDeviceMeasure> table)
