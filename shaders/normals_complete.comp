@@ -1,8 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Lumo normals from the solved (nx, ny) (render/normals.hpp complete_normals, the CPU reference): in
-// shaded labels (nx, ny) pulled back onto the unit disc where solver rounding left it just outside,
-// nz = sqrt(max(0, 1 - nx^2 - ny^2)); 0 elsewhere. One lane per pixel; planar buffers.
+// shaded labels nz = sqrt(1 - nx^2 - ny^2), except on the rim (|n|^2 >= 1 - 1e-6: the silhouettes, or
+// solver rounding past them), where (nx, ny) is normalised and nz = 0; 0 elsewhere. One lane per
+// pixel; planar buffers.
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Labels { int labels[]; };
@@ -21,8 +22,11 @@ void main()
     if (flags[labels[i]].x != 0.0) {
         vec2 v = vec2(nxy[i], nxy[i + plane]);
         const float len2 = dot(v, v);
-        if (len2 > 1.0) v *= inversesqrt(len2);
-        n = vec3(v, sqrt(max(0.0, 1.0 - v.x * v.x - v.y * v.y)));
+        // On the rim (|n|^2 within 1e-6 of 1, kRimLength2 in render/normals.hpp): in the image plane.
+        if (len2 >= 1.0 - 1e-6)
+            n = vec3(v / sqrt(len2), 0.0);
+        else
+            n = vec3(v, sqrt(1.0 - len2));
     }
     normals[i] = n.x;
     normals[i + plane] = n.y;

@@ -6,6 +6,7 @@
 // GPU surface passes between the solves (render/surface_gpu.hpp) against their CPU references.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -225,6 +226,42 @@ TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
     EXPECT_LE(max_diff(got_uv[1], cpu_uv(rounded, nullptr)), 1e-5);
     EXPECT_LE(max_diff(got_uv[2], cpu_uv(id, &coords)), 1e-5);
     EXPECT_LE(max_diff(got_uv[3], cpu_uv(rounded, &coords)), 1e-5);
+}
+
+// On the rim (|n|^2 within 1e-6 of 1: the silhouettes' Dirichlet values, or solver rounding just past
+// them) a normal lies in the image plane, nz = 0 exactly, on both backends: sqrt(1 - |n|^2) would turn
+// the last bit of (nx, ny) into up to 3e-4 of nz. A normal just inside keeps its nz.
+TEST_F(RenderSurface, RimNormalsLieInTheImagePlane)
+{
+    const float below = std::nextafter(1.0f, 0.0f), above = std::nextafter(1.0f, 2.0f);
+    const std::vector<std::array<float, 2>> v{{1.0f, 0.0f}, {below, 0.0f}, {above, 0.0f},      {0.6f, 0.8f},
+                                              {0.0f, -above}, {0.5f, 0.5f}, {0.9995f, 0.0f}};
+    const int w = static_cast<int>(v.size()), h = 1;
+    ImageF nxy(w, h, 2);
+    for (int x = 0; x < w; ++x) nxy.at(x, 0, 0) = v[x][0], nxy.at(x, 0, 1) = v[x][1];
+    const ImageF cpu = render::complete_normals(nxy, ImageU8(w, h, 1, 1));
+    for (int x = 0; x < 5; ++x) {
+        EXPECT_EQ(cpu.at(x, 0, 2), 0.0f) << x;
+        EXPECT_NEAR(std::hypot(cpu.at(x, 0, 0), cpu.at(x, 0, 1)), 1.0f, 1e-7f) << x;
+    }
+    EXPECT_NEAR(cpu.at(5, 0, 2), std::sqrt(0.5f), 1e-7f);
+    EXPECT_NEAR(cpu.at(6, 0, 2), std::sqrt(1.0f - 0.9995f * 0.9995f), 1e-6f);  // 0.0316: not the rim
+
+    gpu::Context& ctx = context();
+    const std::vector<Label> scene_labels = disc_labels();  // label 1 is shaded
+    const ImageI32 labels(w, h, 1, 1);
+    gpu::Buffer label_bits(ctx, labels.plane_size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           gpu::MemoryUsage::device_local);
+    gpu::GpuImage g_nxy(ctx, w, h, 2), g_normals(ctx, w, h, 3);
+    gpu::Recorder rec(ctx);
+    rec.upload(label_bits, std::as_bytes(labels.data()));
+    gpu::upload(rec, g_nxy, nxy);
+    render::complete_normals_gpu(rec, label_bits, rec.constants(render::surface_flags(scene_labels)), g_nxy, g_normals);
+    ImageF got;
+    gpu::download(rec, g_normals, got);
+    rec.submit();
+    for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(got.at(x, 0, c), cpu.at(x, 0, c), 1e-6f) << x << " " << c;
 }
 
 // The device-built problems (render/problems_gpu.hpp) against normal_problem() and rounding_domain()

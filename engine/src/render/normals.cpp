@@ -83,13 +83,16 @@ ImageF complete_normals(const ImageF& nxy, const ImageU8& shaded)
             if (!shaded.at(x, y)) continue;
             float nx = nxy.at(x, y, 0), ny = nxy.at(x, y, 1);
             const float len2 = nx * nx + ny * ny;
-            if (len2 > 1.0f) {  // solver rounding just past the rim
+            float nz = 0.0f;
+            if (len2 >= kRimLength2) {  // the rim (or solver rounding just past it): in the image plane
                 const float s = 1.0f / std::sqrt(len2);
                 nx *= s, ny *= s;
+            } else {
+                nz = std::sqrt(1.0f - len2);
             }
             n.at(x, y, 0) = nx;
             n.at(x, y, 1) = ny;
-            n.at(x, y, 2) = std::sqrt(std::max(0.0f, 1.0f - nx * nx - ny * ny));
+            n.at(x, y, 2) = nz;
         }
     return n;
 }

@@ -28,7 +28,11 @@ ImageU8 shaded_mask(const DepthLayers& layers, const std::vector<Label>& scene_l
 // between regions cut (weight 0), unit weights inside a region.
 ops::LaplaceProblem normal_problem(const DepthLayers& layers, const std::vector<Label>& scene_labels);
 
-// (nx, ny) solved -> 3-channel unit normals (nx, ny, nz); 0 at pixels that are not shaded.
+// (nx, ny) solved -> 3-channel unit normals (nx, ny, nz); 0 at pixels that are not shaded. A normal
+// within 1e-6 of unit length (|n|^2 >= kRimLength2) is on the rim, the silhouettes' Dirichlet values
+// or solver rounding past them: it is normalised in the image plane with nz = 0, since
+// sqrt(1 - |n|^2) there would turn a 1-ulp difference (a GPU's sqrt or division) into 3e-4.
+inline constexpr float kRimLength2 = 1.0f - 1e-6f;
 ImageF complete_normals(const ImageF& nxy, const ImageU8& shaded);
 
 }  // namespace celkit::render
