@@ -27,14 +27,29 @@ LaplaceGpuCache::Impl& LaplaceGpuCache::impl()
 
 namespace {
 
-// What both GPU entries refuse before any work.
-void check_gpu_solve(const LaplaceProblem& problem, const LaplaceParams& params)
+// What every GPU entry refuses before any work.
+void check_gpu_params(const LaplaceParams& params)
 {
-    validate(problem);
     if (params.method != LaplaceMethod::multigrid && params.method != LaplaceMethod::jacobi)
         throw InvalidArgument(std::string("laplace: method ") + laplace_method_name(params.method) +
                               " runs on the CPU backend (GPU: multigrid or jacobi)");
     if (!(params.tolerance > 0.0)) throw InvalidArgument("laplace: tolerance must be positive");
+}
+
+void check_gpu_solve(const LaplaceProblem& problem, const LaplaceParams& params)
+{
+    validate(problem);
+    check_gpu_params(params);
+}
+
+// The solver's part of a report.
+void take_solve(LaplaceReport& report, const LaplaceReport& solved)
+{
+    report.iterations = solved.iterations;
+    report.relative_residual = solved.relative_residual;
+    report.mixed_precision = solved.mixed_precision;
+    report.levels = solved.levels;
+    report.converged = solved.converged;
 }
 
 // The bounding box of the non-outside pixels (width 0 when there are none).
@@ -93,12 +108,7 @@ LaplaceReport solve_laplace_gpu(const LaplaceProblem& problem, const LaplacePara
                               nullptr, io.weights_key};
     GpuSolve solve(rec, source, p, box, io.initial, cache, pass_times);
     if (gauged.free_pixels > 0) {
-        const LaplaceReport solved = solve.run();
-        report.iterations = solved.iterations;
-        report.relative_residual = solved.relative_residual;
-        report.mixed_precision = solved.mixed_precision;
-        report.levels = solved.levels;
-        report.converged = solved.converged;
+        take_solve(report, solve.run());
     } else {
         solve.record_dirichlet_only();  // the packed Dirichlet values are the solution
         report.converged = true;
@@ -113,10 +123,7 @@ LaplaceReport solve_laplace_gpu(const LaplaceDeviceProblem& problem, const Lapla
     const int w = problem.width, h = problem.height, channels = problem.channels;
     if (w <= 0 || h <= 0 || channels < 1 || channels > 4)
         throw InvalidArgument("laplace: a device problem needs a size and 1 to 4 channels");
-    if (params.method != LaplaceMethod::multigrid && params.method != LaplaceMethod::jacobi)
-        throw InvalidArgument(std::string("laplace: method ") + laplace_method_name(params.method) +
-                              " runs on the CPU backend (GPU: multigrid or jacobi)");
-    if (!(params.tolerance > 0.0)) throw InvalidArgument("laplace: tolerance must be positive");
+    check_gpu_params(params);
     const auto cells = static_cast<VkDeviceSize>(w) * static_cast<VkDeviceSize>(h);
     auto image = [&](const gpu::GpuImage* g, int min_channels, int max_channels, const char* what) {
         if (!g || g->width() != w || g->height() != h || g->channels() < min_channels || g->channels() > max_channels)
@@ -152,12 +159,7 @@ LaplaceReport solve_laplace_gpu(const LaplaceDeviceProblem& problem, const Lapla
         solve.record_unpad(*io.solution);
         return *io.deferred;
     }
-    const LaplaceReport solved = solve.run();
-    report.iterations = solved.iterations;
-    report.relative_residual = solved.relative_residual;
-    report.mixed_precision = solved.mixed_precision;
-    report.levels = solved.levels;
-    report.converged = solved.converged;
+    take_solve(report, solve.run());
     solve.record_unpad(*io.solution);
     return report;
 }

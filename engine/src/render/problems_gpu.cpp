@@ -131,6 +131,21 @@ std::pair<ProblemPush, std::array<std::uint32_t, 3>> word_grid(int w, int h, int
 
 }  // namespace
 
+// region_anchor.comp in `mode` (1 anchors + scale, 2 anchors + the rim's indirect command, 3 scale
+// only); `scale` is written in modes 1 and 3 (mode 2 binds a dummy).
+void GpuProblemBuilder::anchor(gpu::Recorder& rec, int mode, float strength, const gpu::Buffer& kinds,
+                               const gpu::Buffer& scale)
+{
+    const auto [push, groups] = word_grid(width_, height_, mode, strength);
+    rec.dispatch(region_anchor,
+                 {Binding::buffer(region_, Access::read),
+                  Binding::buffer(kinds, mode == 3 ? Access::read : Access::read_write),
+                  Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
+                  Binding::buffer(radius_, Access::read), Binding::buffer(scale, mode == 2 ? Access::read : Access::write),
+                  Binding::buffer(rim_, Access::read), Binding::buffer(args_, mode == 2 ? Access::write : Access::read)},
+                 push, groups, "region_anchor");
+}
+
 void GpuProblemBuilder::normal_problem(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
                                        const gpu::Buffer& kinds, const gpu::GpuImage& weights,
                                        const gpu::GpuImage& values)
@@ -149,14 +164,7 @@ void GpuProblemBuilder::normal_problem(gpu::Recorder& rec, const gpu::Buffer& la
                   Binding::buffer(values.buffer(), Access::write), Binding::buffer(dirichlet_, Access::read_write),
                   Binding::buffer(first_, Access::read_write), Binding::buffer(rim_, Access::read_write)},
                  push, groups, "normal_problem");
-    ProblemPush anchor = push;
-    anchor.mode = 2;
-    rec.dispatch(region_anchor,
-                 {Binding::buffer(region_, Access::read), Binding::buffer(kinds, Access::read_write),
-                  Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
-                  Binding::buffer(radius_, Access::read), Binding::buffer(radius_, Access::read),
-                  Binding::buffer(rim_, Access::read), Binding::buffer(args_, Access::write)},
-                 anchor, groups, "region_anchor");
+    anchor(rec, 2, 0.0f, kinds, radius_);
     RimPush rim{width_, height_, kRimRadius, 0, {}};
     for (int d = -kRimRadius; d <= kRimRadius; ++d)
         rim.gauss[d + kRimRadius] = std::exp(-0.5f * static_cast<float>(d * d) / (kRimSigma * kRimSigma));
@@ -201,14 +209,7 @@ void GpuProblemBuilder::rounding_problem(gpu::Recorder& rec, const gpu::Buffer& 
         std::memcpy(&bits, &half, sizeof bits);
         rec.fill(radius_, bits);
     }
-    ProblemPush anchor = push;
-    anchor.mode = 1;
-    rec.dispatch(region_anchor,
-                 {Binding::buffer(region_, Access::read), Binding::buffer(kinds, Access::read_write),
-                  Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
-                  Binding::buffer(radius_, Access::read), Binding::buffer(scale.buffer(), Access::write),
-                  Binding::buffer(rim_, Access::read), Binding::buffer(args_, Access::read)},
-                 anchor, groups, "region_anchor");
+    anchor(rec, 1, strength, kinds, scale.buffer());
 }
 
 void GpuProblemBuilder::rounding_scale(gpu::Recorder& rec, float strength, const gpu::Buffer& kinds,
@@ -216,13 +217,7 @@ void GpuProblemBuilder::rounding_scale(gpu::Recorder& rec, float strength, const
 {
     if (width_ == 0) throw InvalidArgument("render: the problem builder has no layers uploaded");
     check_image(scale, width_, height_, 1, "rounding scale");
-    const auto [push, groups] = word_grid(width_, height_, 3, strength);
-    rec.dispatch(region_anchor,
-                 {Binding::buffer(region_, Access::read), Binding::buffer(kinds, Access::read),
-                  Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
-                  Binding::buffer(radius_, Access::read), Binding::buffer(scale.buffer(), Access::write),
-                  Binding::buffer(rim_, Access::read), Binding::buffer(args_, Access::read)},
-                 push, groups, "region_anchor");
+    anchor(rec, 3, strength, kinds, scale.buffer());
 }
 
 std::array<int, 4> label_box(const ImageI32& labels, const std::vector<Label>& scene_labels, bool textured)

@@ -43,6 +43,8 @@ public:
     void rounding_scale(gpu::Recorder& rec, float strength, const gpu::Buffer& kinds, const gpu::GpuImage& scale);
 
 private:
+    void anchor(gpu::Recorder& rec, int mode, float strength, const gpu::Buffer& kinds, const gpu::Buffer& scale);
+
     gpu::Context& context_;
     int width_ = 0, height_ = 0, regions_ = 0;
     gpu::Buffer region_, table_, keys_, dirichlet_, first_, radius_, rim_, args_, features_;
