@@ -29,6 +29,7 @@ add_executable(celkit_tests
   test_segment_conformance.cpp
   test_segment_cli.cpp
   test_extract.cpp
+  test_strokes.cpp
   test_morph.cpp
   test_compose.cpp
 )

@@ -3,6 +3,7 @@
 // to the segment with the highest IoU, counted over ink-free pixels only.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <utility>
 #include <vector>
@@ -68,6 +69,15 @@ inline std::vector<TruthRegion> match_regions(const sample::CartoonArt& art, con
         }
     }
     return regions;
+}
+
+// The worst IoU over the ground-truth regions of at least min_area pixels.
+inline double min_iou(const std::vector<TruthRegion>& truth, int min_area = 100)
+{
+    double worst = 1.0;
+    for (const TruthRegion& r : truth)
+        if (r.area >= min_area) worst = std::min(worst, r.iou);
+    return worst;
 }
 
 }  // namespace celkit::test

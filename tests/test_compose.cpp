@@ -229,9 +229,11 @@ TEST(Compose, RigidToolsAreExact)
     EXPECT_NEAR(r.area, m0.area, 0.01 * m0.area);
     EXPECT_NEAR(r.sx, m0.sy, 0.02 * m0.sy);
     EXPECT_NEAR(r.sy, m0.sx, 0.02 * m0.sx);
-    // The bounding-box centre plus the translation (the shirt is symmetric: its centroid is that centre).
-    EXPECT_NEAR(r.cx - m0.cx, 10.0, 0.3);
-    EXPECT_NEAR(r.cy - m0.cy, -30.0, 0.3);
+    // The centroid turns a quarter clockwise on screen (y down: (dx, dy) -> (-dy, dx)) about the
+    // bounding-box centre, then moves by the translation.
+    const double ccx = 0.5 * sum_x, ccy = 0.5 * sum_y;
+    EXPECT_NEAR(r.cx, ccx - (m0.cy - ccy) + 10.0, 0.3);
+    EXPECT_NEAR(r.cy, ccy + (m0.cx - ccx) - 30.0, 0.3);
     f.transform = {};
     f.transform.scale = 0.5f;
     EXPECT_NEAR(moments(compose_one(f).alpha).area / m0.area, 0.25, 0.0125);

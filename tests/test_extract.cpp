@@ -215,6 +215,25 @@ void expect_whole_outline_and_no_neighbour(const Cartoon& c, const segment::Frag
     }
 }
 
+// "force": the regions hit are taken whatever their class: the paper, which is background, is selected
+// and extracted, with the foreground regions the selection also hits.
+TEST(Select, ForceTakesBackgroundRegions)
+{
+    const Cartoon& c = cartoon();
+    segment::Selection sel;
+    sel.points = {{5.0f, 5.0f}};
+    EXPECT_THROW(segment::select_regions(c.seg, sel), InvalidArgument);
+    sel.force = true;
+    const std::vector<int> ids = segment::select_regions(c.seg, sel);
+    ASSERT_EQ(ids.size(), 1u);
+    EXPECT_EQ(c.seg.regions[ids[0] - 1].region_class, segment::RegionClass::background);
+    EXPECT_EQ(ids[0], c.seg.labels.at(5, 5));
+    sel.points.push_back({c.art.image.width() * 0.40f, c.art.image.height() * 0.50f});  // the body
+    EXPECT_EQ(segment::select_regions(c.seg, sel).size(), 2u);
+    EXPECT_EQ(segment::parse_selection(R"({"points": [[5, 5]], "force": true})").force, true);
+    EXPECT_EQ(segment::parse_selection(R"({"points": [[5, 5]]})").force, false);
+}
+
 TEST(Extract, FragmentKeepsTheWholeOutlineAndNoNeighbourFill)
 {
     const Cartoon& c = cartoon();
@@ -329,7 +348,10 @@ TEST(ExtractCli, BadSelectionFailsWithOneLineAndNoFile)
         EXPECT_NE(log.find("sel.json"), std::string::npos) << log;
         return log;
     };
-    EXPECT_NE(run(R"({"points": [[5, 5]]})").find("selects no foreground region"), std::string::npos);
+    EXPECT_NE(run(R"({"points": [[5, 5]]})").find("selects no foreground region (it hits 1 background region; add "
+                                                  "\"force\": true"),
+              std::string::npos);
+    EXPECT_NE(run(R"({"points": [[5, 5]], "force": 1})").find("force: expected true or false"), std::string::npos);
     EXPECT_NE(run(R"({"curve": [[5, 5]], "closed": true})").find("curve: needs at least 2 points"), std::string::npos);
     EXPECT_NE(run(R"({"points": [[500, 5]]})").find("points[0]: (500, 5) is outside"), std::string::npos);
     fs::remove_all(dir);

@@ -32,14 +32,6 @@ Scored segment_cartoon(const sample::CartoonOptions& options, const segment::Seg
     return s;
 }
 
-double min_iou(const std::vector<TruthRegion>& truth, int min_area = 100)
-{
-    double worst = 1.0;
-    for (const TruthRegion& r : truth)
-        if (r.area >= min_area) worst = std::min(worst, r.iou);
-    return worst;
-}
-
 // Segment id of the largest ground-truth region of a shape.
 int segment_of_shape(const Scored& s, int shape)
 {
@@ -137,6 +129,34 @@ TEST(Segment, BackgroundRegionsAreBackground)
     const segment::Segmentation o = segment::segment(s.art.image, params, ops::Exec::cpu());
     EXPECT_EQ(o.regions[segment_of_shape(s, 9) - 1].region_class, RegionClass::foreground);
     EXPECT_EQ(o.regions[segment_of_shape(s, 1) - 1].region_class, RegionClass::background);
+}
+
+// The area rule counts only what touches the border: a body enclosed by its outline that fills 45% of
+// the frame is foreground (a seal's body); a flat wall as large that touches the border is background.
+TEST(Segment, ALargeEnclosedRegionIsForegroundALargeBorderOneBackground)
+{
+    const std::array<float, 3> grey{0.55f, 0.60f, 0.68f}, blue{0.30f, 0.50f, 0.90f};
+    sample::CartoonOptions o;
+    o.paper_a = o.paper_b = {0.97f, 0.96f, 0.93f};
+    // A box running off the left edge (30% of the frame), and a body inside the frame (45%).
+    const std::vector<sample::CartoonShape> shapes{
+        {true, 0.10f, 0.50f, 0.25f, 0.60f, grey, 3.0f},
+        {false, 0.64f, 0.50f, 0.34f, 0.42f, blue, 3.0f},
+    };
+    const sample::CartoonArt art = sample::make_cartoon(o, shapes);
+    const segment::Segmentation seg = segment::segment(art.image, {}, ops::Exec::cpu());
+    const std::vector<TruthRegion> truth = match_regions(art, seg.labels);
+    int checked = 0;
+    for (const TruthRegion& r : truth) {
+        if (r.shape == 0 || r.area < 1000) continue;
+        ASSERT_GT(r.segment, 0) << "shape " << r.shape;
+        const segment::Region& region = seg.regions[r.segment - 1];
+        EXPECT_GT(region.area, 0.25 * 320 * 240) << "shape " << r.shape << " should be over the area limit";
+        EXPECT_EQ(region.region_class, r.shape == 1 ? RegionClass::background : RegionClass::foreground)
+            << "shape " << r.shape;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 2);
 }
 
 // Vertical dark lines of one width on white: sigma = width / 2 (nearest candidate).

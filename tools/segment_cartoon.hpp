@@ -35,6 +35,7 @@ struct CartoonArt {
     ImageF image;     // RGB in [0,1]
     ImageI32 shape;   // 0 background, i + 1 for shape i (topmost whose interior holds the centre)
     ImageU8 outline;  // 1 where any outline ink covers the pixel (excluded from region scores)
+    ImageI32 line;    // i + 1 where shape i's own outline covers at least half the pixel, on top; else 0
 };
 
 // A character-like layout: body, two eyes of one colour with pupils, a shirt and a ball of one colour,
@@ -55,7 +56,7 @@ inline std::vector<CartoonShape> default_cartoon_shapes()
 inline CartoonArt make_cartoon(const CartoonOptions& o, const std::vector<CartoonShape>& shapes)
 {
     const int w = o.width, h = o.height;
-    CartoonArt art{ImageF(w, h, 3), ImageI32(w, h, 1), ImageU8(w, h, 1)};
+    CartoonArt art{ImageF(w, h, 3), ImageI32(w, h, 1), ImageU8(w, h, 1), ImageI32(w, h, 1)};
     std::mt19937 rng(o.seed);
     std::normal_distribution<float> noise(0.0f, o.noise);
     for (int y = 0; y < h; ++y)
@@ -67,7 +68,7 @@ inline CartoonArt make_cartoon(const CartoonOptions& o, const std::vector<Cartoo
             std::array<float, 3> paper{}, c{};
             for (int k = 0; k < 3; ++k) c[k] = paper[k] = o.paper_a[k] * (1 - t) + o.paper_b[k] * t;
             float ink = 0.0f;  // outline coverage after compositing
-            int id = 0;
+            int id = 0, line_id = 0;
             for (std::size_t i = 0; i < shapes.size(); ++i) {
                 const CartoonShape& s = shapes[i];
                 const float fw = static_cast<float>(w), fh = static_cast<float>(h);
@@ -90,10 +91,13 @@ inline CartoonArt make_cartoon(const CartoonOptions& o, const std::vector<Cartoo
                 }
                 ink = ink * (1 - fill);
                 ink = ink + (1 - ink) * line;
+                if (fill >= 0.5f) line_id = 0;  // the fill covers earlier lines
+                if (line >= 0.5f) line_id = static_cast<int>(i) + 1;
             }
             for (int k = 0; k < 3; ++k) art.image.at(x, y, k) = std::clamp(c[k] + noise(rng), 0.0f, 1.0f);
             art.shape.at(x, y) = id;
             art.outline.at(x, y) = ink > 0.0f ? 1 : 0;
+            art.line.at(x, y) = line_id;
         }
     return art;
 }

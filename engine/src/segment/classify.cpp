@@ -115,15 +115,31 @@ std::vector<bool> paper_regions(const ImageI32& labels, const std::vector<int>& 
     return out;
 }
 
+std::vector<bool> border_regions(const ImageI32& labels, int count)
+{
+    const int w = labels.width(), h = labels.height();
+    std::vector<bool> out(static_cast<std::size_t>(std::max(count, 0)), false);
+    auto mark = [&](int x, int y) {
+        const std::int32_t l = labels.at(x, y);
+        if (l > 0 && l <= count) out[static_cast<std::size_t>(l - 1)] = true;
+    };
+    for (int x = 0; x < w; ++x) mark(x, 0), mark(x, h - 1);
+    for (int y = 0; y < h; ++y) mark(0, y), mark(w - 1, y);
+    return out;
+}
+
 std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
-                                          const ClassifyParams& params, const std::vector<bool>& paper)
+                                          const ClassifyParams& params, const std::vector<bool>& paper,
+                                          const std::vector<bool>& border)
 {
     if (!paper.empty() && paper.size() != stats.size()) throw InvalidArgument("classify_regions: paper flags per region");
+    if (!border.empty() && border.size() != stats.size()) throw InvalidArgument("classify_regions: border flags per region");
     std::vector<RegionClass> out(stats.size());
     const double limit = params.background_area * static_cast<double>(image_area);
     for (std::size_t i = 0; i < stats.size(); ++i) {
         const bool is_paper = params.paper_from_border && !paper.empty() && paper[i];
-        out[i] = stats[i].area > limit || stats[i].textured || is_paper ? RegionClass::background : RegionClass::foreground;
+        const bool large = stats[i].area > limit && (border.empty() || border[i]);
+        out[i] = large || stats[i].textured || is_paper ? RegionClass::background : RegionClass::foreground;
     }
     for (const auto& [id, c] : params.overrides) {
         if (id < 1 || id > static_cast<int>(stats.size()))

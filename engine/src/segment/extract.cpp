@@ -40,9 +40,10 @@ Fragment extract_fragment(const Segmentation& s, const std::vector<int>& regions
     const ImageF d_sel = ops::distance_transform(sel, dp, exec).distance;
     const ImageF d_rest = ops::distance_transform(rest, dp, exec).distance;
 
-    // Steps 1 and 2: the closer outline pixels, and the distances on the medial axis.
+    // Steps 1 and 2: the closer outline pixels, and the medial axis.
     f.dense_mask = ImageU8(w, h, 1);
-    std::vector<float> medial;
+    std::vector<int> medial;
+    std::vector<float> thickness;
     for (std::size_t p = 0; p < labels.plane_size(); ++p) {
         if (labels.data()[p] != 0) {
             f.dense_mask.data()[p] = sel.data()[p];
@@ -50,17 +51,35 @@ Fragment extract_fragment(const Segmentation& s, const std::vector<int>& regions
         }
         const float a = d_sel.data()[p], b = d_rest.data()[p];
         if (a < b) f.dense_mask.data()[p] = 1;
-        if (std::isfinite(b) && std::abs(a - b) <= 1.0f) medial.push_back(a);
+        if (std::isfinite(b) && std::abs(a - b) <= 1.0f) {
+            medial.push_back(static_cast<int>(p));
+            thickness.push_back(a + b);
+        }
     }
-    // Step 3: the whole outline, up to its thickness from the selection.
-    if (!medial.empty()) {
-        const auto mid = medial.begin() + static_cast<std::ptrdiff_t>(medial.size() / 2);
-        std::nth_element(medial.begin(), mid, medial.end());
-        const float thickness = 2.0f * *mid;
-        f.outline_thickness = thickness / static_cast<float>(s.supersample);
+    // Step 3: the whole outline across its local thickness. A medial pixel at distance b from the rest
+    // lies mid-line; the disk of radius b around it holds no other region's pixel and reaches both
+    // edges of the line there, however thick the line is at that point.
+    for (const int m : medial) {
+        const float r = d_rest.data()[static_cast<std::size_t>(m)];
+        const int ri = static_cast<int>(r), mx = m % w, my = m / w;
+        for (int y = std::max(my - ri, 0); y <= std::min(my + ri, h - 1); ++y) {
+            const float dy = static_cast<float>(y - my);
+            const int span = static_cast<int>(std::sqrt(std::max(r * r - dy * dy, 0.0f)));
+            for (int x = std::max(mx - span, 0); x <= std::min(mx + span, w - 1); ++x) {
+                const std::size_t q = static_cast<std::size_t>(y) * w + x;
+                if (labels.data()[q] == 0) f.dense_mask.data()[q] = 1;
+            }
+        }
+    }
+    // And, where no medial pixel reaches (a junction's blob of ink, a line whose far side is outline
+    // again), the outline within the median thickness of the selection.
+    if (!thickness.empty()) {
+        const auto mid = thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2);
+        std::nth_element(thickness.begin(), mid, thickness.end());
+        f.outline_thickness = *mid / static_cast<float>(s.supersample);
         f.medial_pixels = static_cast<int>(medial.size());
         for (std::size_t p = 0; p < labels.plane_size(); ++p)
-            if (labels.data()[p] == 0 && d_sel.data()[p] <= thickness) f.dense_mask.data()[p] = 1;
+            if (labels.data()[p] == 0 && d_sel.data()[p] <= *mid) f.dense_mask.data()[p] = 1;
     }
     return f;
 }

@@ -1,5 +1,8 @@
 // Region labelling and the input-resolution label map (segment/regions.hpp).
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "celkit/segment/regions.hpp"
@@ -41,6 +44,107 @@ DenseRegions label_regions(const ImageU8& outline, int min_area)
     return out;
 }
 
+namespace {
+
+// 3-4 chamfer distance (units of 1/3 pixel) from each pixel of `inside` to the nearest pixel outside it;
+// pixels beyond the image do not count as outside.
+std::vector<int> chamfer_to_outside(const std::vector<std::uint8_t>& inside, int w, int h)
+{
+    constexpr int far = std::numeric_limits<int>::max() / 2;
+    std::vector<int> d(inside.size());
+    for (std::size_t p = 0; p < inside.size(); ++p) d[p] = inside[p] ? far : 0;
+    for (int y = 0; y < h; ++y) {
+        int* row = d.data() + static_cast<std::size_t>(y) * w;
+        const int* up = y > 0 ? row - w : nullptr;
+        for (int x = 0; x < w; ++x) {
+            if (!row[x]) continue;
+            int v = row[x];
+            if (x > 0) v = std::min(v, row[x - 1] + 3);
+            if (up) {
+                v = std::min(v, up[x] + 3);
+                if (x > 0) v = std::min(v, up[x - 1] + 4);
+                if (x + 1 < w) v = std::min(v, up[x + 1] + 4);
+            }
+            row[x] = v;
+        }
+    }
+    for (int y = h - 1; y >= 0; --y) {
+        int* row = d.data() + static_cast<std::size_t>(y) * w;
+        const int* down = y + 1 < h ? row + w : nullptr;
+        for (int x = w - 1; x >= 0; --x) {
+            if (!row[x]) continue;
+            int v = row[x];
+            if (x + 1 < w) v = std::min(v, row[x + 1] + 3);
+            if (down) {
+                v = std::min(v, down[x] + 3);
+                if (x + 1 < w) v = std::min(v, down[x + 1] + 4);
+                if (x > 0) v = std::min(v, down[x - 1] + 4);
+            }
+            row[x] = v;
+        }
+    }
+    return d;
+}
+
+}  // namespace
+
+int merge_stroke_cores(DenseRegions& regions, const ImageF& intensity, float ink, float paper, int supersample,
+                       const StrokeCoreParams& params)
+{
+    const int w = intensity.width(), h = intensity.height();
+    if (regions.labels.width() != w || regions.labels.height() != h)
+        throw InvalidArgument("merge_stroke_cores: intensity and labels differ in size");
+    std::int32_t* labels = regions.labels.data().data();
+    const float* in = intensity.data().data();
+    const std::size_t n = intensity.plane_size();
+    const std::size_t count = static_cast<std::size_t>(regions.count) + 1;
+    std::vector<double> sum(count, 0.0);
+    std::vector<long long> area(count, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+        sum[static_cast<std::size_t>(labels[p])] += in[p];
+        ++area[static_cast<std::size_t>(labels[p])];
+    }
+    const float contrast = std::max(paper - ink, 1e-3f);
+    std::vector<std::uint8_t> candidate(count, 0);
+    bool any = false;
+    for (std::size_t l = 1; l < count; ++l) {
+        if (area[l] > 0 && sum[l] / static_cast<double>(area[l]) - ink <= params.ink_gap * contrast) {
+            candidate[l] = 1;
+            any = true;
+        }
+    }
+    if (!any) return 0;
+    // Dark ink: outline or candidate pixels darker than halfway to the paper. Its wide part is its
+    // opening by a disk of diameter max_width: the pixels within r of a pixel farther than r from
+    // anything else (chamfer units: 3 per dense pixel).
+    const float halfway = ink + 0.5f * contrast;
+    std::vector<std::uint8_t> mask(n);
+    for (std::size_t p = 0; p < n; ++p)
+        mask[p] = in[p] <= halfway && (labels[p] == 0 || candidate[static_cast<std::size_t>(labels[p])]);
+    const int r = static_cast<int>(std::lround(1.5 * params.max_width * supersample));
+    std::vector<int> d = chamfer_to_outside(mask, w, h);
+    for (std::size_t p = 0; p < n; ++p) mask[p] = d[p] <= r;  // outside the eroded ink
+    d = chamfer_to_outside(mask, w, h);                       // distance to the eroded ink
+    // A core is line ink but where thick strokes cross; a dark fill has a wide part (its thin parts, a
+    // ring beside a pupil or a tip, stay with it).
+    std::vector<long long> wide(count, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+        const auto l = static_cast<std::size_t>(labels[p]);
+        if (candidate[l] && d[p] <= r) ++wide[l];
+    }
+    std::vector<std::uint8_t> merge(count, 0);
+    int merged = 0;
+    for (std::size_t l = 1; l < count; ++l)
+        if (candidate[l] && 5 * wide[l] < area[l]) {
+            merge[l] = 1;
+            ++merged;
+        }
+    if (merged)
+        for (std::size_t p = 0; p < n; ++p)
+            if (merge[static_cast<std::size_t>(labels[p])]) labels[p] = 0;
+    return merged;
+}
+
 void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink, int max_distance, float min_gap)
 {
     const int w = intensity.width(), h = intensity.height();
@@ -62,8 +166,9 @@ void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink, in
         halfway[l] = mean - ink < min_gap ? -1.0f : 0.5f * (ink + mean);
     }
     // Outline pixels beside a region, then the pixels each reclaimed one exposes (FIFO: in order of
-    // distance from the regions, so the nearest region wins and max_distance is a breadth-first depth).
-    std::vector<int> queue, depth(n, 0);
+    // distance from the regions, so the nearest region wins). own: a reclaimed pixel's breadth-first
+    // depth from its region's own pixels (0 on them), which max_distance bounds.
+    std::vector<int> queue, own(n, 0);
     auto neighbours = [w, h](int p, auto&& f) {
         const int x = p % w, y = p / w;
         if (x > 0) f(p - 1);
@@ -75,10 +180,7 @@ void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink, in
         if (labels[p] == 0) {
             bool beside = false;
             neighbours(static_cast<int>(p), [&](int q) { beside |= labels[q] > 0; });
-            if (beside) {
-                queue.push_back(static_cast<int>(p));
-                depth[p] = 1;
-            }
+            if (beside) queue.push_back(static_cast<int>(p));
         }
     for (std::size_t i = 0; i < queue.size(); ++i) {
         const int p = queue[i];
@@ -94,12 +196,15 @@ void trim_outlines(DenseRegions& regions, const ImageF& intensity, float ink, in
             }
         });
         if (!best) continue;
-        labels[p] = best;
-        if (depth[p] >= max_distance) continue;
+        int depth = max_distance;
         neighbours(p, [&](int q) {
-            if (labels[q] != 0) return;
-            if (!depth[q]) depth[q] = depth[p] + 1;  // the first exposure is the nearest
-            queue.push_back(q);
+            if (labels[q] == best) depth = std::min(depth, own[q] + 1);
+        });
+        labels[p] = best;
+        own[p] = depth;
+        if (depth >= max_distance) continue;
+        neighbours(p, [&](int q) {
+            if (labels[q] == 0) queue.push_back(q);
         });
     }
 }

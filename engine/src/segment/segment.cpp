@@ -56,6 +56,11 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
         if (outlines.mask.data()[p]) ink.push_back(inputs.intensity.data()[p]);
     if (!ink.empty()) {
         std::nth_element(ink.begin(), ink.begin() + static_cast<std::ptrdiff_t>(ink.size() / 4), ink.end());
+        // Paper: the light end of the drawing (the upper decile of its luminance).
+        std::vector<float> light(luminance.data().begin(), luminance.data().end());
+        const auto decile = light.begin() + static_cast<std::ptrdiff_t>((light.size() - 1) * 9 / 10);
+        std::nth_element(light.begin(), decile, light.end());
+        merge_stroke_cores(dense, inputs.intensity, ink[ink.size() / 4], *decile, params.supersample, params.strokes);
         // The LoG-negative band reaches ~3 sigma past a step edge (response below the threshold).
         const int reach =
             static_cast<int>(std::ceil(3.0f * out.sigma * static_cast<float>(params.supersample))) + params.supersample;
@@ -79,7 +84,7 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     // Paper by colour needs the clusters; the area and texture rules do not.
     const std::vector<RegionClass> classes =
         classify_regions(stats, static_cast<long long>(image.width()) * image.height(), params.classify,
-                         paper_regions(regions.labels, clusters.of_point));
+                         paper_regions(regions.labels, clusters.of_point), border_regions(regions.labels, regions.count));
     clock.lap("classification");
     out.regions.resize(stats.size());
     for (std::size_t i = 0; i < stats.size(); ++i) {

@@ -14,7 +14,7 @@ using namespace json_read;
 
 Selection selection_from_json(const json& j, const std::string& path)
 {
-    object_at(j, path, {"points", "scribbles", "curve", "closed"});
+    object_at(j, path, {"points", "scribbles", "curve", "closed", "force"});
     Selection sel;
     if (j.contains("points")) sel.points = pairs_at(j["points"], key_path(path, "points"), 1);
     if (j.contains("scribbles")) {
@@ -28,6 +28,7 @@ Selection selection_from_json(const json& j, const std::string& path)
         if (!j.contains("curve")) fail(key_path(path, "closed"), "only applies to a \"curve\"");
         sel.closed = bool_at(j["closed"], key_path(path, "closed"));
     }
+    if (j.contains("force")) sel.force = bool_at(j["force"], key_path(path, "force"));
     if (sel.points.empty() && sel.scribbles.empty() && sel.curve.empty())
         fail(path.empty() ? "top level" : path, "selects nothing: give \"points\", \"scribbles\" or a \"curve\"");
     return sel;
@@ -195,10 +196,21 @@ std::vector<int> select_regions(const Segmentation& s, const Selection& selectio
             selector.scribble(selection.curve);
     }
     std::vector<int> ids;
-    for (std::size_t l = 1; l < selector.hit().size(); ++l)
-        if (selector.hit()[l] && s.regions[l - 1].region_class == RegionClass::foreground)
+    int background = 0;
+    for (std::size_t l = 1; l < selector.hit().size(); ++l) {
+        if (!selector.hit()[l]) continue;
+        if (selection.force || s.regions[l - 1].region_class == RegionClass::foreground)
             ids.push_back(static_cast<int>(l));
-    if (ids.empty()) throw InvalidArgument("the selection selects no foreground region");
+        else
+            ++background;
+    }
+    if (ids.empty()) {
+        if (background > 0)
+            throw InvalidArgument("the selection selects no foreground region (it hits " + std::to_string(background) +
+                                  " background region" + (background > 1 ? "s" : "") +
+                                  "; add \"force\": true to the selection to take them)");
+        throw InvalidArgument("the selection selects no region");
+    }
     return ids;
 }
 

@@ -36,9 +36,11 @@ struct RegionStats {
 std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const ImageF& lab,
                                       const HomogeneityParams& params);
 
-// Regions larger than background_area * image area are background (the paper's area rule; 0.25: a
-// character's largest part, its body, stays below a quarter of the frame); smaller ones are
-// foreground unless textured or paper (below). overrides (region id -> class) win over every rule.
+// Background is the page and what lies behind the drawing (Sykora et al. 2005, section 2.3): textured
+// regions, the paper (below), and regions larger than background_area * image area that touch the image
+// border (a wall or a sky the character stands before; 0.25). A region enclosed by outline, not touching
+// the border, is part of the drawing however large: a seal's body that fills half the frame stays
+// foreground. Everything else is foreground. overrides (region id -> class) win over every rule.
 //
 // Paper: a character drawn on plain paper often cuts the paper into several regions, each under the
 // area limit (the paper left and right of a head whose hair reaches the top edge). The colour cluster
@@ -54,8 +56,12 @@ struct ClassifyParams {
 // labels: input resolution, 0 outline; cluster: per region (index id - 1) its colour cluster. Per region:
 // whether it is paper by the rule above.
 std::vector<bool> paper_regions(const ImageI32& labels, const std::vector<int>& cluster);
-// paper: per region (may be empty: none).
+// Per region (index id - 1): whether it has a pixel on the image border.
+std::vector<bool> border_regions(const ImageI32& labels, int count);
+// paper, border: per region (paper may be empty: none; border empty: every region may be background by
+// area, the rule without the border test).
 std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
-                                          const ClassifyParams& params, const std::vector<bool>& paper = {});
+                                          const ClassifyParams& params, const std::vector<bool>& paper = {},
+                                          const std::vector<bool>& border = {});
 
 }  // namespace celkit::segment

@@ -7,10 +7,14 @@
 // selected regions' pixels and D_rest to the other regions' pixels (background included).
 //  1. Outline pixels with D_sel < D_rest are closer to the selection: they belong to it.
 //  2. Outline pixels where the two fields meet (|D_sel - D_rest| <= 1: the medial axis of the outline
-//     between the selection and its neighbours) have D_sel = half the outline thickness there; the
-//     median over them is half the typical thickness t/2, robust to the junctions and blobs of ink.
-//  3. Outline pixels with D_sel <= t are added, so the fragment keeps its whole outline where it
-//     borders a neighbour, not half of it.
+//     between the selection and its neighbours, the page included) lie mid-line: D_rest there is half
+//     the line's thickness at that point.
+//  3. Each medial pixel adds the outline pixels within D_rest of it: the disk reaches both edges of the
+//     line and no other region, so the fragment keeps its whole outline where it borders a neighbour,
+//     at the line's own local thickness (a 2 px contour and a 16 px silhouette in one drawing; one
+//     thickness for the whole fragment cut the thick lines in half). Outline pixels within the median
+//     thickness t of the selection are added too, for the junctions no medial pixel reaches.
+// outline_thickness reports t, the median over the medial axis of D_sel + D_rest.
 // Neighbours' region pixels are never part of a fragment.
 #pragma once
 
@@ -25,7 +29,7 @@ namespace celkit::segment {
 struct Fragment {
     std::vector<int> regions;      // the selected region ids, ascending
     ImageU8 dense_mask;            // supersample x input size: 1 = in the fragment
-    float outline_thickness = 0;   // input pixels: t (0 when no outline meets the selection)
+    float outline_thickness = 0;   // input pixels: median over the medial axis (0 when no outline meets it)
     int medial_pixels = 0;         // dense medial-axis samples behind the median
 };
 

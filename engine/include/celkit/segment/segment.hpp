@@ -13,6 +13,7 @@
 #include "celkit/segment/classify.hpp"
 #include "celkit/segment/colour.hpp"
 #include "celkit/segment/outline.hpp"
+#include "celkit/segment/regions.hpp"
 
 namespace celkit::segment {
 
@@ -23,6 +24,7 @@ struct SegmentParams {
     float negative_threshold = 0.02f;  // OutlineInputParams::threshold
     OutlineParams outline;
     int min_region_area = 0;  // dense pixels; 0 = supersample^2 (one input pixel)
+    StrokeCoreParams strokes;  // the dark cores of thick strokes join the outline
     ClassifyParams classify;
     MeanShiftParams colour;
 };

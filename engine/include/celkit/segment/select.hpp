@@ -1,6 +1,7 @@
 // Fragment selection (Sykora, Buriánek, Žára, "Sketching Cartoons by Example", 2005, section 2.4): the
 // user picks regions of a segmented cartoon (segment/segment.hpp) by clicking points, by scribbling over
-// them, or by drawing a free-form curve around them; background regions are never selected.
+// them, or by drawing a free-form curve around them; background regions are selected only when the
+// selection forces them (a part the classifier got wrong).
 //
 // Coordinates are input pixels, origin top-left, x right, y down; (x, y) lies in pixel (floor(x),
 // floor(y)). The tests run on the dense (supersampled) label map, so selection sees the outlines at
@@ -33,10 +34,12 @@ struct Selection {
     std::vector<std::vector<SelectionPoint>> scribbles;
     std::vector<SelectionPoint> curve;  // none or >= 2 points
     bool closed = false;
+    bool force = false;  // take the regions hit whatever their class (background included)
 };
 
 // Selection files (JSON): an object with any of
-//   "points": [[x, y], ...], "scribbles": [[[x, y], ...], ...], "curve": [[x, y], ...], "closed": bool
+//   "points": [[x, y], ...], "scribbles": [[[x, y], ...], ...], "curve": [[x, y], ...], "closed": bool,
+//   "force": bool (take background regions too)
 // and at least one point in all. Unknown keys, "closed" without "curve" and malformed values are
 // errors naming the JSON path (core/json_read.hpp); load_selection prefixes the file name.
 Selection parse_selection(std::string_view json_text);
@@ -50,7 +53,7 @@ struct SelectParams {
 // The selected foreground region ids, ascending (Segmentation::regions[id - 1]). Points outside the
 // image are errors (InvalidArgument naming the point, e.g. "points[1]: (800, 20) is outside the image
 // (720x576)"); scribbles and curves may leave the image (the part inside counts). A selection that
-// selects no foreground region is an error too.
+// selects no region is an error too, naming how many background regions it hit unless it forces them.
 std::vector<int> select_regions(const Segmentation& s, const Selection& selection, const SelectParams& params = {});
 
 }  // namespace celkit::segment
