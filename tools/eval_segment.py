@@ -5,8 +5,9 @@
 #   python3 tools/eval_segment.py [--celkit build/dev/tools/celkit] [--data ../shared/data/clipart]
 #                                 [--keep DIR] [NAME ...] [-- extra celkit segment options]
 #   e.g. python3 tools/eval_segment.py --celkit build/helperA/tools/celkit -- --sigma 2
-# Needs rsvg-convert and numpy (Debian: librsvg2-bin, python3-numpy; run with the system python3 if
-# another python3 on PATH lacks numpy). NAMEs default to the coloured clipart of the data folder.
+# Needs rsvg-convert, numpy and scipy (Debian: librsvg2-bin, python3-numpy, python3-scipy; run with the
+# system python3 if another python3 on PATH lacks them). NAMEs default to the six cartoons of the data
+# folder. --clicks also runs `celkit extract` once per part (see below; about a second per part).
 #
 # Ground truth: every painted SVG element is re-filled with a unique id colour (opacity 1, gradients
 # dropped, strokes in a reserved outline colour) and rendered with shape-rendering crispEdges at the
@@ -18,7 +19,18 @@
 # fringe. GT regions are the 4-connected components of equal region id among the non-outline pixels;
 # each is matched to the segment of highest IoU over non-outline pixels (segment 0, celkit's outline,
 # never matches), as tests/segment_test_util.hpp scores the synthetic cartoons.
+#
+# Reported per image: GT regions of at least --min-area pixels matched at IoU 0.9 and 0.75; merges
+# (segments that are the best match of two or more GT regions) and splits (GT regions whose pixels
+# fall >= 20% each into two or more segments); and with --clicks, per GT part of at least --click-area
+# pixels that is not the page: a one-point selection at its most interior pixel, `celkit extract`ed.
+# A click succeeds when the command succeeds, the fragment holds at least half of the part and no
+# more page pixels than 1% of the part. Ink kept: of the part's bordering ink (GT ink pixels, before
+# the one-pixel growth, within 17 px whose straight path to the nearest pixel of the part runs
+# through ink only: the whole line across, at any width), the share inside the fragment (alpha >=
+# 0.5); the table gives the median over the parts and how many keep >= 95%.
 import argparse
+import json
 import os
 import re
 import subprocess
@@ -28,8 +40,9 @@ import xml.etree.ElementTree as ET
 import zlib
 
 import numpy as np
+from scipy import ndimage
 
-COLOURED = ["beethoveo_ganson", "card_figure_king_nicu_r", "new_penguin_charles_mcco_01",
+COLOURED = ["beethoveo_ganson", "card_figure_king_nicu_r", "crawfish1_bw_ganson", "new_penguin_charles_mcco_01",
             "rana01_architetto_france_01", "sailor_monkey_nicu_bucul_01"]
 SHAPES = {"path", "rect", "circle", "ellipse", "polygon", "polyline", "line"}
 SKIP = {"defs", "clipPath", "mask", "symbol", "pattern", "linearGradient", "radialGradient", "metadata", "marker"}
@@ -244,9 +257,11 @@ def ground_truth(svg_path, png, ink_radius, tmp):
         ink_key[r] = is_ink(k)
     ink = ink_key[regions] & (regions > 0)
     thin_ink = ink & ~dilate(erode(ink, ink_radius), ink_radius)
-    outline = dilate(stroke | thin_ink, 1)
+    ink_core = stroke | thin_ink
+    outline = dilate(ink_core, 1)
     labels, count = components(regions, ~outline)
-    return labels, count, outline
+    page = (rgba[..., 3] < 128) & ~outline
+    return labels, count, outline, page, ink_core
 
 
 def score(gt, count, outline, seg, min_area):
@@ -254,18 +269,76 @@ def score(gt, count, outline, seg, min_area):
     g, s = gt[valid].astype(np.int64), seg[valid].astype(np.int64)
     gt_area = np.bincount(g, minlength=count + 1)
     seg_area = np.bincount(s)
-    pair = g * (int(s.max()) + 1) + s
-    uniq, inter = np.unique(pair, return_counts=True)
+    stride = int(s.max()) + 1
+    uniq, inter = np.unique(g * stride + s, return_counts=True)
     best = np.zeros(count + 1)
+    best_seg = np.zeros(count + 1, np.int64)
+    parts = {}
     for key, n in zip(uniq, inter):
-        t, sid = divmod(int(key), int(s.max()) + 1)
+        t, sid = divmod(int(key), stride)
         if t == 0 or sid == 0:
             continue
         iou = n / (gt_area[t] + seg_area[sid] - n)
-        best[t] = max(best[t], iou)
+        if iou > best[t]:
+            best[t], best_seg[t] = iou, sid
+        if n >= 0.2 * gt_area[t]:
+            parts[t] = parts.get(t, 0) + 1
     big = [t for t in range(1, count + 1) if gt_area[t] >= min_area]
     ious = [best[t] for t in big]
-    return len(big), sum(1 for v in ious if v >= 0.9), float(np.mean(ious)) if ious else 0.0
+    matched_by = {}
+    for t in big:
+        if best_seg[t]:
+            matched_by[best_seg[t]] = matched_by.get(best_seg[t], 0) + 1
+    return {"n": len(big), "iou90": sum(1 for v in ious if v >= 0.9), "iou75": sum(1 for v in ious if v >= 0.75),
+            "mean": float(np.mean(ious)) if ious else 0.0,
+            "merges": sum(1 for v in matched_by.values() if v >= 2),
+            "splits": sum(1 for t in big if parts.get(t, 0) >= 2)}
+
+
+def bordering_ink(part, outline, reach=17):
+    """Outline pixels within `reach` whose straight path to the nearest pixel of `part` is all ink."""
+    dist, (iy, ix) = ndimage.distance_transform_edt(~part, return_indices=True)
+    ys, xs = np.nonzero(outline & (dist <= reach))
+    ok = np.ones(len(ys), bool)
+    ty, tx = iy[ys, xs], ix[ys, xs]
+    steps = int(reach) + 1
+    for k in range(1, steps):
+        f = k / steps
+        sy = np.rint(ys + (ty - ys) * f).astype(int)
+        sx = np.rint(xs + (tx - xs) * f).astype(int)
+        ok &= outline[sy, sx] | part[sy, sx]
+    out = np.zeros_like(outline)
+    out[ys[ok], xs[ok]] = True
+    return out
+
+
+def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
+    """Per GT part: (success, ink kept share, fragment's page pixels)."""
+    results = []
+    page_label = np.bincount(gt[page], minlength=count + 1).argmax() if page.any() else -1
+    for t in range(1, count + 1):
+        part = gt == t
+        area = int(part.sum())
+        if area < click_area or t == page_label:
+            continue
+        inner = ndimage.distance_transform_edt(part)
+        y, x = np.unravel_index(int(np.argmax(inner)), inner.shape)
+        sel, frag = os.path.join(tmp, "sel.json"), os.path.join(tmp, "frag.png")
+        json.dump({"points": [[x + 0.5, y + 0.5]]}, open(sel, "w"))
+        if os.path.exists(frag):
+            os.remove(frag)
+        run = subprocess.run([celkit, "extract", png_path, "--select", sel, "-o", frag] + extra,
+                             capture_output=True, text=True)
+        ink = bordering_ink(part, ink_core)
+        if run.returncode != 0:
+            results.append((False, 0.0, 0, area))
+            continue
+        alpha = read_png(frag)[..., 3] >= 128
+        held = (alpha & part).sum() / area
+        page_px = int((alpha & page).sum())
+        kept = (alpha & ink).sum() / max(int(ink.sum()), 1)
+        results.append((held >= 0.5 and page_px <= 0.01 * area, float(kept), page_px, area))
+    return results
 
 
 def main():
@@ -277,10 +350,12 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description="score celkit segment against SVG ground truth")
     ap.add_argument("names", nargs="*", default=COLOURED)
-    ap.add_argument("--celkit", default=os.path.join(here, "..", "build", "dev", "tools", "celkit"))
+    ap.add_argument("--celkit", default=os.path.join(here, "..", "build", "release", "tools", "celkit"))
     ap.add_argument("--data", default=os.path.join(here, "..", "..", "shared", "data", "clipart"))
     ap.add_argument("--min-area", type=int, default=100)
     ap.add_argument("--ink-radius", type=int, default=8)
+    ap.add_argument("--clicks", action="store_true", help="also extract each part with one click")
+    ap.add_argument("--click-area", type=int, default=400, help="smallest part clicked (pixels)")
     ap.add_argument("--keep", help="folder to keep the ground-truth and label maps in (.npy)")
     a = ap.parse_args(argv)
     rows = []
@@ -288,25 +363,45 @@ def main():
         for name in a.names:
             png_path = os.path.join(a.data, name + ".png")
             png = read_png(png_path)
-            gt, count, outline = ground_truth(os.path.join(a.data, name + ".svg"), png, a.ink_radius, tmp)
+            gt, count, outline, page, ink_core = ground_truth(os.path.join(a.data, name + ".svg"), png, a.ink_radius, tmp)
             labels_path = os.path.join(tmp, name + ".labels.png")
             run = subprocess.run([a.celkit, "segment", png_path, "--labels", labels_path] + extra,
                                  check=True, capture_output=True, text=True)
             m = re.search(r"sigma ([0-9.]+), (\d+) regions", run.stdout)
             seg = read_png(labels_path)[..., 0].astype(np.int64)
-            n, matched, mean_iou = score(gt, count, outline, seg, a.min_area)
-            rows.append((name, n, matched, mean_iou, m.group(1) if m else "?", m.group(2) if m else "?"))
+            row = score(gt, count, outline, seg, a.min_area)
+            row.update(name=name, sigma=m.group(1) if m else "?", segs=m.group(2) if m else "?")
+            if a.clicks:
+                c = clicks(a.celkit, png_path, gt, count, ink_core, page, a.click_area, extra, tmp)
+                row.update(parts=len(c), ok=sum(1 for r in c if r[0]),
+                           ink=float(np.median([r[1] for r in c])) if c else 0.0,
+                           ink95=sum(1 for r in c if r[1] >= 0.95))
+            rows.append(row)
             if a.keep:
                 os.makedirs(a.keep, exist_ok=True)
                 np.save(os.path.join(a.keep, name + ".gt.npy"), gt)
                 np.save(os.path.join(a.keep, name + ".outline.npy"), outline)
                 np.save(os.path.join(a.keep, name + ".seg.npy"), seg)
-    print("%-30s %6s %8s %9s %6s %8s" % ("image", "GT>=%d" % a.min_area, "IoU>=.9", "mean IoU", "sigma", "segments"))
-    for name, n, matched, mean_iou, sigma, segs in rows:
-        print("%-30s %6d %8d %9.3f %6s %8s" % (name, n, matched, mean_iou, sigma, segs))
-    tot_n, tot_m = sum(r[1] for r in rows), sum(r[2] for r in rows)
-    mean_all = sum(r[3] * r[1] for r in rows) / max(tot_n, 1)
-    print("%-30s %6d %8d %9.3f" % ("total (mean weighted by GT)", tot_n, tot_m, mean_all))
+    head = "%-28s %6s %7s %8s %6s %6s %6s %6s %5s" % ("image", "GT>=%d" % a.min_area, "IoU.9", "IoU.75", "mean",
+                                                     "merges", "splits", "sigma", "segs")
+    if a.clicks:
+        head += " %6s %7s %10s %8s" % ("parts", "clicks", "ink kept", ">=95%")
+    print(head)
+    for r in rows:
+        line = "%-28s %6d %7d %8d %6.3f %6d %6d %6s %5s" % (r["name"], r["n"], r["iou90"], r["iou75"], r["mean"],
+                                                            r["merges"], r["splits"], r["sigma"], r["segs"])
+        if a.clicks:
+            line += " %6d %7d %10.3f %8d" % (r["parts"], r["ok"], r["ink"], r["ink95"])
+        print(line)
+    n = sum(r["n"] for r in rows)
+    mean_all = sum(r["mean"] * r["n"] for r in rows) / max(n, 1)
+    line = "%-28s %6d %7d %8d %6.3f %6d %6d" % ("total (mean weighted by GT)", n, sum(r["iou90"] for r in rows),
+                                                 sum(r["iou75"] for r in rows), mean_all,
+                                                 sum(r["merges"] for r in rows), sum(r["splits"] for r in rows))
+    if a.clicks:
+        line += " %19d %7d %10s %8d" % (sum(r["parts"] for r in rows), sum(r["ok"] for r in rows), "",
+                                        sum(r["ink95"] for r in rows))
+    print(line)
 
 
 if __name__ == "__main__":

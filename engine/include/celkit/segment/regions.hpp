@@ -24,10 +24,10 @@ DenseRegions label_regions(const ImageU8& outline, int min_area);
 // morphological opening by a disk of diameter max_width (the pixels some disk of that size inside the
 // ink covers). An ink-coloured region with less than a fifth of its pixels in the wide part is line
 // ink and joins the outline (a core's wide part is only where thick strokes cross); one with more stays
-// a region whole (a thin ring beside a pupil, a tip of hair, stay with their fill). So a stroke up to max_width wide is outline from edge to edge, a black area wider than
-// any stroke (hair, a shoe, a penguin's body) stays a region, and ink dots no wider than a stroke are
-// outline, as in line art (a junction of thick strokes, wider than either, is a small part of their
-// core). A dark fill beside a stroke that is not ink-coloured (dark brown) is not part of the ink.
+// a region whole (a thin ring beside a pupil, a tip of hair, stay with their fill). So a stroke up to
+// max_width wide is outline from edge to edge, a black area wider than any stroke (hair, a shoe, a
+// penguin's body) stays a region, and ink dots no wider than a stroke are outline, as in line art.
+// A dark fill beside a stroke that is not ink-coloured (dark brown) is not part of the ink.
 // Distances are 3-4 chamfer distances on the dense grid (within 8% of Euclidean). Returns the number
 // of regions merged; their ids stay unused (downsample_regions renumbers).
 struct StrokeCoreParams {
