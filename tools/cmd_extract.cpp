@@ -93,8 +93,8 @@ Command add_extract_command(CLI::App& app)
         "Selection (SEL.json): {\"points\": [[x, y], ...]} picks the regions under the points;\n"
         "{\"scribbles\": [[[x, y], ...], ...]} the regions the strokes cross; {\"curve\": [[x, y], ...],\n"
         "\"closed\": true} the regions mostly inside a (sloppy) closed curve, or with \"closed\": false the\n"
-        "regions it crosses. Background regions are never selected. The outline around the selection comes\n"
-        "along at its full thickness (two distance fields; the backend runs them).");
+        "regions it crosses. Background regions are selected only with \"force\": true. The outline around\n"
+        "the selection comes along at its local thickness (two distance fields; the backend runs them).");
     return {cmd, [o] { return run_extract(*o); }};
 }
 

@@ -73,8 +73,9 @@ Command add_segment_command(CLI::App& app)
     o->backend.add_option(*cmd);
     cmd->footer(
         "Outlines: the negative LoG response at 4x resolution, grown from the darkest pixels and\n"
-        "authenticated on the sharpened image. Regions: the 4-connected areas between outlines. Large or\n"
-        "textured regions are background. Equal colours get one palette colour (mean shift in CIELab).\n"
+        "authenticated on the sharpened image; the dark core of a stroke up to 16 px wide is outline too.\n"
+        "Regions: the 4-connected areas between outlines. Textured regions, the paper and large regions\n"
+        "touching the image border are background. Equal colours get one palette colour (mean shift in CIELab).\n"
         "The backend runs the LoG passes; fills, labelling and clustering run on the CPU.");
     return {cmd, [o] { return run_segment(*o); }};
 }

@@ -17,7 +17,7 @@ void SegmentChoice::add_options(CLI::App& command, bool offer_supersample)
     command.add_option("--bandwidth", bandwidth, "mean-shift bandwidth in CIELab units (delta E)")
         ->check(CLI::Range(0.1f, 200.0f))
         ->capture_default_str();
-    command.add_option("--background-area", background_area, "regions above this fraction of the image are background")
+    command.add_option("--background-area", background_area, "regions above this fraction of the image that touch its border are background")
         ->check(CLI::Range(0.0f, 1.0f))
         ->capture_default_str();
     command.add_option("--foreground", foreground, "region ids forced to foreground")->delimiter(',');
