@@ -73,6 +73,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/segment/outline_inputs_gpu.cpp
   src/segment/outline_fill.cpp
   src/segment/regions.cpp
+  src/segment/colour_split.cpp
   src/segment/colour.cpp
   src/segment/classify.cpp
   src/segment/segment.cpp

@@ -30,6 +30,7 @@ add_executable(celkit_tests
   test_segment_cli.cpp
   test_extract.cpp
   test_strokes.cpp
+  test_colour_split.cpp
   test_morph.cpp
   test_compose.cpp
 )

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/segment/colour_split.hpp"
 #include "celkit/segment/regions.hpp"
 #include "celkit/segment/segment.hpp"
 
@@ -67,12 +68,15 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
         trim_outlines(dense, inputs.intensity, ink[ink.size() / 4], reach);
     }
     Regions regions = downsample_regions(std::move(dense), params.supersample);
+    clock.lap("labelling, trimming");
+    const ImageF lab = to_lab(image);
+    split_colour_regions(regions, lab, params.supersample, params.colour_split);
     if (regions.count > 65535)
         throw InvalidArgument("segmentation found " + std::to_string(regions.count) +
                               " regions, more than a 16-bit label map holds");
-    clock.lap("labelling, trimming");
+    clock.lap("colour splitting");
     const std::vector<RegionStats> stats =
-        region_stats(regions.labels, regions.count, to_lab(image), params.classify.homogeneity);
+        region_stats(regions.labels, regions.count, lab, params.classify.homogeneity);
     std::vector<Lab> points(stats.size());
     std::vector<float> weights(stats.size());
     for (std::size_t i = 0; i < stats.size(); ++i) {

@@ -12,6 +12,7 @@
 #include "celkit/ops/backend.hpp"
 #include "celkit/segment/classify.hpp"
 #include "celkit/segment/colour.hpp"
+#include "celkit/segment/colour_split.hpp"
 #include "celkit/segment/outline.hpp"
 #include "celkit/segment/regions.hpp"
 
@@ -25,6 +26,7 @@ struct SegmentParams {
     OutlineParams outline;
     int min_region_area = 0;  // dense pixels; 0 = supersample^2 (one input pixel)
     StrokeCoreParams strokes;  // the dark cores of thick strokes join the outline
+    ColourSplitParams colour_split;  // regions split along colour steps without a line
     ClassifyParams classify;
     MeanShiftParams colour;
 };
