@@ -78,6 +78,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/segment/classify.cpp
   src/segment/segment.cpp
   src/segment/select.cpp
+  src/segment/cut.cpp
   src/segment/extract.cpp
   src/compose/scribbles.cpp
   src/compose/composition.cpp

@@ -16,6 +16,7 @@
 
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
+#include "celkit/segment/cut.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
 #include "cli_test_util.hpp"
@@ -232,6 +233,54 @@ TEST(Select, ForceTakesBackgroundRegions)
     EXPECT_EQ(segment::select_regions(c.seg, sel).size(), 2u);
     EXPECT_EQ(segment::parse_selection(R"({"points": [[5, 5]], "force": true})").force, true);
     EXPECT_EQ(segment::parse_selection(R"({"points": [[5, 5]]})").force, false);
+}
+
+// Segmentation scribbles: a cut across the body splits it in two where the user wants; the selection
+// then picks one half, and its fragment stops at the cut. Cuts far outside the image cost nothing.
+TEST(Select, CutsSplitTheRegionsTheyCross)
+{
+    const Cartoon& c = cartoon();
+    const float x = 0.40f * 320.0f;  // the body's middle, between the eyes
+    const std::vector<std::vector<segment::SelectionPoint>> cut{{{x, 30.0f}, {x, 175.0f}}};
+    segment::Selection left, right;
+    left.points = {{100.0f, 140.0f}};
+    right.points = {{156.0f, 140.0f}};
+    EXPECT_EQ(segment::select_regions(c.seg, left), segment::select_regions(c.seg, right));
+    const segment::Segmentation s = segment::apply_cuts(c.seg, cut);
+    EXPECT_EQ(s.regions.size(), c.seg.regions.size() + 1);
+    const std::vector<int> a = segment::select_regions(s, left), b = segment::select_regions(s, right);
+    ASSERT_EQ(a.size(), 1u);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_NE(a[0], b[0]);
+    // Both halves keep the body's class and colour, and their areas add up to the body's less the cut.
+    const segment::Region& body = c.seg.regions[segment::select_regions(c.seg, left)[0] - 1];
+    const segment::Region &ra = s.regions[a[0] - 1], &rb = s.regions[b[0] - 1];
+    EXPECT_EQ(ra.colour, body.colour);
+    EXPECT_EQ(rb.region_class, body.region_class);
+    EXPECT_NEAR(ra.area + rb.area, body.area, 0.01 * body.area + 160);
+    const segment::Fragment f = segment::extract_fragment(s, a, ops::Exec::cpu());
+    const int ss = s.supersample;
+    EXPECT_EQ(f.dense_mask.at(100 * ss, 140 * ss), 1);
+    EXPECT_EQ(f.dense_mask.at(156 * ss, 140 * ss), 0);
+    for (int y = 60 * ss; y < 150 * ss; ++y)
+        for (int u = static_cast<int>(x * ss) + 2; u < static_cast<int>(x * ss) + 40; ++u)
+            if (s.dense_labels.at(u, y) == b[0]) {
+                ASSERT_EQ(f.dense_mask.at(u, y), 0) << u << "," << y;
+            }
+    // Far-off and empty cuts.
+    const segment::Segmentation far = segment::apply_cuts(c.seg, {{{-1e30f, 5.0f}, {3e38f, 5.0f}}, {{1e9f, 1e9f}, {2e9f, 1e9f}}});
+    EXPECT_GE(far.regions.size(), c.seg.regions.size());
+    EXPECT_EQ(segment::apply_cuts(c.seg, {}).regions.size(), c.seg.regions.size());
+    // The file form.
+    const segment::Selection parsed = segment::parse_selection(R"({"points": [[1, 2]], "cuts": [[[1, 2], [3, 4]]]})");
+    ASSERT_EQ(parsed.cuts.size(), 1u);
+    EXPECT_EQ(parsed.cuts[0].size(), 2u);
+    try {
+        segment::parse_selection(R"({"points": [[1, 2]], "cuts": [[[1, 2]]]})");
+        ADD_FAILURE() << "a one-point cut was accepted";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("cuts[0]"), std::string::npos) << e.what();
+    }
 }
 
 TEST(Extract, FragmentKeepsTheWholeOutlineAndNoNeighbourFill)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/segment/cut.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
 #include "commands.hpp"
@@ -35,7 +36,7 @@ int run_extract(const ExtractOptions& o)
     const BackendUse use = o.backend.resolve("extract", context);
     const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
-    const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
+    const segment::Segmentation s = segment::apply_cuts(o.segmentation.run(in.pixels, o.input, exec), selection.cuts);
     std::vector<int> ids;
     try {
         ids = segment::select_regions(s, selection);
@@ -93,8 +94,9 @@ Command add_extract_command(CLI::App& app)
         "Selection (SEL.json): {\"points\": [[x, y], ...]} picks the regions under the points;\n"
         "{\"scribbles\": [[[x, y], ...], ...]} the regions the strokes cross; {\"curve\": [[x, y], ...],\n"
         "\"closed\": true} the regions mostly inside a (sloppy) closed curve, or with \"closed\": false the\n"
-        "regions it crosses. Background regions are selected only with \"force\": true. The outline around\n"
-        "the selection comes along at its local thickness (two distance fields; the backend runs them).");
+        "regions it crosses; \"cuts\": [[[x, y], ...], ...] cut the regions they cross first. Background regions\n"
+        "are selected only with \"force\": true. The outline around the selection comes along at its local\n"
+        "thickness (two distance fields; the backend runs them).");
     return {cmd, [o] { return run_extract(*o); }};
 }
 

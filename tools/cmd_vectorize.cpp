@@ -8,6 +8,7 @@
 #include <string>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/segment/cut.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
 #include "celkit/vector/quality.hpp"
@@ -42,7 +43,7 @@ int run_vectorize(const VectorizeOptions& o)
     const BackendUse use = o.backend.resolve("vectorize", context);
     const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
-    const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
+    const segment::Segmentation s = segment::apply_cuts(o.segmentation.run(in.pixels, o.input, exec), selection.cuts);
     const double segment_ms = ms_since(start);
 
     vector::VectorParams params;

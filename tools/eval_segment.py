@@ -260,7 +260,19 @@ def ground_truth(svg_path, png, ink_radius, tmp):
     ink_core = stroke | thin_ink
     outline = dilate(ink_core, 1)
     labels, count = components(regions, ~outline)
+    # The page: nothing drawn, or GT regions on the image border in the border's commonest colour (an
+    # SVG may paint its page as a white shape).
     page = (rgba[..., 3] < 128) & ~outline
+    colour = png[..., :3].astype(np.int64)
+    key = (colour[..., 0] << 16) | (colour[..., 1] << 8) | colour[..., 2]
+    border = np.concatenate([key[0], key[-1], key[:, 0], key[:, -1]])
+    paper = np.bincount(border).argmax()
+    paper_rgb = np.array([paper >> 16, (paper >> 8) & 255, paper & 255])
+    edge_ids = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    for t in edge_ids[edge_ids > 0]:
+        m = labels == t
+        if np.abs(np.median(colour[m], axis=0) - paper_rgb).max() <= 10:
+            page |= m
     return labels, count, outline, page, ink_core
 
 
@@ -315,11 +327,10 @@ def bordering_ink(part, outline, reach=17):
 def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
     """Per GT part: (success, ink kept share, fragment's page pixels)."""
     results = []
-    page_label = np.bincount(gt[page], minlength=count + 1).argmax() if page.any() else -1
     for t in range(1, count + 1):
         part = gt == t
         area = int(part.sum())
-        if area < click_area or t == page_label:
+        if area < click_area or (part & page).sum() > 0.5 * area:
             continue
         inner = ndimage.distance_transform_edt(part)
         y, x = np.unravel_index(int(np.argmax(inner)), inner.shape)

@@ -6,11 +6,13 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/gpu/gpu_image.hpp"
 #include "celkit/gpu/recorder.hpp"
+#include "celkit/segment/cut.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/vector/svg.hpp"
 #include "celkit/vector/vectorize.hpp"
@@ -231,15 +233,19 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
             result.sources.push_back(spec.source);
         }
         const Source& src = *sources[it->second];
+        // The selection's cuts split regions of this fragment's copy of the segmentation only.
+        std::optional<segment::Segmentation> cut;
+        if (!spec.select.cuts.empty()) cut = segment::apply_cuts(src.seg, spec.select.cuts);
+        const segment::Segmentation& seg = cut ? *cut : src.seg;
         PlacedFragment placed;
         placed.source_index = it->second;
         try {
-            placed.regions = segment::select_regions(src.seg, spec.select);
+            placed.regions = segment::select_regions(seg, spec.select);
         } catch (const InvalidArgument& e) {
             throw InvalidArgument(key_path(path, "select") + ": " + e.what());
         }
-        const segment::Fragment f = segment::extract_fragment(src.seg, placed.regions, exec);
-        const int ss = src.seg.supersample;
+        const segment::Fragment f = segment::extract_fragment(seg, placed.regions, exec);
+        const int ss = seg.supersample;
         int bx0 = src.image.width(), by0 = src.image.height(), bx1 = 0, by1 = 0;
         for (int y = 0; y < f.dense_mask.height(); ++y)
             for (int x = 0; x < f.dense_mask.width(); ++x)
@@ -259,7 +265,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
         } else {
             local.affine[2] -= placed.bounds[0], local.affine[5] -= placed.bounds[1];
         }
-        const ImageF crop = premultiplied_crop(segment::fragment_image(src.image, src.seg, f, ss), ss, placed.bounds);
+        const ImageF crop = premultiplied_crop(segment::fragment_image(src.image, seg, f, ss), ss, placed.bounds);
         if (rec) {
             auto& image = rec->transient<gpu::GpuImage>(*exec.context, crop.width(), crop.height(), 4);
             gpu::upload(*rec, image, crop);
@@ -273,7 +279,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
             vp.regions = placed.regions;
             vp.fragment_mask = &f.dense_mask;
             vp.outline_colour = src.outline_colour;
-            vectors.push_back(vector::vectorize(src.seg, vp));
+            vectors.push_back(vector::vectorize(seg, vp));
             warp_vectors(vectors.back(), placed.warp, params.morph, c.width, c.height);
         }
         result.fragments.push_back(std::move(placed));

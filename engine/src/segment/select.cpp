@@ -14,7 +14,7 @@ using namespace json_read;
 
 Selection selection_from_json(const json& j, const std::string& path)
 {
-    object_at(j, path, {"points", "scribbles", "curve", "closed", "force"});
+    object_at(j, path, {"points", "scribbles", "curve", "closed", "force", "cuts"});
     Selection sel;
     if (j.contains("points")) sel.points = pairs_at(j["points"], key_path(path, "points"), 1);
     if (j.contains("scribbles")) {
@@ -27,6 +27,11 @@ Selection selection_from_json(const json& j, const std::string& path)
     if (j.contains("closed")) {
         if (!j.contains("curve")) fail(key_path(path, "closed"), "only applies to a \"curve\"");
         sel.closed = bool_at(j["closed"], key_path(path, "closed"));
+    }
+    if (j.contains("cuts")) {
+        const std::string cpath = key_path(path, "cuts");
+        const json& cuts = array_at(j["cuts"], cpath, false);
+        for (std::size_t i = 0; i < cuts.size(); ++i) sel.cuts.push_back(pairs_at(cuts[i], index_path(cpath, i), 2));
     }
     if (j.contains("force")) sel.force = bool_at(j["force"], key_path(path, "force"));
     if (sel.points.empty() && sel.scribbles.empty() && sel.curve.empty())

@@ -82,7 +82,7 @@ struct ComposeParams {
 
 // What became of each fragment.
 struct PlacedFragment {
-    std::vector<int> regions;          // selected region ids of its source
+    std::vector<int> regions;          // selected region ids of its source (after its selection's cuts)
     std::array<float, 4> bounds{};     // source bounding box x0, y0, x1, y1 (pixels, exclusive max)
     ops::InverseWarp warp;             // canvas -> source
     std::size_t source_index = 0;      // into ComposeResult::sources

@@ -35,11 +35,13 @@ struct Selection {
     std::vector<SelectionPoint> curve;  // none or >= 2 points
     bool closed = false;
     bool force = false;  // take the regions hit whatever their class (background included)
+    std::vector<std::vector<SelectionPoint>> cuts;  // segmentation scribbles, >= 2 points each (segment/cut.hpp)
 };
 
 // Selection files (JSON): an object with any of
 //   "points": [[x, y], ...], "scribbles": [[[x, y], ...], ...], "curve": [[x, y], ...], "closed": bool,
-//   "force": bool (take background regions too)
+//   "force": bool (take background regions too), "cuts": [[[x, y], ...], ...] (strokes that cut the
+//   regions they cross before the selection applies, segment/cut.hpp)
 // and at least one point in all. Unknown keys, "closed" without "curve" and malformed values are
 // errors naming the JSON path (core/json_read.hpp); load_selection prefixes the file name.
 Selection parse_selection(std::string_view json_text);
