@@ -27,7 +27,8 @@
 # A click succeeds when the command succeeds, the fragment holds at least half of the part and no
 # more page pixels than 1% of the part. Ink kept: of the part's bordering ink (GT ink pixels, before
 # the one-pixel growth, within 17 px whose straight path to the nearest pixel of the part runs
-# through ink only: the whole line across, at any width), the share inside the fragment (alpha >=
+# through ink only and is no longer than the widest ink along it: the whole line across, at any
+# width, without the lines that branch off at a junction), the share inside the fragment (alpha >=
 # 0.5); the table gives the median over the parts and how many keep >= 95%.
 import argparse
 import json
@@ -308,10 +309,15 @@ def score(gt, count, outline, seg, min_area):
 
 
 def bordering_ink(part, outline, reach=17):
-    """Outline pixels within `reach` whose straight path to the nearest pixel of `part` is all ink."""
+    """Outline pixels across the line from `part`: within `reach`, with a straight path to the nearest
+    pixel of the part that runs through ink only and is no longer than the widest ink along it (twice
+    the largest distance to non-ink, plus a pixel): the whole line across at any width, not the lines
+    that branch off it at a junction."""
     dist, (iy, ix) = ndimage.distance_transform_edt(~part, return_indices=True)
+    depth = ndimage.distance_transform_edt(outline)
     ys, xs = np.nonzero(outline & (dist <= reach))
     ok = np.ones(len(ys), bool)
+    widest = depth[ys, xs].copy()
     ty, tx = iy[ys, xs], ix[ys, xs]
     steps = int(reach) + 1
     for k in range(1, steps):
@@ -319,6 +325,8 @@ def bordering_ink(part, outline, reach=17):
         sy = np.rint(ys + (ty - ys) * f).astype(int)
         sx = np.rint(xs + (tx - xs) * f).astype(int)
         ok &= outline[sy, sx] | part[sy, sx]
+        widest = np.maximum(widest, depth[sy, sx])
+    ok &= dist[ys, xs] <= 2 * widest + 1
     out = np.zeros_like(outline)
     out[ys[ok], xs[ok]] = True
     return out
