@@ -50,6 +50,13 @@ endif()
 target_compile_definitions(celkit_tests PRIVATE CELKIT_CLI_PATH="$<TARGET_FILE:celkit_cli>"
                                                CELKIT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
                                                CELKIT_MAKE_SAMPLE_PATH="$<TARGET_FILE:celkit_make_sample>")
+# The SVG seam test renders celkit's SVG with librsvg (Debian librsvg2-bin, installed by tools/setup.sh).
+find_program(CELKIT_RSVG_CONVERT rsvg-convert)
+if(CELKIT_RSVG_CONVERT)
+  target_compile_definitions(celkit_tests PRIVATE CELKIT_RSVG_CONVERT="${CELKIT_RSVG_CONVERT}")
+else()
+  message(STATUS "rsvg-convert not found: VectorCli.SvgRendersWithoutSeams is not built (Debian librsvg2-bin)")
+endif()
 # Test code mixes integer pixel coordinates into float formulas on purpose.
 target_compile_options(celkit_tests PRIVATE -Wno-conversion -Wno-float-conversion)
 gtest_discover_tests(celkit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CELKIT_TEST_VALIDATION=1")

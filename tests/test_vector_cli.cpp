@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +57,38 @@ TEST(VectorCli, WritesSvgWithStatsAndFragments)
     EXPECT_EQ(r.coverage.at(2, 2), 0.0f);  // the paper is not part of the fragment
     fs::remove_all(dir);
 }
+
+#ifdef CELKIT_RSVG_CONVERT
+// Rendered by librsvg at 1:1, the SVG of the bundled cartoon covers every pixel opaquely: abutting
+// anti-aliased edges leave no partly transparent seam (before the underlay: 16k pixels, alpha down to
+// 0.7). A renderer's rounding may leave a pixel at 254/255 where three shapes meet.
+TEST(VectorCli, SvgRendersWithoutSeams)
+{
+    const fs::path dir = fresh_dir("celkit_vector_seams");
+    const std::string svg = (dir / "b.svg").string(), png = (dir / "b.png").string();
+    ASSERT_EQ(std::system((std::string(CELKIT_CLI_PATH) + " vectorize --backend cpu " + CELKIT_ASSETS_DIR +
+                           "/clipart/beethoveo_ganson.png -o " + svg + " > /dev/null")
+                              .c_str()),
+              0);
+    ASSERT_EQ(std::system((std::string(CELKIT_RSVG_CONVERT) + " " + svg + " -o " + png).c_str()), 0);
+    const ImageF r = io::read_image(png).pixels;
+    ASSERT_EQ(r.width(), 587);
+    ASSERT_EQ(r.height(), 576);
+    long partial = 0;
+    float lowest = 1.0f;
+    if (r.channels() == 4)
+        for (int y = 0; y < r.height(); ++y)
+            for (int x = 0; x < r.width(); ++x) {
+                const float a = r.at(x, y, 3);
+                partial += a < 1.0f;
+                lowest = std::min(lowest, a);
+            }
+    EXPECT_LE(partial, 3);
+    EXPECT_GE(lowest, 0.99f);
+    std::printf("rsvg-convert: %ld partly transparent pixels, lowest alpha %.4f\n", partial, lowest);
+    fs::remove_all(dir);
+}
+#endif
 
 TEST(VectorCli, BadInputFailsWithOneLineAndNoFile)
 {

@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev
   libimgui-dev xvfb xauth
   libpotrace-dev
+  # librsvg's rsvg-convert: the reference renderer of the SVG seam test (optional in CMake)
+  librsvg2-bin
   # yardstick of `celkit bench distance` and `bench filters` (optional in CMake; 9 packages, ~35 MB, and
   # CI then builds the OpenCV code paths of the benches)
   libopencv-imgproc-dev

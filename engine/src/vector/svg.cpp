@@ -39,23 +39,38 @@ std::string hex(const std::array<float, 3>& c)
 std::string svg_header(int width, int height)
 {
     std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + std::to_string(width) +
+    out += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\" width=\"" + std::to_string(width) +
            "\" height=\"" + std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(width) + " " +
            std::to_string(height) + "\">\n";
     return out;
 }
 
-// The layers of one image; ids are prefixed (a composition holds several images).
+std::string shape_id(const Shape& shape, const std::string& prefix, int outline_index)
+{
+    return prefix + (shape.region > 0 ? "region-" + std::to_string(shape.region) : "outline-" + std::to_string(outline_index));
+}
+
+// The layers of one image; ids are prefixed (a composition holds several images). Under them, an
+// underlay draws every shape again with a 2 px stroke of its colour, in the same order: each pixel on a seam between two
+// anti-aliased edges is then covered whole by a shape beneath, so the drawing has no partly
+// transparent seam (renderers composite abutting edges, which leaves up to 30% of the background
+// showing through); the shapes above keep the exact edges.
 void append_layers(std::string& out, const VectorImage& v, const std::string& prefix)
 {
+    out += "<g id=\"" + prefix + "underlay\" stroke-width=\"2\" stroke-linejoin=\"round\">\n";
+    int underlay_index = 0;
+    for (Layer layer : {Layer::background, Layer::foreground, Layer::outline})
+        for (const Shape& shape : v.shapes)
+            if (shape.layer == layer)
+                out += "<use xlink:href=\"#" + shape_id(shape, prefix, shape.region > 0 ? 0 : ++underlay_index) +
+                       "\" stroke=\"" + hex(shape.colour) + "\"/>\n";
+    out += "</g>\n";
     for (Layer layer : {Layer::background, Layer::foreground, Layer::outline}) {
         out += "<g id=\"" + prefix + layer_name(layer) + "\">\n";
         int outline_index = 0;
         for (const Shape& shape : v.shapes) {
             if (shape.layer != layer) continue;
-            out += "<path id=\"" + prefix;
-            out += shape.region > 0 ? "region-" + std::to_string(shape.region)
-                                    : "outline-" + std::to_string(++outline_index);
+            out += "<path id=\"" + shape_id(shape, prefix, shape.region > 0 ? 0 : ++outline_index);
             out += "\" fill=\"" + hex(shape.colour) + "\" fill-rule=\"evenodd\" d=\"";
             bool first_subpath = true;
             for (const std::vector<Bezier>& sub : subpaths(v, shape)) {
