@@ -235,6 +235,33 @@ TEST(Select, ForceTakesBackgroundRegions)
     EXPECT_EQ(segment::parse_selection(R"({"points": [[5, 5]]})").force, false);
 }
 
+// Coordinates far outside the image (up to the float range) are refused (points) or clipped
+// (scribbles, curves), never turned into an index: they crashed before.
+TEST(Select, HugeCoordinatesAreRefusedOrClipped)
+{
+    const Cartoon& c = cartoon();
+    segment::Selection point;
+    point.points = {{1e9f, 10.0f}};
+    EXPECT_THROW(segment::select_regions(c.seg, point), InvalidArgument);
+    point.points = {{3e38f, 3e38f}};
+    EXPECT_THROW(segment::select_regions(c.seg, point), InvalidArgument);
+    segment::Selection away;
+    away.scribbles = {{{1e9f, 1e9f}, {2e9f, 1e9f}}};
+    EXPECT_THROW(segment::select_regions(c.seg, away), InvalidArgument);
+    // From the body to the edge of the float range: the regions it crosses inside the image.
+    segment::Selection into;
+    into.scribbles = {{{128.0f, 140.0f}, {3e38f, 140.0f}}};
+    const std::vector<int> crossed = segment::select_regions(c.seg, into);
+    EXPECT_GE(crossed.size(), 2u);
+    // A closed curve around everything at +-3e38: every foreground region is inside.
+    segment::Selection all;
+    all.curve = {{-3e38f, -3e38f}, {3e38f, -3e38f}, {3e38f, 3e38f}, {-3e38f, 3e38f}};
+    all.closed = true;
+    std::size_t foreground = 0;
+    for (const segment::Region& r : c.seg.regions) foreground += r.region_class == segment::RegionClass::foreground;
+    EXPECT_EQ(segment::select_regions(c.seg, all).size(), foreground);
+}
+
 // Segmentation scribbles: a cut across the body splits it in two where the user wants; the selection
 // then picks one half, and its fragment stops at the cut. Cuts far outside the image cost nothing.
 TEST(Select, CutsSplitTheRegionsTheyCross)

@@ -8,6 +8,7 @@
 
 #include "celkit/core/error.hpp"
 #include "celkit/segment/regions.hpp"
+#include "segment/clip_segment.hpp"
 
 namespace celkit::segment {
 
@@ -24,24 +25,10 @@ Segmentation apply_cuts(Segmentation s, const std::vector<std::vector<SelectionP
         for (std::size_t i = 0; i + 1 < cut.size(); ++i) {
             const double x0 = double(cut[i][0]) * ss, y0 = double(cut[i][1]) * ss, x1 = double(cut[i + 1][0]) * ss,
                          y1 = double(cut[i + 1][1]) * ss;
-            // Clipped to the grid's box first (Liang-Barsky), so far-off coordinates cost no steps.
+            // Clipped to the grid's box first, so far-off coordinates cost no steps.
             double t0 = 0.0, t1 = 1.0;
+            if (!clip_segment(x0, y0, x1, y1, w, h, t0, t1)) continue;
             const double dx = x1 - x0, dy = y1 - y0;
-            if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
-            bool inside = true;
-            auto clip = [&](double p, double q) {
-                if (p == 0.0) {
-                    inside = inside && q >= 0.0;
-                    return;
-                }
-                const double r = q / p;
-                if (p < 0.0)
-                    t0 = std::max(t0, r);
-                else
-                    t1 = std::min(t1, r);
-            };
-            clip(-dx, x0), clip(dx, w - x0), clip(-dy, y0), clip(dy, h - y0);
-            if (!inside || t0 > t1) continue;
             const double len = std::hypot(dx, dy) * (t1 - t0);
             const auto steps = static_cast<long long>(std::ceil(2.0 * len));
             for (long long k = 0; k <= steps; ++k) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "celkit/core/error.hpp"
+#include "segment/clip_segment.hpp"
 #include "segment/selection_json.hpp"
 
 namespace celkit::segment {
@@ -66,8 +67,10 @@ public:
 
     void point(const SelectionPoint& p, const std::string& path)
     {
-        const int x = static_cast<int>(std::floor(p[0] * ss_)), y = static_cast<int>(std::floor(p[1] * ss_));
-        if (!(p[0] >= 0.0f && p[1] >= 0.0f && x < w_ && y < h_)) outside(p, path);
+        // Range first, in floating point: a huge coordinate must not reach an int conversion.
+        const double fx = double(p[0]) * ss_, fy = double(p[1]) * ss_;
+        if (!(fx >= 0.0 && fy >= 0.0 && fx < w_ && fy < h_)) outside(p, path);
+        const int x = static_cast<int>(fx), y = static_cast<int>(fy);
         if (const int l = labels_.at(x, y); l > 0) {
             hit_[l] = 1;
             return;
@@ -106,20 +109,20 @@ public:
     void polyline(const std::vector<SelectionPoint>& pts, bool closed, std::vector<std::uint8_t>& hit)
     {
         const std::size_t n = pts.size();
-        auto sample = [&](float x, float y) {
-            const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
-            if (x >= 0.0f && y >= 0.0f && ix < w_ && iy < h_) hit[labels_.at(ix, iy)] = 1;
+        auto sample = [&](double x, double y) {
+            if (x >= 0.0 && y >= 0.0 && x < w_ && y < h_) hit[labels_.at(static_cast<int>(x), static_cast<int>(y))] = 1;
         };
-        if (n == 1) sample(pts[0][0] * ss_, pts[0][1] * ss_);
+        if (n == 1) sample(double(pts[0][0]) * ss_, double(pts[0][1]) * ss_);
         for (std::size_t i = 0; i + 1 < n + (closed ? 1 : 0); ++i) {
             const SelectionPoint& a = pts[i];
             const SelectionPoint& b = pts[(i + 1) % n];
-            const float ax = a[0] * ss_, ay = a[1] * ss_, bx = b[0] * ss_, by = b[1] * ss_;
-            // Steps of half a dense pixel; clamped so a wild coordinate cannot make it run forever.
-            const float len = std::hypot(bx - ax, by - ay);
-            const int steps = static_cast<int>(std::min(std::ceil(len * 2.0f), 4.0f * float(w_ + h_))) + 1;
-            for (int k = 0; k <= steps; ++k) {
-                const float t = static_cast<float>(k) / static_cast<float>(steps);
+            const double ax = double(a[0]) * ss_, ay = double(a[1]) * ss_, bx = double(b[0]) * ss_, by = double(b[1]) * ss_;
+            // The part inside the grid, in steps of half a dense pixel (far-off coordinates cost nothing).
+            double t0 = 0.0, t1 = 1.0;
+            if (!clip_segment(ax, ay, bx, by, w_, h_, t0, t1)) continue;
+            const auto steps = static_cast<long long>(std::ceil(2.0 * std::hypot(bx - ax, by - ay) * (t1 - t0))) + 1;
+            for (long long k = 0; k <= steps; ++k) {
+                const double t = t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(steps);
                 sample(ax + (bx - ax) * t, ay + (by - ay) * t);
             }
         }
@@ -131,24 +134,26 @@ public:
     {
         std::vector<std::int64_t> inside(hit_.size(), 0), area(hit_.size(), 0);
         for (const std::int32_t l : labels_.data()) ++area[l];
-        // Non-zero winding scanline fill at dense pixel centres.
+        // Non-zero winding scanline fill at dense pixel centres, in double precision: coordinates up to
+        // the float range stay finite, and are clamped before any int conversion.
         const std::size_t n = pts.size();
-        float y_lo = std::numeric_limits<float>::max(), y_hi = std::numeric_limits<float>::lowest();
+        double y_lo = std::numeric_limits<double>::max(), y_hi = std::numeric_limits<double>::lowest();
         for (const auto& p : pts) {
-            y_lo = std::min(y_lo, p[1] * ss_);
-            y_hi = std::max(y_hi, p[1] * ss_);
+            y_lo = std::min(y_lo, double(p[1]) * ss_);
+            y_hi = std::max(y_hi, double(p[1]) * ss_);
         }
-        const int row0 = std::max(0, static_cast<int>(std::floor(y_lo)));
-        const int row1 = std::min(h_ - 1, static_cast<int>(std::ceil(y_hi)));
-        std::vector<std::pair<float, int>> crossings;
+        const int row0 = static_cast<int>(std::clamp(std::floor(y_lo), 0.0, static_cast<double>(h_)));
+        const int row1 = static_cast<int>(std::clamp(std::ceil(y_hi), -1.0, static_cast<double>(h_ - 1)));
+        auto column = [&](double x) { return static_cast<int>(std::clamp(std::ceil(x - 0.5), 0.0, static_cast<double>(w_))); };
+        std::vector<std::pair<double, int>> crossings;
         for (int y = row0; y <= row1; ++y) {
-            const float yc = static_cast<float>(y) + 0.5f;
+            const double yc = static_cast<double>(y) + 0.5;
             crossings.clear();
             for (std::size_t i = 0; i < n; ++i) {
-                const float ax = pts[i][0] * ss_, ay = pts[i][1] * ss_;
-                const float bx = pts[(i + 1) % n][0] * ss_, by = pts[(i + 1) % n][1] * ss_;
+                const double ax = double(pts[i][0]) * ss_, ay = double(pts[i][1]) * ss_;
+                const double bx = double(pts[(i + 1) % n][0]) * ss_, by = double(pts[(i + 1) % n][1]) * ss_;
                 if ((ay <= yc) == (by <= yc)) continue;
-                const float x = ax + (yc - ay) / (by - ay) * (bx - ax);
+                const double x = ax + (yc - ay) / (by - ay) * (bx - ax);
                 crossings.push_back({x, by > ay ? 1 : -1});
             }
             std::sort(crossings.begin(), crossings.end());
@@ -157,8 +162,7 @@ public:
                 winding += crossings[c].second;
                 if (winding == 0) continue;
                 // Pixels whose centre lies in [crossings[c], crossings[c + 1]).
-                const int x0 = std::max(0, static_cast<int>(std::ceil(crossings[c].first - 0.5f)));
-                const int x1 = std::min(w_, static_cast<int>(std::ceil(crossings[c + 1].first - 0.5f)));
+                const int x0 = column(crossings[c].first), x1 = column(crossings[c + 1].first);
                 for (int x = x0; x < x1; ++x) ++inside[labels_.at(x, y)];
             }
         }
