@@ -24,12 +24,12 @@
 # (segments that are the best match of two or more GT regions) and splits (GT regions whose pixels
 # fall >= 20% each into two or more segments); and with --clicks, per GT part of at least --click-area
 # pixels that is not the page: a one-point selection at its most interior pixel, `celkit extract`ed.
-# A click succeeds when the command succeeds, the fragment holds at least half of the part and no
-# more page pixels than 1% of the part. Ink kept: of the part's bordering ink (GT ink pixels, before
-# the one-pixel growth, within 17 px whose straight path to the nearest pixel of the part runs
-# through ink only and is no longer than the widest ink along it: the whole line across, at any
-# width, without the lines that branch off at a junction), the share inside the fragment (alpha >=
-# 0.5); the table gives the median over the parts and how many keep >= 95%.
+# A click succeeds when the command succeeds, the fragment holds at least half of the part and no more
+# page pixels than 1% of the part beyond a 2 px fringe of the GT regions it holds. Ink kept: of the
+# part's bordering ink (GT ink pixels, before the one-pixel growth, within 17 px whose straight path to
+# the nearest pixel of the part runs through ink only and is no longer than the widest ink along it:
+# the whole line across, at any width, without the lines that branch off at a junction), the share
+# inside the fragment (alpha >= 0.5); the table gives the median over the parts and how many keep >= 95%.
 import argparse
 import json
 import os
@@ -354,7 +354,14 @@ def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
             continue
         alpha = read_png(frag)[..., 3] >= 128
         held = (alpha & part).sum() / area
-        page_px = int((alpha & page).sum())
+        # Page pixels beyond a 2 px fringe of what the fragment holds (the GT regions it holds half of
+        # or more): where a line-less edge lies is ambiguous by a pixel or two.
+        areas = np.bincount(gt.ravel(), minlength=count + 1)
+        inside = np.bincount(gt[alpha], minlength=count + 1)
+        held_ids = np.flatnonzero((inside * 2 >= areas) & (areas > 0))
+        held_ids = held_ids[held_ids > 0]
+        fringe = ndimage.distance_transform_edt(~np.isin(gt, held_ids)) <= 2
+        page_px = int((alpha & page & ~fringe).sum())
         kept = (alpha & ink).sum() / max(int(ink.sum()), 1)
         results.append((held >= 0.5 and page_px <= 0.01 * area, float(kept), page_px, area))
     return results
