@@ -49,7 +49,8 @@ Segmentation apply_cuts(Segmentation s, const std::vector<std::vector<SelectionP
     std::vector<int> queue;
     for (std::size_t start = 0; start < dense.labels.plane_size(); ++start) {
         const std::int32_t l = labels[start];
-        if (l <= 0 || !crossed[static_cast<std::size_t>(l)] || visited[start]) continue;
+        // visited first: a pixel relabelled with a new id (past the crossed flags) was visited.
+        if (l <= 0 || visited[start] || !crossed[static_cast<std::size_t>(l)]) continue;
         std::int32_t id = l;
         if (seen[static_cast<std::size_t>(l)]) {
             id = ++dense.count;
