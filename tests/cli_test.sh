@@ -74,6 +74,7 @@ echo "not a png" >"$work/char/textures/dots.png"
 expect_fail "render corrupt texture" "$work/c3.png" "labels\[7\]\.texture" render "$work/char/scene.json" -o "$work/c3.png" --backend cpu
 expect_fail "render bad output format" "$work/c4.jpg" "png.*exr" render "$char/scene.json" -o "$work/c4.jpg"
 expect_fail "render frame out of range" "$work/c5.png" "frame 99" render "$char/scene.json" -o "$work/c5.png" --frame 99
+expect_fail "render frame 0 (frames count from 1)" "$work/c6.png" "frame" render "$char/scene.json" -o "$work/c6.png" --frame 0
 # Animation: a range with a pattern, the cache (a second run reuses it and gives identical frames),
 # and bad ranges.
 check "render frames 1-3" "$celkit" render "$char/scene.json" --frames 1-3 -o "$work/seq/f_%03d.png" --cache "$work/cache" --backend cpu --passes "$work/seqpasses"

@@ -385,6 +385,13 @@ TEST(Scene, ChecksPointsAgainstTheFrame)
     s.pins.push_back({2, {1, 1}, {-0.5f, 3}});
     EXPECT_NE(error_of(720, 576).find("pins[0].to: (-0.5, 3)"), std::string::npos) << error_of(720, 576);
     EXPECT_THROW(check_points_inside(s, 0, 10), InvalidArgument);
+    s.pins.clear();
+    s.scribbles[0].width = 4.3e9f;
+    EXPECT_NE(error_of(720, 576).find("px is wider than frame 1 (720x576, diagonal 923 px)"), std::string::npos)
+        << error_of(720, 576);
+    EXPECT_NE(error_of(720, 576).find("scribbles[0].width: 4"), std::string::npos) << error_of(720, 576);
+    s.scribbles[0].width = 900.0f;  // wide, but within the diagonal
+    EXPECT_NO_THROW(check_points_inside(s, 720, 576));
 }
 
 TEST(Scene, FuzzedInputOnlyThrowsCelkitErrors)

@@ -259,7 +259,7 @@ Command add_render_command(CLI::App& app)
     cmd->add_option("scene", o->scene, "scene file (.json, see the README); default: the bundled sample");
     cmd->add_option("-o,--output", o->output, "the frame: .png (8-bit RGBA) or .exr; a pattern like out/frame_%03d.png for several")
         ->capture_default_str();
-    cmd->add_option("--frame", o->frame, "one frame, from 1 (default 1)");
+    cmd->add_option("--frame", o->frame, "one frame, from 1 (default 1)")->check(CLI::Range(1, 1000000000));
     cmd->add_option("--frames", o->frames, "frames A-B (or K); with a %03d pattern in -o the default is all");
     cmd->add_option("--cache", o->cache, "keep the animation chain (registration, carried scribbles and coordinates) here");
     cmd->add_option("--extrapolation", o->extrapolation, "texture coordinates where nothing was carried: harmonic or thin-plate")

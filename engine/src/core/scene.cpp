@@ -436,10 +436,19 @@ void check_points_inside(const Scene& scene, int width, int height)
         for (std::size_t k = 0; k < scene.labels[i].gradient.size(); ++k)
             check_inside(scene.labels[i].gradient[k].point,
                          key_path(index_path(key_path(index_path("labels", i), "gradient"), k), "point"), width, height);
-    for (std::size_t i = 0; i < scene.scribbles.size(); ++i)
+    // A brush wider than the frame's diagonal covers it all many times over: a typo, refused before it
+    // reaches a pixel radius (4.3e9 px overflowed and the scribble was silently dropped).
+    const double diagonal = std::hypot(double(width), double(height));
+    for (std::size_t i = 0; i < scene.scribbles.size(); ++i) {
         for (std::size_t k = 0; k < scene.scribbles[i].points.size(); ++k)
             check_inside(scene.scribbles[i].points[k], index_path(key_path(index_path("scribbles", i), "points"), k),
                          width, height);
+        if (double(scene.scribbles[i].width) > diagonal)
+            fail(key_path(index_path("scribbles", i), "width"),
+                 float_text(scene.scribbles[i].width) + " px is wider than frame 1 (" + std::to_string(width) + "x" +
+                     std::to_string(height) + ", diagonal " + std::to_string(static_cast<int>(std::ceil(diagonal))) +
+                     " px)");
+    }
     for (std::size_t i = 0; i < scene.depth.size(); ++i) {
         const DepthConstraint& d = scene.depth[i];
         const std::string path = index_path("depth", i);
