@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "celkit/core/error.hpp"
+#include "segment/grow4.hpp"
 
 namespace celkit::segment {
 
@@ -73,19 +74,11 @@ int split_colour_regions(Regions& regions, const ImageF& lab, int supersample, c
         const std::int32_t l = labels[start], id = static_cast<std::int32_t>(part_area.size());
         part[start] = id;
         queue.assign(1, static_cast<int>(start));
-        for (std::size_t i = 0; i < queue.size(); ++i) {
-            const int p = queue[i], x = p % w, y = p / w;
-            auto visit = [&](int q) {
-                if (labels[q] == l && !edge[q] && !part[q]) {
-                    part[q] = id;
-                    queue.push_back(q);
-                }
-            };
-            if (x > 0) visit(p - 1);
-            if (x + 1 < w) visit(p + 1);
-            if (y > 0) visit(p - w);
-            if (y + 1 < h) visit(p + w);
-        }
+        grow4(queue, w, h, [&](int, int q) {
+            if (labels[q] != l || edge[q] || part[q]) return false;
+            part[q] = id;
+            return true;
+        });
         part_area.push_back(static_cast<int>(queue.size()));
         part_region.push_back(l);
     }
@@ -116,19 +109,11 @@ int split_colour_regions(Regions& regions, const ImageF& lab, int supersample, c
             assigned[p] = new_label[static_cast<std::size_t>(part[p])];
             queue.push_back(static_cast<int>(p));
         }
-    for (std::size_t i = 0; i < queue.size(); ++i) {
-        const int p = queue[i], x = p % w, y = p / w;
-        auto visit = [&](int q) {
-            if (!assigned[q] && labels[q] == labels[p] && kept_parts[static_cast<std::size_t>(labels[q])] >= 2) {
-                assigned[q] = assigned[p];
-                queue.push_back(q);
-            }
-        };
-        if (x > 0) visit(p - 1);
-        if (x + 1 < w) visit(p + 1);
-        if (y > 0) visit(p - w);
-        if (y + 1 < h) visit(p + w);
-    }
+    grow4(queue, w, h, [&](int p, int q) {
+        if (assigned[q] || labels[q] != labels[p]) return false;
+        assigned[q] = assigned[p];
+        return true;
+    });
     // The dense map: a dense pixel of a split region takes its input pixel's new label, or that of an
     // input pixel of its region beside it (its input pixel's majority went to the outline or another
     // region), else keeps the old id.

@@ -9,6 +9,7 @@
 #include "celkit/core/error.hpp"
 #include "celkit/segment/regions.hpp"
 #include "segment/clip_segment.hpp"
+#include "segment/grow4.hpp"
 
 namespace celkit::segment {
 
@@ -59,20 +60,12 @@ Segmentation apply_cuts(Segmentation s, const std::vector<std::vector<SelectionP
         seen[static_cast<std::size_t>(l)] = 1;
         visited[start] = 1;
         queue.assign(1, static_cast<int>(start));
-        for (std::size_t i = 0; i < queue.size(); ++i) {
-            const int p = queue[i], x = p % w, y = p / w;
-            labels[p] = id;
-            auto visit = [&](int q) {
-                if (labels[q] == l && !visited[q]) {
-                    visited[q] = 1;
-                    queue.push_back(q);
-                }
-            };
-            if (x > 0) visit(p - 1);
-            if (x + 1 < w) visit(p + 1);
-            if (y > 0) visit(p - w);
-            if (y + 1 < h) visit(p + w);
-        }
+        grow4(queue, w, h, [&](int, int q) {
+            if (labels[q] != l || visited[q]) return false;
+            visited[q] = 1;
+            return true;
+        });
+        for (const int p : queue) labels[p] = id;
     }
     const ImageI32 before = dense.labels;
     Regions regions = downsample_regions(std::move(dense), ss);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "celkit/segment/regions.hpp"
+#include "segment/grow4.hpp"
 
 namespace celkit::segment {
 
@@ -22,19 +23,11 @@ DenseRegions label_regions(const ImageU8& outline, int min_area)
         const std::int32_t id = ++out.count;
         labels[start] = id;
         queue.assign(1, static_cast<int>(start));
-        for (std::size_t i = 0; i < queue.size(); ++i) {
-            const int p = queue[i], x = p % w, y = p / w;
-            auto visit = [&](int q) {
-                if (!o[q] && !labels[q]) {
-                    labels[q] = id;
-                    queue.push_back(q);
-                }
-            };
-            if (x > 0) visit(p - 1);
-            if (x + 1 < w) visit(p + 1);
-            if (y > 0) visit(p - w);
-            if (y + 1 < h) visit(p + w);
-        }
+        grow4(queue, w, h, [&](int, int q) {
+            if (o[q] || labels[q]) return false;
+            labels[q] = id;
+            return true;
+        });
         if (static_cast<int>(queue.size()) < min_area) {
             for (int p : queue) labels[p] = -1;  // visited, keeps the scan from restarting here; cleared below
             --out.count;
