@@ -18,6 +18,7 @@ add_executable(celkit_tests
   test_filters_cpu.cpp
   test_filters_conformance.cpp
   test_laplace_cpu.cpp
+  test_laplace_cpu_methods.cpp
   test_laplace_conformance.cpp
   test_distance_cpu.cpp
   test_distance_conformance.cpp
