@@ -67,7 +67,7 @@ add_test(NAME cli_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:celkit_cli> ${PROJECT_SOURCE_DIR}/assets)
 
 # Vectorization (issue 10).
-target_sources(celkit_tests PRIVATE test_vector.cpp test_vector_raster.cpp test_vector_cli.cpp)
+target_sources(celkit_tests PRIVATE test_vector.cpp test_vector_faces.cpp test_vector_raster.cpp test_vector_cli.cpp)
 
 # --backend auto's policy (issue 19), a pure function of the device list compiled from tools/.
 target_sources(celkit_tests PRIVATE test_backend_policy.cpp ${PROJECT_SOURCE_DIR}/tools/backend_policy.cpp)

@@ -1,15 +1,12 @@
 // Vectorization (vector/vectorize.hpp) on segmentations of known shapes: a circle needs few pieces,
 // a square keeps its corners and straight sides, outlines thin and thick and tiny dots survive, three
-// regions meet at one shared junction, shared chains leave no gap, a fragment exports alone, and the
-// outline faces match a flood fill.
+// regions meet at one shared junction, shared chains leave no gap, and a fragment exports alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include "celkit/segment/extract.hpp"
-#include "celkit/vector/faces.hpp"
 #include "celkit/vector/quality.hpp"
 #include "celkit/vector/vectorize.hpp"
 #include "test_vector_util.hpp"
@@ -108,21 +105,27 @@ TEST(Vector, RotatedSquareKeepsCorners)
                                     return std::abs(u) < half && std::abs(w) < half ? 2 : 1;
                                 },
                                 {kInk, kPaper, kGreen});
-    const vector::VectorImage v = run(d);
-    const vector::Shape* sq = shape_of_region(v, d.seg, 32, 32);
-    ASSERT_NE(sq, nullptr);
-    const std::vector<Bezier> pieces = pieces_of(v, *sq);
-    ASSERT_EQ(pieces.size(), 4u);
-    for (std::size_t i = 0; i < 4; ++i) {
-        EXPECT_TRUE(pieces[i].line);
-        EXPECT_NEAR(turn_degrees(pieces[i], pieces[(i + 1) % 4]), 90.0, 5.0);
-        double nearest = 1e9;  // the node lies on a true corner
-        for (int k = 0; k < 4; ++k) {
-            const double u = (k == 0 || k == 3 ? half : -half), w = (k < 2 ? half : -half);
-            nearest = std::min(
-                nearest, std::hypot(pieces[i].p0.x - (32 + u * c - w * s), pieces[i].p0.y - (32 + u * s + w * c)));
+    // At the default tolerance, a little below and well above it: a digital straight edge is one line.
+    for (double tolerance : {0.05, vector::FitParams{}.tolerance, 0.1, 0.25}) {
+        SCOPED_TRACE(tolerance);
+        vector::VectorParams params;
+        params.fit.tolerance = tolerance;
+        const vector::VectorImage v = run(d, params);
+        const vector::Shape* sq = shape_of_region(v, d.seg, 32, 32);
+        ASSERT_NE(sq, nullptr);
+        const std::vector<Bezier> pieces = pieces_of(v, *sq);
+        ASSERT_EQ(pieces.size(), 4u);
+        for (std::size_t i = 0; i < 4; ++i) {
+            EXPECT_TRUE(pieces[i].line);
+            EXPECT_NEAR(turn_degrees(pieces[i], pieces[(i + 1) % 4]), 90.0, 5.0);
+            double nearest = 1e9;  // the node lies on a true corner
+            for (int k = 0; k < 4; ++k) {
+                const double u = (k == 0 || k == 3 ? half : -half), w = (k < 2 ? half : -half);
+                nearest = std::min(
+                    nearest, std::hypot(pieces[i].p0.x - (32 + u * c - w * s), pieces[i].p0.y - (32 + u * s + w * c)));
+            }
+            EXPECT_LT(nearest, 0.35);
         }
-        EXPECT_LT(nearest, 0.35);
     }
 }
 
@@ -288,56 +291,6 @@ TEST(Vector, TightToleranceFollowsTheShapeNotTheStaircase)
         // Measured: 4 and 7 pieces, 0.06 px from the circle; without the low-pass, 33 and 115 pieces.
         EXPECT_LE(pieces.size(), 8u) << "tolerance " << tolerance;
         EXPECT_LE(worst, 0.1) << "tolerance " << tolerance;
-    }
-}
-
-// label_faces' union-find over row runs against a plain flood fill, on random outline masks (U shapes
-// and spirals join late in the scan), with and without a fragment's keep list and outline mask.
-TEST(Faces, OutlineComponentsMatchAFloodFill)
-{
-    std::mt19937 rng(7);
-    for (int trial = 0; trial < 12; ++trial) {
-        const int w = 37 + trial, h = 29 + 2 * trial, regions = 3;
-        ImageI32 labels(w, h, 1, 0);
-        ImageU8 mask(w, h, 1, 0);
-        std::uniform_int_distribution<int> pick(0, 2 * regions);
-        for (auto& v : labels.data()) v = std::max(0, pick(rng) - regions);  // about half outline
-        for (auto& m : mask.data()) m = static_cast<std::uint8_t>(pick(rng) % 3 != 0);
-        const bool fragment = trial % 2 == 1;
-        std::vector<bool> keep;
-        if (fragment) keep = {false, true, false, true};
-        const vector::FaceMap f = vector::label_faces(labels, regions, keep, fragment ? &mask : nullptr);
-
-        // Reference: 4-connected flood fill from each unlabelled outline pixel in raster order.
-        ImageI32 want(w, h, 1, -1);
-        int next = regions;
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const int l = labels.at(x, y);
-                if (l > 0) {
-                    if (!fragment || keep[static_cast<std::size_t>(l)]) want.at(x, y) = l - 1;
-                    continue;
-                }
-                if (want.at(x, y) != -1 || (fragment && !mask.at(x, y))) continue;
-                std::vector<std::pair<int, int>> stack{{x, y}};
-                want.at(x, y) = next;
-                while (!stack.empty()) {
-                    const auto [px, py] = stack.back();
-                    stack.pop_back();
-                    for (auto [qx, qy] : {std::pair{px - 1, py}, {px + 1, py}, {px, py - 1}, {px, py + 1}})
-                        if (qx >= 0 && qy >= 0 && qx < w && qy < h && labels.at(qx, qy) == 0 && want.at(qx, qy) == -1 &&
-                            (!fragment || mask.at(qx, qy))) {
-                            want.at(qx, qy) = next;
-                            stack.push_back({qx, qy});
-                        }
-                }
-                ++next;
-            }
-        ASSERT_EQ(f.region.size(), static_cast<std::size_t>(next)) << "trial " << trial;
-        for (int id = regions; id < next; ++id) EXPECT_EQ(f.region[static_cast<std::size_t>(id)], 0);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x)
-                ASSERT_EQ(f.faces.at(x, y), want.at(x, y)) << "trial " << trial << " at " << x << "," << y;
     }
 }
 

@@ -185,7 +185,7 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
                 s.supersample * w, s.supersample * h, s.regions.size(), segment_ms);
     for (const std::string& name : names) std::printf("  %-20s %10.1f\n", name.c_str(), median(ms[name]));
     std::printf("  %-20s %10.1f\n", "rasterize (measure)", raster_ms);
-    std::printf("  paths %ld, Bezier segments %ld (fitted %ld), nodes %ld, corners %d (tolerance %.2f)\n", n.paths,
+    std::printf("  paths %ld, Bezier segments %ld (fitted %ld), nodes %ld, corners %d (tolerance %.4g)\n", n.paths,
                 n.segments, n.fitted, n.nodes, v.corners, params.fit.tolerance);
     std::printf("  raster error vs input %.2f%% (pixels off by > 0.15), gap pixels %ld\n", 100.0 * q.raster_error,
                 q.gap_pixels);
@@ -196,10 +196,10 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
         "  outline layer vs the dense outline mask: pixels off by > 0.2 coverage, and area between\n"
         "  the layers per unit of outline area:\n");
     std::vector<OutlineRow> rows;
-    for (double tolerance : {0.5, 0.25, 0.15, 0.1}) {
+    for (double tolerance : {0.5, 0.25, 0.1, 0.0625, 0.05}) {
         rows.push_back(outline_row(s, params, tolerance, reference, v));
         char name[48];
-        std::snprintf(name, sizeof name, "celkit (tolerance %.2f)", tolerance);
+        std::snprintf(name, sizeof name, "celkit (tolerance %.4g)", tolerance);
         print_row(name, rows.back());
     }
 #ifdef CELKIT_HAVE_POTRACE

@@ -21,7 +21,7 @@ namespace {
 
 struct VectorizeOptions {
     std::string input, output, select;
-    double tolerance = 0.25;
+    double tolerance = vector::FitParams{}.tolerance;
     bool stats = false;
     SegmentChoice segmentation;
     BackendChoice backend;
@@ -67,7 +67,7 @@ int run_vectorize(const VectorizeOptions& o)
 
     const vector::VectorCounts n = vector::count(v);
     std::printf(
-        "%s: %dx%d, %ld paths, %ld Bezier segments, tolerance %.2f px; segmented on %s in %.1f ms, "
+        "%s: %dx%d, %ld paths, %ld Bezier segments, tolerance %.4g px; segmented on %s in %.1f ms, "
         "vectorized in %.1f ms\n",
         o.output.c_str(), v.width, v.height, n.paths, n.segments, o.tolerance, use.decision.summary().c_str(),
         segment_ms, vector_ms);

@@ -88,7 +88,7 @@ bool solve(double a[4][4], double b[4], int n)
 class Fitter {
 public:
     Fitter(const std::vector<Point>& points, double tolerance, int tangent_window)
-        : p_(points), tol2_(tolerance * tolerance), window_(tangent_window)
+        : p_(points), tol_(tolerance), tol2_(tolerance * tolerance), window_(tangent_window)
     {
     }
 
@@ -183,10 +183,15 @@ private:
             out.bezier = bez;
             return true;
         }
+        if (digital_line(first, last, t1, t2)) {
+            out.bezier = line_piece(a, b);
+            return true;
+        }
         if (split) *split = std::clamp(worst_at, first + 1, last - 1);
         return false;
     }
 
+    // Points within the tolerance of the chord (beyond an end: of that end).
     bool straight(int first, int last, Point t1, Point t2) const
     {
         const Point a = p_[first], d = p_[last] - a;
@@ -203,6 +208,46 @@ private:
                                : along > len ? dot(p_[i] - p_[last], p_[i] - p_[last])
                                              : cross(dir, q) * cross(dir, q);
             if (off > tol2_) return false;
+        }
+        return true;
+    }
+
+    // A digital straight edge, tried when no cubic fits: its points lie within the tolerance of a line
+    // (their principal axis), and its
+    // fixed ends and their neighbours within one input pixel within the digitization band of that line
+    // plus the tolerance. The ends are lattice vertices: a lattice pixel spans |dx| + |dy| across a
+    // line of direction (dx, dy), so the corner of a digital straight edge may lie half that off its
+    // side, and the low-pass moves neither it nor much of its neighbours.
+    bool digital_line(int first, int last, Point t1, Point t2) const
+    {
+        const Point a = p_[first], d = p_[last] - a;
+        const double len = length(d);
+        if (len == 0.0) return false;
+        const Point dir = (1.0 / len) * d;
+        constexpr double cos_max = 0.996;
+        if (!(t1 == Point{}) && dot(t1, dir) < cos_max) return false;
+        if (!(t2 == Point{}) && dot(t2, dir) > -cos_max) return false;
+        for (int i = first + 1; i < last; ++i) {  // no point beyond the ends
+            const double along = dot(p_[i] - a, dir);
+            if (along < -tol_ || along > len + tol_) return false;
+        }
+        // The principal axis of all points, ends included (they count once each).
+        Point c{};
+        for (int i = first; i <= last; ++i) c = c + p_[i];
+        c = (1.0 / (last - first + 1)) * c;
+        double sxx = 0.0, sxy = 0.0, syy = 0.0;
+        for (int i = first; i <= last; ++i) {
+            const Point q = p_[i] - c;
+            sxx += q.x * q.x;
+            sxy += q.x * q.y;
+            syy += q.y * q.y;
+        }
+        const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+        const Point axis{std::cos(angle), std::sin(angle)};
+        const double band = 0.5 * (std::abs(axis.x) + std::abs(axis.y)) + tol_;
+        for (int i = first; i <= last; ++i) {
+            const bool near_end = std::min(i - first, last - i) < window_;  // the ends pull their neighbours
+            if (std::abs(cross(axis, p_[i] - c)) > (near_end ? band : tol_)) return false;
         }
         return true;
     }
@@ -312,7 +357,7 @@ private:
     }
 
     const std::vector<Point>& p_;
-    double tol2_;
+    double tol_, tol2_;
     int window_;
 };
 

@@ -2,6 +2,7 @@
 // the shapes' closed paths assembled from their chains.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <unordered_map>
 
@@ -106,7 +107,9 @@ VectorImage vectorize(const segment::Segmentation& s, const VectorParams& params
     out.height = s.labels.height();
     Stopwatch clock(out.times);
 
-    FaceMap faces = label_faces(s.dense_labels, count, keep, params.fragment_mask);
+    const double k2 = static_cast<double>(s.supersample) * s.supersample;
+    FaceMap faces = label_faces(s.dense_labels, count, keep, params.fragment_mask,
+                                static_cast<long>(std::floor(params.max_speck_area * k2)));
     clock.lap("faces");
     std::vector<CrackChain> cracks = trace_boundaries(faces.faces);
     faces.faces = ImageI32();  // the largest buffer; chains hold all that is needed from here on

@@ -15,7 +15,9 @@
 //    either side.
 //    Handles at fixed points are free (no neighbour shares their tangent). Runs whose points lie
 //    within the tolerance of their chord (and whose tangents, where set by a split, agree with it)
-//    become straight pieces. A last pass joins neighbouring pieces whose union fits with the pair's
+//    become straight pieces; so do runs no cubic fits that are digital straight edges (points within
+//    the tolerance of their principal axis, the lattice-vertex ends and their neighbours within the
+//    digitization band plus the tolerance). A last pass joins neighbouring pieces whose union fits with the pair's
 //    outer tangents (potrace's curve optimisation). An explicit stack replaces the recursion.
 #pragma once
 
@@ -27,7 +29,7 @@
 namespace celkit::vector {
 
 struct FitParams {
-    double tolerance = 0.25;      // input pixels: largest distance of a boundary point from its curve
+    double tolerance = 0.0625;    // input pixels: largest distance of a boundary point from its curve (1/4 of a 4x pixel)
     double corner_angle = 50.0;   // degrees
     double corner_window = 1.25;  // input pixels of boundary on each side of a vertex
     int smoothing = 48;           // low-pass passes, in lattice points (the same on a 1x grid: measured better)

@@ -24,6 +24,10 @@ struct VectorParams {
     // A fragment's outline: the dense mask of segment::extract_fragment for those regions (its outline
     // pixels are kept); null: the regions alone.
     const ImageU8* fragment_mask = nullptr;
+    // Outline specks of at most this area (input pixels) join the area around them: 1/8 px changes no
+    // pixel's coverage by more than 1/8, below what the raster error counts (0.15). On the 4x grid
+    // that is potrace's turdsize, 2 dense pixels.
+    double max_speck_area = 0.125;
 };
 
 // One fitted boundary, pieces in the traced direction: `left` on their left (y down, as on screen).
