@@ -94,6 +94,11 @@ cp "$char/textures/dots.png" "$work/char/textures/dots.png"
 sed -e 's/"fps": 12/"pins": [{"frame": 2, "from": [340, 260], "to": [900, 260]}], "fps": 12/' "$char/scene.json" >"$work/char/badpin.json"
 expect_fail "render pin outside the frame" "$work/r5_002.png" "pins\[0\]\.to.*outside" render "$work/char/badpin.json" --frames 1-2 -o "$work/r5_%03d.png" --backend cpu
 expect_fail "render frames of different sizes" "$work/r4_002.png" "one size" render "$work/char/sizes.json" --frames 1-2 -o "$work/r4_%03d.png" --backend cpu
+# Values a later stage would refuse or overflow on (issue 21: 1e30 crashed, 1e6 hung) name their field.
+sed -e 's/"radius": 10/"radius": 1e30/' "$char/scene.json" >"$work/char/huge_ao.json"
+expect_fail "render occlusion radius 1e30" "$work/r6.png" "occlusion\.radius: must be in \[0\.2, 200\]" render "$work/char/huge_ao.json" -o "$work/r6.png" --backend cpu
+sed -e 's/"radius": 10/"radius": 1000000/' "$char/scene.json" >"$work/char/wide_ao.json"
+expect_fail "render occlusion radius 1e6" "$work/r7.png" "occlusion\.radius" render "$work/char/wide_ao.json" -o "$work/r7.png" --backend gpu
 check "devices" "$celkit" devices >"$work/devices"
 check "devices marks the chosen one" grep -q '^\*' "$work/devices"
 

@@ -176,7 +176,7 @@ TEST(Scene, RoundTripsThroughTheWriter)
             "depth": [{"equal": [[1, 2], [3, 4], [5, 6]]}, {"front": [0.7, 0.9], "back": [2, 3]}],
             "shading": {"light": [-0.1, 0.2, 0.3], "ambient": 1, "envmap": "env/matcap.png"},
             "rounding": {"strength": 0},
-            "occlusion": {"radius": 0.1, "strength": 0},
+            "occlusion": {"radius": 0.2, "strength": 0},
             "pins": [{"frame": 3, "from": [1, 2], "to": [3.5, 4]}, {"frame": 2.0, "from": [0, 0], "to": [0, 0]}]})";
     for (const char* source : {example, minimal, text.c_str()}) {
         const Scene a = parse_scene(source, "/base");
@@ -321,8 +321,8 @@ TEST(Scene, RejectsMalformedScenes)
     expect_rejected(with(R"(, "shading": {"ambiant": 0.5})"), "shading.ambiant: unknown key (known: light, ambient, envmap)");
     expect_rejected(with(R"(, "shading": [])"), "shading: expected an object, got array");
     expect_rejected(with(R"(, "shading": {"envmap": 3})"), "shading.envmap: expected");
-    expect_rejected(with(R"(, "rounding": {"strength": -0.1})"), "rounding.strength: must be >= 0");
-    expect_rejected(with(R"(, "occlusion": {"radius": 0})"), "occlusion.radius: must be > 0");
+    expect_rejected(with(R"(, "rounding": {"strength": -0.1})"), "rounding.strength: must be in [0, 1000]");
+    expect_rejected(with(R"(, "occlusion": {"radius": 0})"), "occlusion.radius: must be in [0.2, 200]");
     expect_rejected(with(R"(, "occlusion": {"strength": 2})"), "occlusion.strength: must be in [0, 1]");
 
     // Pins (one frame in these scenes: no frame number is valid).

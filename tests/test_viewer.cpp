@@ -133,6 +133,15 @@ TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
     std::ifstream err(dir_ / "bad_log.txt");
     const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("bad.txt:2: unknown layer 'sparkle'"), std::string::npos) << text;
+
+    // Values a scene may not hold (once a crash: an occlusion radius of 1e30) are refused the same way.
+    std::ofstream(dir_ / "huge.txt") << "occlusion 1e30 0.5\n";
+    EXPECT_EQ(run(std::string(CELKIT_VIEWER_PATH) + " " + scene.string() + " --script " + (dir_ / "huge.txt").string() +
+                  log("huge_log.txt")),
+              1 << 8);
+    std::ifstream huge(dir_ / "huge_log.txt");
+    const std::string huge_text((std::istreambuf_iterator<char>(huge)), std::istreambuf_iterator<char>());
+    EXPECT_NE(huge_text.find("huge.txt:1: occlusion radius must be in [0.2, 200]"), std::string::npos) << huge_text;
 }
 
 // Editing: a scripted scribble on frame 1 of a fresh sample copy repaints the frame, and the scene

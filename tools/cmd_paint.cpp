@@ -38,6 +38,7 @@ int run_paint(const PaintOptions& o)
         throw InvalidArgument(o.scene + ": " + e.what());
     }
     if (scene.labels.size() > 65535) throw InvalidArgument(o.scene + ": more than 65535 labels");
+    if (scene.labels.empty()) throw InvalidArgument(o.scene + ": labels: the scene has none; painting needs at least one");
     std::vector<ImageF> textures(scene.labels.size());
     for (std::size_t i = 0; i < scene.labels.size(); ++i)
         if (scene.labels[i].kind == LabelKind::texture) textures[i] = io::read_image(scene.labels[i].texture).pixels;

@@ -224,11 +224,11 @@ void controls_panel(Look& look, Editor& ed, const Scene& scene, const Frame* sho
     section("light (drag on the frame)");
     std::array<float, 3>& light = look.settings.shading.light;
     ImGui::Text("direction %.2f %.2f %.2f", static_cast<double>(light[0]), static_cast<double>(light[1]), static_cast<double>(light[2]));
-    ImGui::SliderFloat("ambient", &look.settings.shading.ambient, 0.0f, 1.0f);
+    ImGui::SliderFloat("ambient", &look.settings.shading.ambient, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
     section("effects");
-    ImGui::SliderFloat("rounding", &look.settings.rounding.strength, 0.0f, 2.0f);
-    ImGui::SliderFloat("AO radius", &look.settings.occlusion.radius, 1.0f, 40.0f);
-    ImGui::SliderFloat("AO strength", &look.settings.occlusion.strength, 0.0f, 1.0f);
+    ImGui::SliderFloat("rounding", &look.settings.rounding.strength, 0.0f, 2.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+    ImGui::SliderFloat("AO radius", &look.settings.occlusion.radius, 1.0f, 40.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+    ImGui::SliderFloat("AO strength", &look.settings.occlusion.strength, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
     if (ImGui::Button("reset to the scene")) look.settings = render::RenderSettings::of(scene);
     section("edit (left drag on the frame)");
     int tool = static_cast<int>(ed.tool);

@@ -2,10 +2,12 @@
 #include "script.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "celkit/core/error.hpp"
+#include "celkit/core/scene.hpp"
 
 namespace celkit::viewer {
 
@@ -26,6 +28,14 @@ std::vector<Action> parse_script(const std::filesystem::path& file)
             for (float& x : v)
                 if (!(words >> x)) throw InvalidArgument(where + verb + " needs " + std::to_string(count) + " number(s)");
             return v;
+        };
+        // The scene file's ranges (core/scene.hpp), so a script cannot set what a scene may not hold.
+        auto in_range = [&](float v, float lo, float hi, const char* what) {
+            if (!(v >= lo && v <= hi)) {
+                char range[64];
+                std::snprintf(range, sizeof range, " must be in [%g, %g]", static_cast<double>(lo), static_cast<double>(hi));
+                throw InvalidArgument(where + what + range);
+            }
         };
         auto word = [&](const char* what) {
             std::string w;
@@ -56,10 +66,14 @@ std::vector<Action> parse_script(const std::filesystem::path& file)
                 throw InvalidArgument(where + "the light direction must not be zero");
         } else if (verb == "ambient") {
             a.kind = Action::Kind::ambient, a.values = numbers(1);
+            in_range(a.values[0], 0.0f, 1.0f, "ambient");
         } else if (verb == "rounding") {
             a.kind = Action::Kind::rounding, a.values = numbers(1);
+            in_range(a.values[0], 0.0f, kMaxRoundingStrength, "rounding strength");
         } else if (verb == "occlusion") {
             a.kind = Action::Kind::occlusion, a.values = numbers(2);
+            in_range(a.values[0], kMinOcclusionRadius, kMaxOcclusionRadius, "occlusion radius");
+            in_range(a.values[1], 0.0f, 1.0f, "occlusion strength");
         } else if (verb == "scribble") {
             a.kind = Action::Kind::scribble, a.name = word("a label name");
             float v = 0.0f;

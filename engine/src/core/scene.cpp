@@ -220,6 +220,12 @@ Scene parse_document(const json& root, const std::filesystem::path& base_dir)
                 length2 += double(scene.shading.light[c]) * double(scene.shading.light[c]);
             }
             if (!(length2 > 0.0)) fail("shading.light", "must not be the zero vector");
+            // The shader normalises in 32-bit floats: the length must neither underflow nor overflow.
+            const auto& l = scene.shading.light;
+            const float length = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+            if (!(length >= 1e-6f && length <= 1e6f))
+                fail("shading.light", "length " + float_text(static_cast<float>(std::sqrt(length2))) +
+                                          " is too far from 1 to normalise in 32-bit floats (use 1e-6 to 1e6)");
         }
         if (j.contains("ambient")) scene.shading.ambient = range_at(j["ambient"], "shading.ambient", 0.0f, 1.0f);
         if (j.contains("envmap")) {
@@ -230,14 +236,15 @@ Scene parse_document(const json& root, const std::filesystem::path& base_dir)
     if (root.contains("rounding")) {
         const json& j = object_at(root["rounding"], "rounding", {"strength"});
         if (j.contains("strength")) {
-            scene.rounding.strength = number_at(j["strength"], "rounding.strength");
-            if (scene.rounding.strength < 0.0f)
-                fail("rounding.strength", "must be >= 0 (got " + float_text(scene.rounding.strength) + ")");
+            // Heights are strength x inradius, squared in the weights: 1000 keeps them finite for any frame.
+            scene.rounding.strength = range_at(j["strength"], "rounding.strength", 0.0f, kMaxRoundingStrength);
         }
     }
     if (root.contains("occlusion")) {
         const json& j = object_at(root["occlusion"], "occlusion", {"radius", "strength"});
-        if (j.contains("radius")) scene.occlusion.radius = positive_at(j["radius"], "occlusion.radius");
+        // The occlusion blurs depth with sigma = radius / 2, within the filters' sigma range.
+        if (j.contains("radius"))
+            scene.occlusion.radius = range_at(j["radius"], "occlusion.radius", kMinOcclusionRadius, kMaxOcclusionRadius);
         if (j.contains("strength"))
             scene.occlusion.strength = range_at(j["strength"], "occlusion.strength", 0.0f, 1.0f);
     }

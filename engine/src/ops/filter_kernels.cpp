@@ -20,7 +20,8 @@ void check_sigma(float sigma)
 int filter_radius(float sigma)
 {
     // Internal sizes may exceed kMaxSigma (the 4x LoG filters with 4 sigma dense pixels), not go below.
-    if (!(sigma >= kMinSigma && std::isfinite(sigma))) check_sigma(sigma);
+    // Internal sizes reach 4 kMaxSigma (4x grid), never more: beyond, ceil(3 sigma) would overflow.
+    if (!(sigma >= kMinSigma && sigma <= 4.0f * kMaxSigma)) check_sigma(sigma);
     return static_cast<int>(std::ceil(3.0 * static_cast<double>(sigma)));
 }
 

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "celkit/core/scene.hpp"
+#include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
 #include "celkit/render/composite.hpp"
 
@@ -25,6 +27,9 @@ ops::MipChain white_texture()
     chain.levels.push_back(ImageF(1, 1, 4, 1.0f));
     return chain;
 }
+
+static_assert(kMinOcclusionRadius == 2.0f * ops::kMinSigma && kMaxOcclusionRadius == 2.0f * ops::kMaxSigma,
+              "the scene's occlusion radius range is the blur's sigma range, doubled");
 
 namespace {
 

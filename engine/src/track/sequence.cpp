@@ -48,6 +48,8 @@ std::vector<Scribble> scribbles_of_frame(const Scene& scene, int frame)
 
 FrameState first_frame(const Scene& scene, const ImageF& grey, const SequenceParams& params, const ops::Exec& exec)
 {
+    // The loader allows an empty list (a scene being set up); painting needs a label to paint with.
+    if (scene.labels.empty()) throw InvalidArgument("labels: the scene has none; painting needs at least one");
     FrameState f;
     f.frame = 1;
     f.grey = grey;

@@ -85,13 +85,16 @@ struct Shading {
     bool operator==(const Shading&) const = default;
 };
 
+inline constexpr float kMaxRoundingStrength = 1000.0f;
 struct Rounding {
-    float strength = 0.5f;  // >= 0; default 0.5
+    float strength = 0.5f;  // in [0, kMaxRoundingStrength]; default 0.5
     bool operator==(const Rounding&) const = default;
 };
 
+// The occlusion blurs depth with sigma = radius / 2: the filters' sigma range (ops/filter_kernels.hpp).
+inline constexpr float kMinOcclusionRadius = 0.2f, kMaxOcclusionRadius = 200.0f;
 struct Occlusion {
-    float radius = 10.0f;   // > 0, pixels; default 10
+    float radius = 10.0f;   // in [kMinOcclusionRadius, kMaxOcclusionRadius], pixels; default 10
     float strength = 0.5f;  // in [0,1]; default 0.5
     bool operator==(const Occlusion&) const = default;
 };
