@@ -87,6 +87,8 @@ set(CELKIT_PIPELINE_SOURCES
 add_library(celkit STATIC ${CELKIT_CORE_SOURCES} ${CELKIT_GPU_SOURCES} ${CELKIT_OPS_SOURCES} ${CELKIT_PIPELINE_SOURCES})
 # shaders/: the .glsl headers shared with C++ (laplace_modes.glsl).
 target_include_directories(celkit PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/shaders)
+# The animation cache's key covers the version (track/cache.cpp).
+set_source_files_properties(src/track/cache.cpp PROPERTIES COMPILE_DEFINITIONS "CELKIT_VERSION_TEXT=\"${PROJECT_VERSION}\"")
 target_link_libraries(celkit
   PUBLIC Vulkan::Vulkan
   PRIVATE celkit_shaders celkit_stb tinyexr::tinyexr PNG::PNG Eigen3::Eigen nlohmann_json::nlohmann_json

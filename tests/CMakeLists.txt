@@ -7,6 +7,7 @@ add_executable(celkit_tests
   test_image_io_errors.cpp
   test_scene.cpp
   test_scene_limits.cpp
+  test_cache.cpp
   test_cut_graph.cpp
   test_lazybrush.cpp
   test_paint_cli.cpp

@@ -85,6 +85,23 @@ check "render from the cache says so" grep -q "cached chain" "$work/cached.log"
 check "render from the cache is identical" cmp -s "$work/seq/f_003.png" "$work/seq2/f_003.png"
 check "render only the range" test ! -e "$work/seq2/f_001.png"
 check "render created the output directory" test -d "$work/seq"
+# The key covers the options: thin-plate over a harmonic cache is a clean thin-plate render.
+check "render thin-plate over the harmonic cache" "$celkit" render "$char/scene.json" --frames 3 -o "$work/tp/f_%03d.png" --cache "$work/cache" --extrapolation thin-plate --backend cpu
+check "render thin-plate clean" "$celkit" render "$char/scene.json" --frames 3 -o "$work/tpclean/f_%03d.png" --extrapolation thin-plate --backend cpu
+check "render thin-plate over the cache is the clean one" cmp -s "$work/tp/f_003.png" "$work/tpclean/f_003.png"
+# Killed at any moment (another run on the same cache, SIGKILL between or during its renames), the
+# cache still gives the clean run's frames: a manifest whose images were replaced is not trusted.
+for delay in 0.3 0.7 1.1; do
+    "$celkit" render "$char/scene.json" --frames 1-3 -o "$work/killed/f_%03d.png" --cache "$work/cache" --extrapolation thin-plate --backend cpu >/dev/null 2>&1 &
+    victim=$!
+    sleep "$delay"
+    kill -9 "$victim" 2>/dev/null
+    wait "$victim" 2>/dev/null
+    check "render after a kill at ${delay} s" "$celkit" render "$char/scene.json" --frames 1-3 -o "$work/after/f_%03d.png" --cache "$work/cache" --backend cpu
+    for f in 001 002 003; do
+        check "render after a kill at ${delay} s: frame $f is the clean one" cmp -s "$work/seq/f_$f.png" "$work/after/f_$f.png"
+    done
+done
 expect_fail "render frames out of range" "$work/r1_001.png" "frames 1-" render "$char/scene.json" --frames 2-99 -o "$work/r1_%03d.png"
 expect_fail "render range without a pattern" "$work/r2.png" "pattern" render "$char/scene.json" --frames 1-2 -o "$work/r2.png"
 expect_fail "render bad pattern" "$work/r3.png" "%d-style" render "$char/scene.json" --frames 1-2 -o "$work/r3_%s.png"

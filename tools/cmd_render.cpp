@@ -160,7 +160,9 @@ int run_render(RenderOptions o)
     const ops::Exec& exec = use.exec;
     track::SequenceParams sp;
     sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
-    const std::vector<std::uint64_t> keys = o.cache.empty() ? std::vector<std::uint64_t>{} : track::chain_keys(o.scene, scene.frames, last);
+    const std::vector<std::uint64_t> keys =
+        o.cache.empty() ? std::vector<std::uint64_t>{}
+                        : track::chain_keys(o.scene, scene.frames, last, "extrapolation=" + o.extrapolation);
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     const std::string device = use.decision.summary();
     const auto start = Clock::now();
@@ -187,7 +189,14 @@ int run_render(RenderOptions o)
         const io::LoadedImage image = k == 1 ? frame1 : io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]);
         const ImageF grey = io::to_luminance(image.pixels);
         std::optional<track::FrameState> cached;
-        if (!o.cache.empty()) cached = track::load_state(o.cache, k, keys[static_cast<std::size_t>(k - 1)], static_cast<int>(scene.labels.size()));
+        if (!o.cache.empty()) {
+            std::string problem;
+            cached = track::load_state(o.cache, k, keys[static_cast<std::size_t>(k - 1)],
+                                       static_cast<int>(scene.labels.size()), &problem);
+            if (!problem.empty())
+                std::fprintf(stderr, "%scelkit render: warning: cache entry %s; recomputed\n", tty ? "\r" : "",
+                             problem.c_str());
+        }
         if (cached && cached->labels.width() == grey.width() && cached->labels.height() == grey.height()) {
             state = std::move(*cached);
             state.grey = grey;
