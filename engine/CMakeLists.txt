@@ -7,6 +7,7 @@ set(CELKIT_CORE_SOURCES
   src/core/pfm_io.cpp
   src/core/json_read.cpp
   src/core/scene.cpp
+  src/core/output_group.cpp
 )
 
 set(CELKIT_GPU_SOURCES

@@ -264,6 +264,21 @@ echo "keep me" >"$work/existing-dist.exr"
 expect_fail "distance failure keeps existing output" "" "no feature pixel" distance --backend cpu "$blank" "$work/existing-dist.exr"
 check "distance: existing output untouched" grep -q "keep me" "$work/existing-dist.exr"
 
+# Issue 21: values that were accepted and misread, outputs that overwrote each other or were half written.
+expect_fail "render pattern %% has no frame number" "$work/pp_%.png" "pattern" render "$char/scene.json" --frames 1-2 -o "$work/pp_%%.png" --backend cpu
+expect_fail "render pattern %%d has no frame number" "$work/pp_%d.png" "pattern" render "$char/scene.json" --frames 1-2 -o "$work/pp_%%d.png" --backend cpu
+expect_fail "render --frames with a space" "$work/sp_001.png" "no spaces" render "$char/scene.json" --frames ' 1-2' -o "$work/sp_%03d.png" --backend cpu
+for t in nan -1 inf; do
+    expect_fail "filter log --mask --threshold $t" "$work/thr.png" "threshold" filter log --mask --threshold "$t" --sigma 1 "$sample" "$work/thr.png"
+done
+expect_fail "segment a region both fore- and background" "$work/fb.png" "both name region 3" segment "$sample" --foreground 3 --background 3 --labels "$work/fb.png" --backend cpu
+expect_fail "segment two outputs, one file" "$work/same.png" "same file" segment "$sample" --labels "$work/same.png" --preview "$work/./same.png" --backend cpu
+expect_fail "segment an output in a missing directory" "$work/first.png" "--preview: the directory" segment "$sample" --labels "$work/first.png" --preview "$work/nodir/p.png" --backend cpu
+expect_fail "distance --nearest is the output" "$work/dd.exr" "same file" distance --nearest "$work/./dd.exr" "$sample" "$work/dd.exr"
+mkdir -p "$work/passdir"
+expect_fail "render -o inside its own passes" "$work/passdir/color.png" "same file" render "$char/scene.json" -o "$work/passdir/color.png" --passes "$work/passdir" --backend cpu
+check "render -o inside its own passes: no pass written" test ! -e "$work/passdir/labels.png"
+
 echo "keep me" >"$work/existing.exr"
 expect_fail "failure keeps existing output" "" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/existing.exr"
 check "existing output untouched" grep -q "keep me" "$work/existing.exr"

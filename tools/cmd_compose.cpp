@@ -8,6 +8,7 @@
 
 #include "celkit/compose/composition.hpp"
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/output_group.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -25,6 +26,9 @@ int run_compose(const ComposeOptions& o)
 {
     require_extension(o.output, ".png", "-o");
     require_extension(o.svg, ".svg", "--svg");
+    io::OutputGroup outputs;  // all or nothing, checked before any work
+    const std::filesystem::path output = outputs.stage(o.output, "-o");
+    const std::filesystem::path svg = o.svg.empty() ? std::filesystem::path() : outputs.stage(o.svg, "--svg");
     const compose::Composition c = compose::load_composition(o.composition);
     std::unique_ptr<gpu::Context> context;
     const BackendUse use = o.backend.resolve("compose", context);
@@ -34,8 +38,9 @@ int run_compose(const ComposeOptions& o)
     params.svg = !o.svg.empty();
     const compose::ComposeResult r = compose::render_composition(c, o.segmentation.params(), params, exec);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    io::write_png(o.output, r.image, 8);
-    if (!o.svg.empty()) io::write_file_atomic(o.svg, std::as_bytes(std::span(r.svg.data(), r.svg.size())));
+    io::write_png(output, r.image, 8);
+    if (!o.svg.empty()) io::write_file_atomic(svg, std::as_bytes(std::span(r.svg.data(), r.svg.size())));
+    outputs.commit();
     std::printf("%s: %zu fragments from %zu sources on a %dx%d canvas, composed on %s in %.1f ms\n",
                 o.composition.c_str(), r.fragments.size(), r.sources.size(), c.width, c.height,
                 use.decision.summary().c_str(), ms);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/output_group.hpp"
 #include "celkit/ops/distance.hpp"
 #include "commands.hpp"
 
@@ -61,8 +62,10 @@ int run_distance(const DistanceOptions& o)
         const io::FileFormat f = io::format_from_path(o.nearest);
         if (f != io::FileFormat::exr && f != io::FileFormat::pfm)
             throw IoError(o.nearest + ": --nearest needs .exr or .pfm (float pixel coordinates x, y)");
-        if (o.nearest == o.output) throw InvalidArgument("--nearest and the output are the same file: " + o.output);
     }
+    io::OutputGroup outputs;  // all or nothing; two names of one file are refused here
+    const std::filesystem::path output = outputs.stage(o.output, "the output");
+    const std::filesystem::path nearest = o.nearest.empty() ? std::filesystem::path() : outputs.stage(o.nearest, "--nearest");
     const ops::DistanceMethod method = ops::parse_distance_method(o.method);
     BackendChoice backend = o.backend;
     if (method == ops::DistanceMethod::jfa) {
@@ -108,18 +111,19 @@ int run_distance(const DistanceOptions& o)
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     if (out_format == io::FileFormat::png)
-        io::write_png(o.output, visualisation(result.distance, o.signed_distance), 8);
+        io::write_png(output, visualisation(result.distance, o.signed_distance), 8);
     else
-        io::write_image(o.output, result.distance);
+        io::write_image(output, result.distance);
     if (!o.nearest.empty()) {
         if (io::format_from_path(o.nearest) == io::FileFormat::pfm) {
             ImageF xy0(result.nearest.width(), result.nearest.height(), 3, 0.0f);  // PFM holds 1 or 3 channels
             for (int c = 0; c < 2; ++c) std::ranges::copy(result.nearest.plane(c), xy0.plane(c).begin());
-            io::write_pfm(o.nearest, xy0);
+            io::write_pfm(nearest, xy0);
         } else {
-            io::write_exr(o.nearest, result.nearest);
+            io::write_exr(nearest, result.nearest);
         }
     }
+    outputs.commit();
 
     std::printf("%s: %dx%d, %sdistance %s on %s, %zu feature pixels, max %s%.2f px, %.1f ms", o.output.c_str(),
                 result.distance.width(), result.distance.height(), o.signed_distance ? "signed " : "",

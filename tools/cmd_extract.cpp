@@ -9,6 +9,7 @@
 #include <string>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/output_group.hpp"
 #include "celkit/segment/cut.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
@@ -29,6 +30,9 @@ int run_extract(const ExtractOptions& o)
 {
     require_extension(o.output, ".png", "-o");
     require_extension(o.regions, ".png", "--regions");
+    io::OutputGroup outputs;  // all or nothing, checked before any work
+    const std::filesystem::path output = outputs.stage(o.output, "-o");
+    const std::filesystem::path regions_out = o.regions.empty() ? std::filesystem::path() : outputs.stage(o.regions, "--regions");
     const segment::Selection selection = segment::load_selection(o.select);
     const io::LoadedImage in = io::read_image(o.input);
 
@@ -60,8 +64,9 @@ int run_extract(const ExtractOptions& o)
             if (fragment.at(x, y, 3) > 0.0f) {
                 x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
             }
-    io::write_png(o.output, fragment, 8);
-    if (!o.regions.empty()) io::write_png(o.regions, regions, 16);
+    io::write_png(output, fragment, 8);
+    if (!o.regions.empty()) io::write_png(regions_out, regions, 16);
+    outputs.commit();
 
     std::string list;
     for (int id : f.regions) list += (list.empty() ? "" : ",") + std::to_string(id);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/output_group.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/paint/flat.hpp"
 #include "celkit/paint/lazybrush.hpp"
@@ -29,6 +30,9 @@ int run_paint(const PaintOptions& o)
     if (out_format == io::FileFormat::jpeg) throw IoError(o.output + ": JPEG output is not supported (use .png, .exr or .pfm)");
     if (!o.labels.empty() && io::format_from_path(o.labels) != io::FileFormat::png)
         throw IoError(o.labels + ": the label pass is a 16-bit PNG (use .png)");
+    io::OutputGroup outputs;  // all or nothing, checked before any work
+    const std::filesystem::path output = outputs.stage(o.output, "-o");
+    const std::filesystem::path labels_out = o.labels.empty() ? std::filesystem::path() : outputs.stage(o.labels, "--labels");
     const Scene scene = load_scene(o.scene);
     const io::LoadedImage frame = io::read_image(scene.frames.front());
     const int w = frame.pixels.width(), h = frame.pixels.height();
@@ -55,14 +59,15 @@ int run_paint(const PaintOptions& o)
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     if (out_format == io::FileFormat::png)
-        io::write_png(o.output, painted);
+        io::write_png(output, painted);
     else
-        io::write_image(o.output, painted);
+        io::write_image(output, painted);
     if (!o.labels.empty()) {
         ImageF pass(w, h, 1);
         for (std::size_t i = 0; i < pass.data().size(); ++i) pass.data()[i] = static_cast<float>(labels.data()[i]) / 65535.0f;
-        io::write_png(o.labels, pass, 16);
+        io::write_png(labels_out, pass, 16);
     }
+    outputs.commit();
     std::printf("%s: %dx%d, %zu labels, %zu scribbles, painted on %s in %.1f ms%s%s\n", o.output.c_str(), w, h,
                 scene.labels.size(), scene.scribbles.size(), use.decision.summary().c_str(), ms,
                 o.labels.empty() ? "" : "; labels: ", o.labels.c_str());

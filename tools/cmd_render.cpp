@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/output_group.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/render/frame.hpp"
 #include "celkit/track/cache.hpp"
@@ -57,6 +58,8 @@ ImageF channels_of(const ImageF& image, int count)
 std::pair<int, int> parse_range(const std::string& option, const std::string& text, int n)
 {
     int a = 0, b = 0;
+    if (text.empty() || text.find_first_not_of("0123456789-") != std::string::npos)
+        throw InvalidArgument(option + " '" + text + "': expected A-B or K (frame numbers from 1, no spaces)");
     char dash = 0, extra = 0;
     const int got = std::sscanf(text.c_str(), "%d%c%d%c", &a, &dash, &b, &extra);
     if (got == 1) b = a;
@@ -74,7 +77,8 @@ std::string frame_name(const std::string& pattern, int frame)
     return buf;
 }
 
-void check_pattern(const std::string& pattern)
+// The number of frame-number conversions in -o (0 or 1; %% is a literal %).
+std::size_t check_pattern(const std::string& pattern)
 {
     // One integer conversion (%d, %03d, ...) and nothing else that printf would read.
     std::size_t conversions = 0;
@@ -90,18 +94,20 @@ void check_pattern(const std::string& pattern)
         ++conversions;
     }
     if (conversions > 1) throw InvalidArgument(pattern + ": one frame number (%03d) at most");
+    return conversions;
 }
 
-void write_passes(const fs::path& dir, const render::FramePasses& p)
+void write_passes(io::OutputGroup& outputs, const fs::path& dir, const render::FramePasses& p)
 {
     fs::create_directories(dir);
-    io::write_png(dir / "labels.png", label_pass(p.labels), 16);
-    io::write_exr(dir / "depth.exr", p.depth);
-    io::write_exr(dir / "normals.exr", p.normals);
-    io::write_exr(dir / "uv.exr", p.uv);
-    io::write_exr(dir / "shading.exr", p.shading);
-    io::write_exr(dir / "ao.exr", p.ao);
-    io::write_png(dir / "color.png", channels_of(p.base, 3));
+    const auto at = [&](const char* name) { return outputs.stage(dir / name, std::string("the pass ") + name); };
+    io::write_png(at("labels.png"), label_pass(p.labels), 16);
+    io::write_exr(at("depth.exr"), p.depth);
+    io::write_exr(at("normals.exr"), p.normals);
+    io::write_exr(at("uv.exr"), p.uv);
+    io::write_exr(at("shading.exr"), p.shading);
+    io::write_exr(at("ao.exr"), p.ao);
+    io::write_png(at("color.png"), channels_of(p.base, 3));
 }
 
 int run_render(RenderOptions o)
@@ -114,7 +120,7 @@ int run_render(RenderOptions o)
             throw IoError(std::string("no scene given and the bundled sample ") + CELKIT_SAMPLE_SCENE +
                           " is missing: pass a scene file (see celkit render --help)");
     }
-    check_pattern(o.output);
+    const bool patterned = check_pattern(o.output) == 1;
     const io::FileFormat out_format = io::format_from_path(o.output);  // refuse before any work
     if (out_format != io::FileFormat::png && out_format != io::FileFormat::exr)
         throw IoError(o.output + ": the frame is written as .png (8-bit RGBA) or .exr");
@@ -132,10 +138,10 @@ int run_render(RenderOptions o)
     std::pair<int, int> range{1, 1};
     if (!o.frames.empty()) range = parse_range("--frames", o.frames, n);
     else if (o.frame != 0) range = parse_range("--frame", std::to_string(o.frame), n);
-    else if (o.output.find('%') != std::string::npos) range = {1, n};
+    else if (patterned) range = {1, n};
     const auto [first, last] = range;
     const bool sequence = last > first;
-    if (sequence && o.output.find('%') == std::string::npos)
+    if (sequence && !patterned)
         throw InvalidArgument("-o " + o.output + ": several frames need a pattern like out/frame_%03d.png");
 
     const io::LoadedImage frame1 = io::read_image(scene.frames.front());
@@ -218,16 +224,19 @@ int run_render(RenderOptions o)
         } catch (const InvalidArgument& e) {
             throw InvalidArgument(o.scene + ": frame " + std::to_string(k) + ": " + e.what());
         }
-        // Everything of this frame is computed: now write it (each file atomically), the passes first.
+        // Everything of this frame is computed: now write it, the frame and its passes all or nothing.
+        io::OutputGroup outputs;
+        const std::string out = frame_name(o.output, k);
+        fs::create_directories(fs::absolute(out).parent_path());
+        const fs::path frame_out = outputs.stage(out, "-o");
         if (!o.passes.empty()) {
             char sub[16];
             std::snprintf(sub, sizeof sub, "%03d", k);
-            write_passes(sequence ? fs::path(o.passes) / sub : fs::path(o.passes), p);
+            write_passes(outputs, sequence ? fs::path(o.passes) / sub : fs::path(o.passes), p);
         }
-        const std::string out = frame_name(o.output, k);
-        fs::create_directories(fs::absolute(out).parent_path());
-        if (out_format == io::FileFormat::png) io::write_png(out, with_alpha(p.color));
-        else io::write_exr(out, with_alpha(p.color));
+        if (out_format == io::FileFormat::png) io::write_png(frame_out, with_alpha(p.color));
+        else io::write_exr(frame_out, with_alpha(p.color));
+        outputs.commit();
         ++rendered;
         const double frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         if (tty) std::fprintf(stderr, "\r%*s\r", 60, "");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/output_group.hpp"
 #include "celkit/segment/segment.hpp"
 #include "commands.hpp"
 
@@ -27,6 +28,12 @@ int run_segment(const SegmentOptions& o)
     require_extension(o.classes, ".png", "--classes");
     require_extension(o.preview, ".png", "--preview");
     require_extension(o.palette, ".json", "--palette");
+    io::OutputGroup outputs;  // all or nothing, checked before any work
+    const auto stage = [&](const std::string& path, const char* what) {
+        return path.empty() ? std::filesystem::path() : outputs.stage(path, what);
+    };
+    const std::filesystem::path labels_out = stage(o.labels, "--labels"), classes_out = stage(o.classes, "--classes"),
+                                palette_out = stage(o.palette, "--palette"), preview_out = stage(o.preview, "--preview");
     const io::LoadedImage in = io::read_image(o.input);
     std::unique_ptr<gpu::Context> context;
     const BackendUse use = o.backend.resolve("segment", context);
@@ -45,10 +52,11 @@ int run_segment(const SegmentOptions& o)
     }
     const std::string palette = segment::palette_json(s);
     const ImageF preview = o.preview.empty() ? ImageF() : segment::render_preview(s);
-    if (!o.labels.empty()) io::write_png(o.labels, labels, 16);
-    if (!o.classes.empty()) io::write_png(o.classes, classes, 8);
-    if (!o.palette.empty()) io::write_file_atomic(o.palette, std::as_bytes(std::span(palette.data(), palette.size())));
-    if (!o.preview.empty()) io::write_png(o.preview, preview, 8);
+    if (!o.labels.empty()) io::write_png(labels_out, labels, 16);
+    if (!o.classes.empty()) io::write_png(classes_out, classes, 8);
+    if (!o.palette.empty()) io::write_file_atomic(palette_out, std::as_bytes(std::span(palette.data(), palette.size())));
+    if (!o.preview.empty()) io::write_png(preview_out, preview, 8);
+    outputs.commit();
 
     int fg = 0;
     for (const auto& r : s.regions) fg += r.region_class == segment::RegionClass::foreground;

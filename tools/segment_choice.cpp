@@ -1,5 +1,7 @@
 // Segmentation options shared by the subcommands (see commands.hpp).
+#include <algorithm>
 #include <filesystem>
+#include <string>
 
 #include "celkit/core/error.hpp"
 #include "commands.hpp"
@@ -31,6 +33,9 @@ segment::SegmentParams SegmentChoice::params() const
     p.supersample = supersample;
     p.colour.bandwidth = bandwidth;
     p.classify.background_area = background_area;
+    for (int id : foreground)
+        if (std::find(background.begin(), background.end(), id) != background.end())
+            throw InvalidArgument("--foreground and --background both name region " + std::to_string(id));
     for (int id : foreground) p.classify.overrides[id] = segment::RegionClass::foreground;
     for (int id : background) p.classify.overrides[id] = segment::RegionClass::background;
     return p;

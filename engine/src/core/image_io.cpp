@@ -4,6 +4,7 @@
 #include "celkit/core/image_io.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -105,6 +106,15 @@ std::optional<FileFormat> sniff_format(std::span<const unsigned char> b)
     return std::nullopt;
 }
 
+// ".NAME.tmp-": what write_file_atomic's temporaries of `target` start with, before the writer's PID.
+std::string temp_prefix(const std::filesystem::path& target)
+{
+    std::string name = ".";
+    name += target.filename().string().substr(0, 200);
+    name += ".tmp-";
+    return name;
+}
+
 // The temporary file of write_file_atomic; removed unless commit() renamed it into place.
 class TempFile {
 public:
@@ -121,9 +131,9 @@ public:
             for (char& c : suffix) c = digits[engine() % (sizeof digits - 1)];
             // The stem is shortened so that a long target name still leaves a valid (<= 255 byte) name.
             // Built by append: GCC 12 warns falsely (-Wrestrict, bug 105329) on "literal" + std::string&&.
-            std::string name = ".";
-            name += target.filename().string().substr(0, 200);
-            name += ".tmp-";
+            std::string name = temp_prefix(target);
+            name += std::to_string(::getpid());
+            name += '-';
             name += suffix;
             path_ = dir / name;
             fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -251,10 +261,30 @@ void write_image(const std::filesystem::path& path, const ImageF& image, int png
     }
 }
 
+void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix)
+{
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(dir.empty() ? "." : dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+        std::size_t digits = 0;
+        long pid = 0;
+        while (prefix.size() + digits < name.size() && digits < 10 &&
+               std::isdigit(static_cast<unsigned char>(name[prefix.size() + digits])))
+            pid = pid * 10 + (name[prefix.size() + digits++] - '0');
+        if (digits == 0 || prefix.size() + digits >= name.size() || name[prefix.size() + digits] != '-') continue;
+        if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+            std::error_code ignored;
+            std::filesystem::remove(it->path(), ignored);
+        }
+    }
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes)
 {
     const std::string name = path.string();
     if (!path.has_filename()) throw IoError(name + ": not a file path");
+    remove_stale_temporaries(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."), temp_prefix(path));
     TempFile temp(path);
 
     const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());

@@ -76,8 +76,15 @@ ImageF log_filter_reference(const ImageF& image, const LogParams& params)
     return log_response(upsample4x_cpu(image), params.sigma * 4.0f);
 }
 
+void check_log_mask_params(const LogMaskParams& params)
+{
+    if (!(params.threshold >= 0.0f && std::isfinite(params.threshold)))
+        throw InvalidArgument("LoG mask: the threshold must be finite and >= 0 (got " + std::to_string(params.threshold) + ")");
+}
+
 ImageU8 log_negative_mask_cpu(const ImageF& response, const LogMaskParams& params)
 {
+    check_log_mask_params(params);
     ImageU8 mask(response.width(), response.height(), 1);
     const auto r = response.plane(0);
     auto m = mask.plane(0);

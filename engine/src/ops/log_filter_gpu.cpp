@@ -185,6 +185,7 @@ ImageF log_filter(const ImageF& image, const LogParams& params, const Exec& exec
 void log_negative_mask_gpu(gpu::Recorder& rec, const gpu::GpuImage& response, const gpu::Buffer& dst,
                            const LogMaskParams& params)
 {
+    check_log_mask_params(params);
     const std::uint32_t count = response.plane_elements();
     if (dst.size() < (count + 3) / 4 * 4) throw InvalidArgument("LoG mask buffer too small");
     const k::MaskPush push{static_cast<std::int32_t>(count), params.threshold, 0, 0};

@@ -34,8 +34,13 @@ void write_pfm(const std::filesystem::path& path, const ImageF& image);
 // Dispatches on the extension; JPEG output is refused (lossy formats are input only).
 void write_image(const std::filesystem::path& path, const ImageF& image, int png_bit_depth = 8);
 
-// Writes bytes to a temporary file next to `path`, then renames it over `path`.
+// Writes bytes to a temporary file next to `path` (.NAME.tmp-PID-XXXXXXXX), then renames it over
+// `path`. Temporaries of `path` left by a process that no longer runs (killed mid-write) are removed.
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes);
+
+// Removes the files in `dir` named `prefix` + PID + "-..." whose process no longer runs on this host:
+// what a killed writer left. Files of running processes (another writer at work) are kept.
+void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix);
 
 // Grey luminance in [0,1]: grey as is, RGB by Rec.709 weights (0.2126, 0.7152, 0.0722) on the stored
 // values, an alpha channel composites the colour over white paper first.

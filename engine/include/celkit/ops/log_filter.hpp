@@ -52,8 +52,9 @@ void upsample4x_band_gpu(gpu::Recorder& recorder, const gpu::GpuImage& src, cons
 // The LoG-negative mask of outline detection: 1 where response < -threshold, else 0 (first channel).
 // The threshold keeps float noise in flat areas (|response| ~ 1e-7) out of the mask.
 struct LogMaskParams {
-    float threshold = 1e-3f;
+    float threshold = 1e-3f;  // finite, >= 0 (InvalidArgument otherwise)
 };
+void check_log_mask_params(const LogMaskParams& params);
 ImageU8 log_negative_mask_cpu(const ImageF& response, const LogMaskParams& params);
 // GPU: dst holds ceil(W*H/4) uints, four mask bytes each, in pixel order.
 void log_negative_mask_gpu(gpu::Recorder& recorder, const gpu::GpuImage& response, const gpu::Buffer& dst,
