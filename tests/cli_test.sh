@@ -279,6 +279,20 @@ mkdir -p "$work/passdir"
 expect_fail "render -o inside its own passes" "$work/passdir/color.png" "same file" render "$char/scene.json" -o "$work/passdir/color.png" --passes "$work/passdir" --backend cpu
 check "render -o inside its own passes: no pass written" test ! -e "$work/passdir/labels.png"
 
+for be in cpu gpu; do
+    expect_fail "diffuse --tolerance 0 ($be)" "$work/tol0-$be.exr" "tolerance" diffuse --backend "$be" --tolerance 0 "$holes" "$work/tol0-$be.exr"
+done
+mkdir -p "$work/char/dirframe.png"
+sed -e 's/"frame02.png"/"dirframe.png"/' "$char/scene.json" >"$work/char/dirframe.json"
+expect_fail "render a directory as a frame" "$work/df.png" "frames\[1\]: \"dirframe.png\" is a directory" render "$work/char/dirframe.json" -o "$work/df.png" --backend cpu
+long=$(head -c 20000 /dev/zero | tr '\0' 'x')
+sed -e "s/\"label\": \"skin\"/\"label\": \"$long\"/" "$char/scene.json" >"$work/char/longlabel.json"
+expect_fail "render an unknown 20 kB label name" "$work/ll.png" "no label named .*\(20000 bytes\)" render "$work/char/longlabel.json" -o "$work/ll.png" --backend cpu
+check "render an unknown 20 kB label name: the message is short" test "$(wc -c <"$work/stderr")" -lt 400
+printf 'Pf\n4 3\n-1.0\n' >"$work/nan.pfm"
+head -c 48 /dev/zero | tr '\0' '\377' >>"$work/nan.pfm"  # 0xffffffff: NaN
+expect_fail "segment a NaN image" "$work/nan.png" "finite pixel values" segment "$work/nan.pfm" --labels "$work/nan.png" --backend cpu
+
 echo "keep me" >"$work/existing.exr"
 expect_fail "failure keeps existing output" "" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/existing.exr"
 check "existing output untouched" grep -q "keep me" "$work/existing.exr"

@@ -103,8 +103,17 @@ Command add_diffuse_command(CLI::App& app)
     CLI::App* cmd = app.add_subcommand("diffuse", "Harmonic (membrane) fill of the transparent pixels of an image");
     cmd->add_option("input", o->input, "input image with alpha (grey+alpha or RGBA .png, RGBA .exr)")->required();
     cmd->add_option("output", o->output, "output image: .png 8-bit RGBA (opaque), .exr/.pfm float RGB")->required();
-    cmd->add_option("--tolerance", o->tolerance, "relative residual target of the iterative methods")
-        ->check(CLI::Range(0.0, 1.0))
+    // > 0 on both backends: 0 (never converged) would only run to the iteration cap, and the GPU refuses it.
+    cmd->add_option("--tolerance", o->tolerance, "relative residual target of the iterative methods, in (0, 1]")
+        ->check([](const std::string& text) {
+            double v = 0.0;
+            try {
+                v = std::stod(text);
+            } catch (const std::exception&) {
+                return std::string("not a number");
+            }
+            return v > 0.0 && v <= 1.0 ? std::string() : std::string("must be in (0, 1]");
+        })
         ->capture_default_str();
     cmd->add_option("--method", o->method,
                     "direct | cg | jacobi (CPU), multigrid | jacobi (GPU); default direct on the CPU, "

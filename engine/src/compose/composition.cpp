@@ -254,33 +254,39 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
                     bx1 = std::max(bx1, x / ss + 1), by1 = std::max(by1, y / ss + 1);
                 }
         placed.bounds = {float(bx0), float(by0), float(bx1), float(by1)};
-        placed.warp = fragment_warp(spec, placed.bounds, params);
-        // The crop's origin: source coordinates relative to it.
-        ops::InverseWarp local = placed.warp;
-        if (local.lines) {
-            for (ops::FeatureLinePair& l : local.pairs) {
-                l.source_p[0] -= placed.bounds[0], l.source_p[1] -= placed.bounds[1];
-                l.source_q[0] -= placed.bounds[0], l.source_q[1] -= placed.bounds[1];
+        // The warp and its use: internal refusals (a singular map from a degenerate transform or
+        // scribble) name the fragment.
+        try {
+            placed.warp = fragment_warp(spec, placed.bounds, params);
+            // The crop's origin: source coordinates relative to it.
+            ops::InverseWarp local = placed.warp;
+            if (local.lines) {
+                for (ops::FeatureLinePair& l : local.pairs) {
+                    l.source_p[0] -= placed.bounds[0], l.source_p[1] -= placed.bounds[1];
+                    l.source_q[0] -= placed.bounds[0], l.source_q[1] -= placed.bounds[1];
+                }
+            } else {
+                local.affine[2] -= placed.bounds[0], local.affine[5] -= placed.bounds[1];
             }
-        } else {
-            local.affine[2] -= placed.bounds[0], local.affine[5] -= placed.bounds[1];
-        }
-        const ImageF crop = premultiplied_crop(segment::fragment_image(src.image, seg, f, ss), ss, placed.bounds);
-        if (rec) {
-            auto& image = rec->transient<gpu::GpuImage>(*exec.context, crop.width(), crop.height(), 4);
-            gpu::upload(*rec, image, crop);
-            ops::morph_over_gpu(*rec, image, static_cast<float>(ss), local, params.morph, *gpu_canvas);
-        } else {
-            ops::morph_over_cpu(crop, static_cast<float>(ss), local, params.morph, canvas);
-        }
-        if (params.svg) {
-            vector::VectorParams vp;
-            vp.fit = params.fit;
-            vp.regions = placed.regions;
-            vp.fragment_mask = &f.dense_mask;
-            vp.outline_colour = src.outline_colour;
-            vectors.push_back(vector::vectorize(seg, vp));
-            warp_vectors(vectors.back(), placed.warp, params.morph, c.width, c.height);
+            const ImageF crop = premultiplied_crop(segment::fragment_image(src.image, seg, f, ss), ss, placed.bounds);
+            if (rec) {
+                auto& image = rec->transient<gpu::GpuImage>(*exec.context, crop.width(), crop.height(), 4);
+                gpu::upload(*rec, image, crop);
+                ops::morph_over_gpu(*rec, image, static_cast<float>(ss), local, params.morph, *gpu_canvas);
+            } else {
+                ops::morph_over_cpu(crop, static_cast<float>(ss), local, params.morph, canvas);
+            }
+            if (params.svg) {
+                vector::VectorParams vp;
+                vp.fit = params.fit;
+                vp.regions = placed.regions;
+                vp.fragment_mask = &f.dense_mask;
+                vp.outline_colour = src.outline_colour;
+                vectors.push_back(vector::vectorize(seg, vp));
+                warp_vectors(vectors.back(), placed.warp, params.morph, c.width, c.height);
+            }
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(path + ": " + e.what());
         }
         result.fragments.push_back(std::move(placed));
     }

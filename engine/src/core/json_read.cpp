@@ -1,6 +1,8 @@
 // Validated JSON reading (core/json_read.hpp).
 #include "core/json_read.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -46,9 +48,26 @@ std::string number_text(double v)
 
 std::string quote_text(std::string_view s)
 {
-    // Names in messages come from valid JSON strings; dump() escapes quotes and control characters.
-    return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
+    // Names in messages come from valid JSON strings; dump() escapes quotes and control characters (so
+    // the message stays one line) and replaces bytes cut from a UTF-8 sequence. Long ones are shortened.
+    constexpr std::size_t shown = 64;
+    if (s.size() <= shown) return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
+    return json(std::string(s.substr(0, shown))).dump(-1, ' ', false, json::error_handler_t::replace) + "... (" +
+           std::to_string(s.size()) + " bytes)";
 }
+
+namespace {
+
+// A key as a message shows it: plain names as they are, anything else quoted (and shortened).
+std::string shown_key(std::string_view key)
+{
+    const bool plain = !key.empty() && key.size() <= 40 && std::all_of(key.begin(), key.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    return plain ? std::string(key) : quote_text(key);
+}
+
+}  // namespace
 
 // Object with only the listed keys.
 const json& object_at(const json& j, const std::string& path, std::initializer_list<std::string_view> known)
@@ -61,7 +80,7 @@ const json& object_at(const json& j, const std::string& path, std::initializer_l
         if (!found) {
             std::string list;
             for (const auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-            fail(key_path(path, item.key()), "unknown key (known: " + list + ")");
+            fail(key_path(path, shown_key(item.key())), "unknown key (known: " + list + ")");
         }
     }
     return j;

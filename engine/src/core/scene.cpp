@@ -306,6 +306,8 @@ Scene load_scene(const std::filesystem::path& file)
     const auto require = [&](const std::filesystem::path& path, const std::string& written,
                              const std::string& json_path) {
         std::error_code exists_ec;
+        if (std::filesystem::is_directory(path, exists_ec))
+            throw IoError(name + ": " + json_path + ": " + quote_text(written) + " is a directory, not an image file");
         if (!std::filesystem::is_regular_file(path, exists_ec))
             throw IoError(name + ": " + json_path + ": file " + quote_text(written) + " not found (relative to " +
                           base_dir.string() + ")");

@@ -35,6 +35,12 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     if (params.supersample != 1 && params.supersample != 4)
         throw InvalidArgument("segmentation supersample must be 1 or 4 (got " + std::to_string(params.supersample) +
                               ")");
+    // NaN or infinite pixels (float images) have no colour to cluster nor a level to threshold.
+    std::size_t bad = 0;
+    for (const float v : image.data()) bad += !std::isfinite(v);
+    if (bad > 0)
+        throw InvalidArgument("segmentation needs finite pixel values: " + std::to_string(bad) + " of " +
+                              std::to_string(image.data().size()) + " values are NaN or infinite");
     Segmentation out;
     out.supersample = params.supersample;
     Stopwatch clock(out.times);
