@@ -8,6 +8,7 @@ set(CELKIT_CORE_SOURCES
   src/core/json_read.cpp
   src/core/scene.cpp
   src/core/output_group.cpp
+  src/core/pixel_budget.cpp
 )
 
 set(CELKIT_GPU_SOURCES

@@ -9,6 +9,7 @@ add_executable(celkit_tests
   test_scene_limits.cpp
   test_cache.cpp
   test_output_group.cpp
+  test_pixel_budget.cpp
   test_cut_graph.cpp
   test_lazybrush.cpp
   test_paint_cli.cpp

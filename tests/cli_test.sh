@@ -293,6 +293,12 @@ printf 'Pf\n4 3\n-1.0\n' >"$work/nan.pfm"
 head -c 48 /dev/zero | tr '\0' '\377' >>"$work/nan.pfm"  # 0xffffffff: NaN
 expect_fail "segment a NaN image" "$work/nan.png" "finite pixel values" segment "$work/nan.pfm" --labels "$work/nan.png" --backend cpu
 
+# The pixel budget: refused before allocating, with what would be needed.
+CELKIT_MAX_PIXELS=1M expect_fail "segment over the pixel budget (environment)" "$work/bud.png" "at 4x is 5.11 Mpx \(limit 1.05 Mpx\); use --supersample 1" segment "$sample" --labels "$work/bud.png" --backend cpu
+check "segment within the budget at 1x" "$celkit" segment "$sample" --labels "$work/bud1.png" --supersample 1 --max-pixels 1M --backend cpu
+expect_fail "filter input over the pixel budget" "$work/bud.exr" "555x576 is 319680 px \(limit 1000 px\)" filter gaussian --sigma 1 "$sample" "$work/bud.exr" --max-pixels 1000
+expect_fail "a bad --max-pixels" "" "max-pixels" segment "$sample" --max-pixels 12x
+
 echo "keep me" >"$work/existing.exr"
 expect_fail "failure keeps existing output" "" "corrupt|not a" filter log --sigma 1 "$work/corrupt.png" "$work/existing.exr"
 check "existing output untouched" grep -q "keep me" "$work/existing.exr"

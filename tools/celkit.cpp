@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "celkit/core/pixel_budget.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv)
@@ -14,6 +15,12 @@ int main(int argc, char** argv)
     CLI::App app{"celkit - texturing, shading and re-composition of hand-drawn cartoons (Vulkan compute)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "celkit 0.1.0");
+    // The pixel budget (core/pixel_budget.hpp), accepted before or after the subcommand.
+    std::string max_pixels;
+    app.add_option("--max-pixels", max_pixels,
+                   "most pixels of any one image a command allocates (inputs, the 4x grid, canvases), e.g. 64M; "
+                   "default CELKIT_MAX_PIXELS or 64M");
+    app.fallthrough();
     // One line per error, as for engine errors below.
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
         return std::string("celkit: error: ") + e.what() + " (see --help)\n";
@@ -31,6 +38,7 @@ int main(int argc, char** argv)
         return app.exit(e);
     }
     try {
+        if (!max_pixels.empty()) celkit::set_max_pixels(celkit::parse_pixel_count(max_pixels, "--max-pixels"));
         for (const auto& command : commands)
             if (command.app->parsed()) return command.run();
         return 2;

@@ -1,5 +1,7 @@
 // `celkit bench`: options and the entry of every bench (filters: bench_filters.cpp; laplace, distance,
 // paint, render, animation, segment, vectorize: bench_*.cpp).
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -40,7 +42,20 @@ std::pair<int, int> parse_size(const std::string& s)
     return {w, h};
 }
 
+int run_bench_what(const BenchOptions& o);
+
+// Every bench ends with the process's peak resident memory: one size per run gives that size's peak.
 int run_bench(const BenchOptions& o)
+{
+    const int rc = run_bench_what(o);
+    rusage usage{};
+    if (::getrusage(RUSAGE_SELF, &usage) == 0)
+        std::printf("\npeak resident memory (max RSS) of this bench: %.0f MB\n",
+                    static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux: kilobytes
+    return rc;
+}
+
+int run_bench_what(const BenchOptions& o)
 {
     if (o.what == "animation") return run_bench_animation(o.frames, o.repeat);
     if (o.what != "filters") {

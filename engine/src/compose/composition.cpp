@@ -10,6 +10,7 @@
 
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/pixel_budget.hpp"
 #include "celkit/gpu/gpu_image.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/segment/cut.hpp"
@@ -97,6 +98,7 @@ Composition parse_composition(std::string_view json_text, const std::filesystem:
     if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
         fail("canvas.size", "must be 1-16384 pixels each (got " + std::to_string(c.width) + "x" + std::to_string(c.height) +
                                 ")");
+    check_pixel_budget("canvas.size", c.width, c.height);  // before any canvas is allocated
     if (canvas.contains("background")) c.background = color_at(canvas["background"], "canvas.background");
     if (!root.contains("fragments")) fail("fragments", "missing");
     const json& fragments = array_at(root["fragments"], "fragments", false);
@@ -202,6 +204,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
                                  const ComposeParams& params, const ops::Exec& exec)
 {
     if (c.width < 1 || c.height < 1) throw InvalidArgument("composition: empty canvas");
+    check_pixel_budget("canvas.size", c.width, c.height);
     ComposeResult result;
     std::vector<std::unique_ptr<Source>> sources;
     std::map<std::filesystem::path, std::size_t> source_of;

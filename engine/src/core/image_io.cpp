@@ -17,6 +17,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "celkit/core/pixel_budget.hpp"
 #include "codecs.hpp"
 
 namespace celkit::io {
@@ -181,6 +182,7 @@ void check_dimensions(const std::string& name, std::int64_t width, std::int64_t 
         throw IoError(name + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
                       " is outside the supported range (1-" + std::to_string(max_dimension) + " per side, " +
                       std::to_string(max_pixels) + " pixels in all; corrupt header?)");
+    check_pixel_budget(name, width, height);  // before decoding allocates
 }
 
 }  // namespace detail

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "celkit/core/image_io.hpp"
+#include "celkit/core/pixel_budget.hpp"
 #include "celkit/segment/colour_split.hpp"
 #include "celkit/segment/regions.hpp"
 #include "celkit/segment/segment.hpp"
@@ -41,6 +42,10 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     if (bad > 0)
         throw InvalidArgument("segmentation needs finite pixel values: " + std::to_string(bad) + " of " +
                               std::to_string(image.data().size()) + " values are NaN or infinite");
+    // The dense grid is the largest allocation: refuse before any.
+    check_pixel_budget("segmentation", image.width(), image.height(), params.supersample,
+                       params.supersample > 1 ? "use --supersample 1 (16x fewer) or raise it with --max-pixels"
+                                              : std::string());
     Segmentation out;
     out.supersample = params.supersample;
     Stopwatch clock(out.times);
