@@ -29,7 +29,8 @@
 # part's bordering ink (GT ink pixels, before the one-pixel growth, within 17 px whose straight path to
 # the nearest pixel of the part runs through ink only and is no longer than the widest ink along it:
 # the whole line across, at any width, without the lines that branch off at a junction), the share
-# inside the fragment (alpha >= 0.5); the table gives the median over the parts and how many keep >= 95%.
+# inside the fragment (alpha >= 0.5); the table gives, over the parts with at least --min-ink pixels of
+# bordering ink ("inked"; a drawing without outlines has none), the median and how many keep >= 95%.
 import argparse
 import json
 import os
@@ -349,8 +350,9 @@ def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
         run = subprocess.run([celkit, "extract", png_path, "--select", sel, "-o", frag] + extra,
                              capture_output=True, text=True)
         ink = bordering_ink(part, ink_core)
+        ink_px = int(ink.sum())
         if run.returncode != 0:
-            results.append((False, 0.0, 0, area))
+            results.append((False, 0.0, 0, area, ink_px))
             continue
         alpha = read_png(frag)[..., 3] >= 128
         held = (alpha & part).sum() / area
@@ -362,8 +364,8 @@ def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
         held_ids = held_ids[held_ids > 0]
         fringe = ndimage.distance_transform_edt(~np.isin(gt, held_ids)) <= 2
         page_px = int((alpha & page & ~fringe).sum())
-        kept = (alpha & ink).sum() / max(int(ink.sum()), 1)
-        results.append((held >= 0.5 and page_px <= 0.01 * area, float(kept), page_px, area))
+        kept = (alpha & ink).sum() / max(ink_px, 1)
+        results.append((held >= 0.5 and page_px <= 0.01 * area, float(kept), page_px, area, ink_px))
     return results
 
 
@@ -380,6 +382,7 @@ def main():
     ap.add_argument("--data", default=os.path.join(here, "..", "..", "shared", "data", "clipart"))
     ap.add_argument("--min-area", type=int, default=100)
     ap.add_argument("--ink-radius", type=int, default=8)
+    ap.add_argument("--min-ink", type=int, default=16, help="parts with less bordering ink (pixels) have none to keep")
     ap.add_argument("--clicks", action="store_true", help="also extract each part with one click")
     ap.add_argument("--click-area", type=int, default=400, help="smallest part clicked (pixels)")
     ap.add_argument("--keep", help="folder to keep the ground-truth and label maps in (.npy)")
@@ -399,9 +402,12 @@ def main():
             row.update(name=name, sigma=m.group(1) if m else "?", segs=m.group(2) if m else "?")
             if a.clicks:
                 c = clicks(a.celkit, png_path, gt, count, ink_core, page, a.click_area, extra, tmp)
-                row.update(parts=len(c), ok=sum(1 for r in c if r[0]),
-                           ink=float(np.median([r[1] for r in c])) if c else 0.0,
-                           ink95=sum(1 for r in c if r[1] >= 0.95))
+                # Ink kept counts the parts that have bordering ink (at least --min-ink pixels): a part
+                # of an outline-less drawing (the frog) has none to keep.
+                inked = [r for r in c if r[4] >= a.min_ink]
+                row.update(parts=len(c), ok=sum(1 for r in c if r[0]), inked=len(inked),
+                           ink=float(np.median([r[1] for r in inked])) if inked else float("nan"),
+                           ink95=sum(1 for r in inked if r[1] >= 0.95))
             rows.append(row)
             if a.keep:
                 os.makedirs(a.keep, exist_ok=True)
@@ -411,13 +417,14 @@ def main():
     head = "%-28s %6s %7s %8s %6s %6s %6s %6s %5s" % ("image", "GT>=%d" % a.min_area, "IoU.9", "IoU.75", "mean",
                                                      "merges", "splits", "sigma", "segs")
     if a.clicks:
-        head += " %6s %7s %10s %8s" % ("parts", "clicks", "ink kept", ">=95%")
+        head += " %6s %7s %6s %10s %8s" % ("parts", "clicks", "inked", "ink kept", ">=95%")
     print(head)
     for r in rows:
         line = "%-28s %6d %7d %8d %6.3f %6d %6d %6s %5s" % (r["name"], r["n"], r["iou90"], r["iou75"], r["mean"],
                                                             r["merges"], r["splits"], r["sigma"], r["segs"])
         if a.clicks:
-            line += " %6d %7d %10.3f %8d" % (r["parts"], r["ok"], r["ink"], r["ink95"])
+            line += " %6d %7d %6d %10s %8d" % (r["parts"], r["ok"], r["inked"],
+                                               "-" if r["inked"] == 0 else "%.3f" % r["ink"], r["ink95"])
         print(line)
     n = sum(r["n"] for r in rows)
     mean_all = sum(r["mean"] * r["n"] for r in rows) / max(n, 1)
@@ -425,8 +432,8 @@ def main():
                                                  sum(r["iou75"] for r in rows), mean_all,
                                                  sum(r["merges"] for r in rows), sum(r["splits"] for r in rows))
     if a.clicks:
-        line += " %19d %7d %10s %8d" % (sum(r["parts"] for r in rows), sum(r["ok"] for r in rows), "",
-                                        sum(r["ink95"] for r in rows))
+        line += " %19d %7d %6d %10s %8d" % (sum(r["parts"] for r in rows), sum(r["ok"] for r in rows),
+                                            sum(r["inked"] for r in rows), "", sum(r["ink95"] for r in rows))
     print(line)
 
 

@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev
   libimgui-dev xvfb xauth
   libpotrace-dev
+  # clang and its libFuzzer runtime: the fuzz preset (tools/fuzz.sh), which CI smoke-runs
+  clang libclang-rt-14-dev
   # librsvg's rsvg-convert: the reference renderer of the SVG seam test (optional in CMake)
   librsvg2-bin
   # yardstick of `celkit bench distance` and `bench filters` (optional in CMake; 9 packages, ~35 MB, and

@@ -202,9 +202,12 @@ FileFormat format_from_path(const std::filesystem::path& path)
 
 LoadedImage read_image(const std::filesystem::path& path)
 {
-    const std::string name = path.string();
     const FileFormat format = format_from_path(path);
-    const std::vector<unsigned char> bytes = read_file(path);
+    return decode_image(path.string(), read_file(path), format);
+}
+
+LoadedImage decode_image(const std::string& name, std::span<const unsigned char> bytes, FileFormat format)
+{
     const std::optional<FileFormat> content = sniff_format(bytes);
     if (!content) throw IoError(name + ": not a PNG/JPEG/EXR/PFM file (corrupt or truncated)");
     if (*content != format)

@@ -1,6 +1,9 @@
 // Vulkan instance/device set-up and the capability record (see context.hpp).
 #include "celkit/gpu/context.hpp"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -13,6 +16,33 @@
 namespace celkit::gpu {
 
 namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+#define CELKIT_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CELKIT_ASAN 1
+#endif
+#endif
+
+// Under AddressSanitizer: the loader unloads the driver (and layers) at vkDestroyInstance, after which
+// their one-time global state is unreachable and LeakSanitizer reports it from an "<unknown module>"
+// in every process that used the GPU. Marking the loaded drivers and layers RTLD_NODELETE keeps them,
+// and that state reachable, until exit, so leak checking stays on for everything else.
+void keep_drivers_loaded()
+{
+#ifdef CELKIT_ASAN
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, std::size_t, void*) {
+            const char* name = info->dlpi_name;
+            if (name && (std::strstr(name, "libvulkan_") || std::strstr(name, "libVkLayer_")))
+                dlopen(name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+            return 0;
+        },
+        nullptr);
+#endif
+}
+
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
@@ -95,6 +125,7 @@ VkInstance make_instance(bool validation, bool debug_utils, const std::vector<st
     info.ppEnabledExtensionNames = extensions.data();
     VkInstance instance = VK_NULL_HANDLE;
     const VkResult r = vkCreateInstance(&info, nullptr, &instance);
+    keep_drivers_loaded();
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
         throw VulkanUnavailable(std::string("no Vulkan driver available (vkCreateInstance: ") + result_name(r) +
                                 "); install mesa-vulkan-drivers for the CPU device, or use --backend cpu");

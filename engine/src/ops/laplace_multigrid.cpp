@@ -52,7 +52,7 @@ PipeShape pipe_shape(const gpu::Context& context, const Grid& grid, int halo_qua
 }
 
 Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
-    : context_(context), channels_(channels), pipe_(pipe_shape(context, grid, 1))
+    : channels_(channels), pipe_(pipe_shape(context, grid, 1))
 {
     const auto ch = static_cast<VkDeviceSize>(channels);
     // Level 0, then halve until the coarsest fits the dense solve; always one coarse level at least,

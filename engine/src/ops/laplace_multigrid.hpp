@@ -117,7 +117,6 @@ private:
         return {direct, args, shape};
     }
 
-    gpu::Context& context_;
     int channels_;
     PipeShape pipe_;
     gpu::Buffer factor_;  // the coarsest level's Cholesky factor

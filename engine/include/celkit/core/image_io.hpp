@@ -24,6 +24,8 @@ struct LoadedImage {
 
 // Reads any supported file; IoError naming the file for missing, unreadable, corrupt or unsupported data.
 LoadedImage read_image(const std::filesystem::path& path);
+// The same from bytes in memory that must hold `format` (`name` for messages): read_image's decoder.
+LoadedImage decode_image(const std::string& name, std::span<const unsigned char> bytes, FileFormat format);
 
 // PNG from [0,1] floats (clamped, rounded to nearest), 1-4 channels, bit_depth 8 or 16.
 void write_png(const std::filesystem::path& path, const ImageF& image, int bit_depth = 8);
