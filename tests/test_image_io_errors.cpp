@@ -90,6 +90,31 @@ TEST_F(ImageIo, PfmWithBadHeadersIsAnIoError)
     }
 }
 
+// Found by fuzz_exr: a "type" attribute that tinyexr does not know made it assert (abort the process).
+// The same with each part type celkit does not read, in an otherwise valid file.
+TEST_F(ImageIo, ExrWithAnUnsupportedPartTypeIsAnIoError)
+{
+    const unsigned char crash[] = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x61, 0xee, 0x43, 0x74, 0x79, 0x70, 0x65, 0x00, 0x8b, 0x6e, 0x00, 0x01, 0x00, 0x00, 0x00, 0x05, 0x64, 0x61, 0x68, 0x00, 0x66, 0x6c, 0x6e, 0x61, 0x74, 0x00, 0x04, 0x00, 0x00, 0x63, 0x68, 0x61, 0x6e, 0x6e, 0x65, 0x6c, 0x73, 0x64, 0x00, 0x6c, 0x6c, 0x74, 0x00, 0x13, 0x00, 0x00, 0x00, 0xf6, 0xff, 0x62, 0x72, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0x2d, 0xff, 0xff};
+    put_file(dir_ / "crash.exr", Bytes(std::begin(crash), std::end(crash)));
+    io_error_of([&] { read_image(dir_ / "crash.exr"); }, "crash.exr");
+
+    write_exr(dir_ / "plain.exr", ImageF(3, 2, 1, 0.5f));
+    const Bytes exr = get_file(dir_ / "plain.exr");
+    for (const std::string type : {"tiledimage", "deepscanline", "deeptile", "nonsense"}) {
+        SCOPED_TRACE(type);
+        // A "type" attribute inserted as the header's first: name, type name, size, value.
+        Bytes with(exr.begin(), exr.begin() + 8);
+        append(with, std::string("type") + '\0' + "string" + '\0');
+        const auto n = static_cast<unsigned char>(type.size());
+        with.insert(with.end(), {n, 0, 0, 0});
+        append(with, type);
+        with.insert(with.end(), exr.begin() + 8, exr.end());
+        put_file(dir_ / "typed.exr", with);
+        const std::string message = io_error_of([&] { read_image(dir_ / "typed.exr"); }, "typed.exr");
+        EXPECT_NE(message.find("scanline images only"), std::string::npos) << message;
+    }
+}
+
 TEST_F(ImageIo, ContentMustMatchTheExtension)
 {
     write_png(dir_ / "real.png", ImageF(2, 2, 1));

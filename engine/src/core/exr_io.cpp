@@ -8,6 +8,8 @@
 #include <cstring>
 #include <memory>
 #include <numeric>
+#include <optional>
+#include <string_view>
 
 #include "codecs.hpp"
 
@@ -51,6 +53,38 @@ std::int64_t read_le(const unsigned char* p, int bytes)
     std::uint64_t v = 0;
     for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | p[i];
     return bytes == 4 ? static_cast<std::int32_t>(static_cast<std::uint32_t>(v)) : static_cast<std::int64_t>(v);
+}
+
+// tinyexr 1.0.1 asserts (aborts the process) on a "type" attribute that is unknown or disagrees with
+// the version's tiled flag (found by fuzzing). celkit reads single-part scanline images (the flags are
+// checked before): the only valid type is "scanlineimage". Walks the header's attributes (name\0
+// type\0 size value) up to its end; a malformed list is left to tinyexr, which reports it.
+void check_type_attribute(const std::string& name, std::span<const unsigned char> bytes)
+{
+    std::size_t p = 8;  // after the magic number and the version
+    auto text = [&](std::size_t& at) -> std::optional<std::string_view> {
+        const std::size_t start = at;
+        while (at < bytes.size() && bytes[at] != 0) ++at;
+        if (at >= bytes.size()) return std::nullopt;
+        return std::string_view(reinterpret_cast<const char*>(bytes.data()) + start, at++ - start);
+    };
+    while (p < bytes.size()) {
+        const auto attribute = text(p);
+        if (!attribute || attribute->empty()) return;  // the end of the header, or malformed
+        const auto type = text(p);
+        if (!type || p + 4 > bytes.size()) return;
+        const std::int64_t size = read_le(bytes.data() + p, 4);
+        p += 4;
+        if (size < 0 || static_cast<std::uint64_t>(size) > bytes.size() - p) return;
+        if (*attribute == "type") {
+            std::string_view value(reinterpret_cast<const char*>(bytes.data()) + p, static_cast<std::size_t>(size));
+            while (!value.empty() && value.back() == '\0') value.remove_suffix(1);
+            if (value != "scanlineimage")
+                throw IoError(name + ": EXR part type '" + std::string(value.substr(0, 32)) +
+                              "' is not supported (scanline images only)");
+        }
+        p += static_cast<std::size_t>(size);
+    }
 }
 
 // tinyexr 1.0.1 allocates the whole image before it looks at the chunks, and for uncompressed files
@@ -123,6 +157,7 @@ LoadedImage decode_exr(const std::string& name, std::span<const unsigned char> b
     if (version.multipart) throw IoError(name + ": multi-part EXR files are not supported");
     if (version.non_image) throw IoError(name + ": deep EXR files are not supported");
     if (version.tiled) throw IoError(name + ": tiled EXR files are not supported (scanline images only)");
+    check_type_attribute(name, bytes);
 
     HeaderGuard guard;
     EXRHeader& h = guard.header;
