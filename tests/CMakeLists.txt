@@ -7,6 +7,7 @@ add_executable(celkit_tests
   test_image_io_errors.cpp
   test_scene.cpp
   test_scene_limits.cpp
+  test_scene_save_kill.cpp
   test_cache.cpp
   test_output_group.cpp
   test_pixel_budget.cpp

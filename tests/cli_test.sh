@@ -89,6 +89,20 @@ check "render created the output directory" test -d "$work/seq"
 check "render thin-plate over the harmonic cache" "$celkit" render "$char/scene.json" --frames 3 -o "$work/tp/f_%03d.png" --cache "$work/cache" --extrapolation thin-plate --backend cpu
 check "render thin-plate clean" "$celkit" render "$char/scene.json" --frames 3 -o "$work/tpclean/f_%03d.png" --extrapolation thin-plate --backend cpu
 check "render thin-plate over the cache is the clean one" cmp -s "$work/tp/f_003.png" "$work/tpclean/f_003.png"
+# Two runs of different keys on one cache at once (twice: the second finds the first's entries): each
+# gives its clean frames; an entry the other one replaced under it is recomputed, never used.
+for round in 1 2; do
+    "$celkit" render "$char/scene.json" --frames 1-3 -o "$work/conc_a/f_%03d.png" --cache "$work/conc_cache" --backend cpu >/dev/null 2>&1 &
+    pa=$!
+    "$celkit" render "$char/scene.json" --frames 1-3 -o "$work/conc_b/f_%03d.png" --cache "$work/conc_cache" --extrapolation thin-plate --backend cpu >/dev/null 2>&1 &
+    pb=$!
+    ra=0; rb=0
+    wait "$pa" || ra=$?
+    wait "$pb" || rb=$?
+    check "render concurrently on one cache ($round): both succeed" test "$ra" -eq 0 -a "$rb" -eq 0
+    check "render concurrently on one cache ($round): harmonic frames are the clean ones" cmp -s "$work/seq/f_003.png" "$work/conc_a/f_003.png"
+    check "render concurrently on one cache ($round): thin-plate frames are the clean ones" cmp -s "$work/tpclean/f_003.png" "$work/conc_b/f_003.png"
+done
 # Killed at any moment (another run on the same cache, SIGKILL between or during its renames), the
 # cache still gives the clean run's frames: a manifest whose images were replaced is not trusted.
 for delay in 0.3 0.7 1.1; do
