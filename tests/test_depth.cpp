@@ -5,7 +5,6 @@
 // regions and one serpentine region (deep for a recursive fill) runs in well under a second.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <deque>
 #include <random>
 #include <set>
@@ -342,9 +341,7 @@ TEST(Depth, LargeImageIsFast)
                                     Label{"corridor", LabelKind::color}};
     const std::vector<DepthConstraint> c{over({1, 1}, {3, 1}), over({3, 1}, {5, 1}), same({{5, 1}, {7, 1}}),
                                          over({0.5f, 1999.5f}, {5, 1999})};
-    const auto start = std::chrono::steady_clock::now();
-    const DepthLayers d = resolve_depth(l, labels, c);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const DepthLayers d = resolve_depth(l, labels, c);  // its time is not asserted: benches measure
     EXPECT_EQ(d.label.size(), 500000u + 1u + 501u + 1u);      // checkerboard, corridor, walls, paper
     EXPECT_EQ(d.region.at(0, n / 2), d.region.at(0, n - 1));  // the corridor is one region
     EXPECT_EQ(d.level[d.region.at(5, 1)], 2);                 // behind nothing, in front of blocks below
@@ -354,7 +351,6 @@ TEST(Depth, LargeImageIsFast)
     EXPECT_EQ(d.level[d.region.at(5, n - 1)], 1);  // the last wall touches only the corridor
     EXPECT_EQ(d.level[d.region.at(0, n - 1)], 2);
     EXPECT_EQ(d.max_level, 4);
-    EXPECT_LT(seconds, 2.0);  // well under 0.2 s in release builds; generous for sanitizer builds
 }
 
 }  // namespace
