@@ -105,15 +105,7 @@ Command add_diffuse_command(CLI::App& app)
     cmd->add_option("output", o->output, "output image: .png 8-bit RGBA (opaque), .exr/.pfm float RGB")->required();
     // > 0 on both backends: 0 (never converged) would only run to the iteration cap, and the GPU refuses it.
     cmd->add_option("--tolerance", o->tolerance, "relative residual target of the iterative methods, in (0, 1]")
-        ->check([](const std::string& text) {
-            double v = 0.0;
-            try {
-                v = std::stod(text);
-            } catch (const std::exception&) {
-                return std::string("not a number");
-            }
-            return v > 0.0 && v <= 1.0 ? std::string() : std::string("must be in (0, 1]");
-        })
+        ->check(number_where([](double v) { return v > 0.0 && v <= 1.0; }, "in (0, 1]"))
         ->capture_default_str();
     cmd->add_option("--method", o->method,
                     "direct | cg | jacobi (CPU), multigrid | jacobi (GPU); default direct on the CPU, "

@@ -94,15 +94,7 @@ Command add_filter_command(CLI::App& app)
     cmd->add_option("--sigma", o->sigma, "Gaussian scale in input pixels, 0.1 to 100")->required();
     cmd->add_flag("--mask", o->mask, "log/log4x: write the LoG-negative mask (1 = outline) instead of the response");
     cmd->add_option("--threshold", o->threshold, "--mask: response below -threshold counts as negative (finite, >= 0)")
-        ->check([](const std::string& text) {
-            float v = 0.0f;
-            try {
-                v = std::stof(text);
-            } catch (const std::exception&) {
-                return std::string("not a number");
-            }
-            return v >= 0.0f && std::isfinite(v) ? std::string() : std::string("must be finite and >= 0");
-        })
+        ->check(number_where([](double v) { return v >= 0.0 && std::isfinite(v); }, "finite and >= 0"))
         ->capture_default_str();
     cmd->add_option("--depth", o->depth, "PNG bit depth")->check(CLI::IsMember({8, 16}))->capture_default_str();
     o->backend.add_option(*cmd);

@@ -90,5 +90,7 @@ struct SegmentChoice {
 
 // Refuses an output path whose extension is not `ext` (".png"), naming the option.
 void require_extension(const std::string& path, const char* ext, const char* what);
+// A CLI11 check: the text is a number for which `ok` holds (NaN fails any comparison), else "must be RULE".
+CLI::Validator number_where(bool (*ok)(double), const std::string& rule);
 
 }  // namespace celkit::cli

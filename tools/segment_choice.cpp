@@ -57,4 +57,19 @@ void require_extension(const std::string& path, const char* ext, const char* wha
     if (e != ext) throw IoError(path + ": " + what + " must be a " + ext + " file");
 }
 
+CLI::Validator number_where(bool (*ok)(double), const std::string& rule)
+{
+    return CLI::Validator(
+        [ok, rule](const std::string& text) {
+            double v = 0.0;
+            try {
+                v = std::stod(text);
+            } catch (const std::exception&) {
+                return std::string("not a number");
+            }
+            return ok(v) ? std::string() : "must be " + rule;
+        },
+        rule);
+}
+
 }  // namespace celkit::cli
