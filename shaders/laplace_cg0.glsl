@@ -1,8 +1,9 @@
 // The level-0 conjugate-gradient step around the V-cycle, in one dispatch (laplace_pipe0.glsl):
 //   mode bit 1 (first direction): p = z; otherwise e += alpha p_in (the step of the previous
 //   iteration, so it needs no pass of its own) and p = z + beta p_in;
-// then q = A p and per workgroup the partial sums of p.q (slot 0) for the step length. Writes p_out,
-// q and e of the owned rows (p ping-pongs: other workgroups still read p_in). Window: rows t - 2 .. t.
+// then q = A p and per workgroup the partial sums of p.q (slot 0) for the step length. Writes p_out
+// and e of the owned rows (p ping-pongs: other workgroups still read p_in); q is not stored: the next
+// way down (laplace_pre0.glsl) computes it again for r -= alpha q. Window: rows t - 2 .. t.
 #include "laplace_common.glsl"
 #include "laplace_state.glsl"
 #include "laplace_reduce.glsl"
@@ -13,9 +14,8 @@ layout(std430, set = 0, binding = 1) readonly buffer State { LaplaceState state;
 layout(std430, set = 0, binding = 2) readonly buffer Z { vec4 zv[]; };
 layout(std430, set = 0, binding = 3) readonly buffer PIn { vec4 p_in[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer POut { vec4 p_out[]; };
-layout(std430, set = 0, binding = 5) writeonly buffer Q { vec4 qv[]; };
-layout(std430, set = 0, binding = 6) buffer E { vec4 e[]; };
-layout(std430, set = 0, binding = 7) writeonly buffer Partials { vec4 partials[]; };
+layout(std430, set = 0, binding = 5) buffer E { vec4 e[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer Partials { vec4 partials[]; };
 
 #include "laplace_pipe0.glsl"
 
@@ -67,10 +67,7 @@ void main()
                 if (c >= pc.channels) break;
                 const vec4 p = ps[1][c];
                 const vec4 qi = s.on * (s.d * p - neighbours0(s, p, ps[0][c], ps[2][c]));
-                if (mine) {
-                    qv[c * plane + y * nq + l.q] = qi;
-                    pq[c] += dot(p, qi);
-                }
+                if (mine) pq[c] += dot(p, qi);
             }
         }
     }

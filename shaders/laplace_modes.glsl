@@ -31,19 +31,17 @@
     X(ScalarsMode, beta, 4)
 
 // laplace_update.comp and laplace_refine.comp: vector updates on level 0.
-//   p_first: p = z; p_update: p = z + beta p; cg_update: e += alpha p, r -= alpha q; add: x += e;
+//   cg_finish: e += alpha p (the last step); add: x += e;
 //   x64_copy: x64 = x; x64_add: x64 += e; x64_round: x = x64;
 //   cg_finish_either: e += alpha p, p being a or b by the conjugate-gradient steps the device ran (a
 //   solve recorded whole for one submit, whose host cannot know where its iteration stopped).
 #define LAPLACE_VECTOR_MODES(X) \
-    X(VectorMode, p_first, 0)   \
-    X(VectorMode, p_update, 1)  \
-    X(VectorMode, cg_update, 2) \
-    X(VectorMode, add, 3)       \
-    X(VectorMode, x64_copy, 4)  \
-    X(VectorMode, x64_add, 5)   \
-    X(VectorMode, x64_round, 6)  \
-    X(VectorMode, cg_finish_either, 7)
+    X(VectorMode, cg_finish, 0) \
+    X(VectorMode, add, 1)       \
+    X(VectorMode, x64_copy, 2)  \
+    X(VectorMode, x64_add, 3)   \
+    X(VectorMode, x64_round, 4) \
+    X(VectorMode, cg_finish_either, 5)
 
 // laplace_residual0*.comp: r = g - A x with the partial sums of r.r (true), or without (multigrid).
 #define LAPLACE_RESIDUAL_MODES(X) \

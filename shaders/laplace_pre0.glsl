@@ -1,9 +1,11 @@
 // The level-0 half of a V-cycle's way down, in one dispatch (laplace_pipe0.glsl): with mode bit 1 first
-// the conjugate-gradient update r -= alpha q (r_in -> r_out), then three red-black half-sweeps on
+// the conjugate-gradient update r -= alpha A p (r_in -> r_out; A p from the direction p, so the step
+// kernel need not store q = A p: 2 field passes less per cycle), then three red-black half-sweeps on
 // A z = r from z = 0 (red, black, red: the first needs no neighbours), the residual s = r - A z and its
 // restriction b_coarse = P^T s, with the prolongation weights computed from the words as
 // laplace_pweights0.comp does (not read: 2 words per cell less). Writes z, r_out (with the update) and
-// the coarse right-hand side of the owned rows. Window: rows t - 4 .. t (slots 0 .. 4).
+// the coarse right-hand side of the owned rows. Window: rows t - 4 .. t (slots 0 .. 4), p one row
+// ahead (row t + 1).
 #include "laplace_common.glsl"
 #include "laplace_state.glsl"
 
@@ -11,7 +13,7 @@
 layout(std430, set = 0, binding = 0) readonly buffer Coef { uvec4 coef[]; };
 layout(std430, set = 0, binding = 1) readonly buffer State { LaplaceState state; };
 layout(std430, set = 0, binding = 2) readonly buffer RIn { vec4 r_in[]; };
-layout(std430, set = 0, binding = 3) readonly buffer Q { vec4 qv[]; };
+layout(std430, set = 0, binding = 3) readonly buffer P { vec4 pv[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer ROut { vec4 r_out[]; };
 layout(std430, set = 0, binding = 5) writeonly buffer Z { vec4 zv[]; };
 layout(std430, set = 0, binding = 6) writeonly buffer BC { float bc[]; };
@@ -23,6 +25,7 @@ Row0 rs[SLOTS];            // each row's stencil
 vec4 rv[SLOTS][CHANNELS];  // r
 vec4 zs[SLOTS][CHANNELS];  // z
 vec4 pa[SLOTS], pb[SLOTS];  // each row's edge prolongation weights (edge_weights0)
+vec4 ps[3][CHANNELS];      // with the update: p of rows t - 1, t, t + 1
 #define LAPLACE_RESTRICTION
 #include "laplace_transfer.glsl"
 
@@ -38,9 +41,15 @@ void main()
         pa[i] = pb[i] = vec4(0.0);
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = zs[i][c] = vec4(0.0);
     }
+    const int t0 = max(ystart - 1, 0);
+    const bool first_lane = gl_SubgroupInvocationID == 0u, last_lane = gl_SubgroupInvocationID + 1u == gl_SubgroupSize;
+    [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+        ps[0][c] = ps[1][c] = vec4(0.0);
+        ps[2][c] = fold && l.valid && c < pc.channels ? pv[c * plane + t0 * nq + l.q] : vec4(0.0);
+    }
     restriction_begin();
     int last_rr = -1;
-    for (int t = max(ystart - 1, 0); t <= l.y1 + 2; ++t) {
+    for (int t = t0; t <= l.y1 + 2; ++t) {
         [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
             rs[i] = rs[i + 1];
             pa[i] = pa[i + 1], pb[i] = pb[i + 1];
@@ -51,6 +60,17 @@ void main()
         const int o = t * nq + l.q;
         const uvec4 word = loaded && l.valid ? coef[o] : uvec4(0u);
         rs[4] = row0(word, rs[3].wd, left_word_of(word, t * nq, l, loaded));
+        if (fold) {
+            // p of row t + 1 (any row of the level: A p is exact on every loaded row), and the cells
+            // beside the subgroup's edge quads, which no lane holds: the halo lanes' q is exact too,
+            // so the sweeps' reach into the halo is what it was without the update.
+            const bool ahead = loaded && t + 1 < pc.height && l.valid;
+            [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
+                if (c >= pc.channels) break;
+                ps[0][c] = ps[1][c], ps[1][c] = ps[2][c];
+                ps[2][c] = ahead ? pv[c * plane + o + nq] : vec4(0.0);
+            }
+        }
         if (words_only) {
             [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[4][c] = zs[4][c] = vec4(0.0);
         } else {
@@ -58,7 +78,17 @@ void main()
             [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
                 if (c >= pc.channels) break;
                 vec4 r = loaded && l.valid ? r_in[c * plane + o] : vec4(0.0);
-                if (fold && loaded && l.valid) r -= state.alpha[c] * qv[c * plane + o];
+                if (fold) {
+                    const vec4 p = ps[1][c];
+                    const float shuffled_left = subgroupShuffleUp(p.w, 1), shuffled_right = subgroupShuffleDown(p.x, 1);
+                    float left = shuffled_left, right = shuffled_right;
+                    if (first_lane) left = loaded && l.q > 0 && l.q <= nq ? pv[c * plane + o - 1].w : 0.0;
+                    if (last_lane) right = loaded && l.q + 1 < nq ? pv[c * plane + o + 1].x : 0.0;
+                    const Row0 s = rs[4];
+                    const vec4 q = s.on * (s.d * p - (s.wl * vec4(left, p.xyz) + s.wr * vec4(p.yzw, right) +
+                                                      s.wu * ps[0][c] + s.wd * ps[2][c]));
+                    if (loaded && l.valid) r -= state.alpha[c] * q;
+                }
                 rv[4][c] = r;
                 zs[4][c] = red * r;
                 if (fold && loaded && l.core && t >= l.y0 && t < l.y1) r_out[c * plane + o] = r;

@@ -2,10 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Vector updates on level 0, per channel with the scalars of the state buffer (vectors are 0 at cells
 // that are not free, so no mask is needed):
-//   VectorMode_p_first:   e = a              (p = z, the first direction)
-//   VectorMode_p_update:  e = a + beta e     (p = z + beta p)
-//   VectorMode_cg_update: e += alpha a, r -= alpha b   (a = p, b = q)
-//   VectorMode_add:       e += a             (x += correction)
+//   VectorMode_cg_finish: e += alpha a   (a = p: the last conjugate-gradient step)
+//   VectorMode_add:       e += a         (x += correction)
 //   VectorMode_cg_finish_either: e += alpha (a or b): the direction the last step wrote, a = p after an
 //                         even count of steps, b = p2 after an odd one (GpuSolve's ping-pong; the
 //                         iteration stops before its step, so steps = 1 + max(iterations - 1, 0))
@@ -16,7 +14,6 @@ layout(std430, set = 0, binding = 0) readonly buffer State { LaplaceState state;
 layout(std430, set = 0, binding = 1) readonly buffer Av { vec4 av[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Bv { vec4 bv[]; };
 layout(std430, set = 0, binding = 3) buffer E { vec4 e[]; };
-layout(std430, set = 0, binding = 4) buffer R { vec4 r[]; };
 
 void main()
 {
@@ -29,14 +26,8 @@ void main()
         [[unroll]] for (int c = 0; c < 4; ++c) {
             if (c >= pc.channels) break;
             const int k = c * plane + row + q;
-            if (pc.mode == VectorMode_p_first) {
-                e[k] = av[k];
-            } else if (pc.mode == VectorMode_p_update) {
-                e[k] = av[k] + state.beta[c] * e[k];
-            } else if (pc.mode == VectorMode_cg_update) {
-                const float alpha = state.alpha[c];
-                e[k] += alpha * av[k];
-                r[k] -= alpha * bv[k];
+            if (pc.mode == VectorMode_cg_finish) {
+                e[k] += state.alpha[c] * av[k];
             } else if (pc.mode == VectorMode_cg_finish_either) {
                 e[k] += state.alpha[c] * ((steps & 1) != 0 ? bv[k] : av[k]);
             } else {

@@ -373,7 +373,17 @@ TEST(CompositionFile, RejectsBadCompositionsNamingThePath)
               std::string::npos);
     EXPECT_NE(parse_error(doc(ok + ", " + scribbles + R"(, "transform": {"rotate": 5})")).find("fragments[0].transform: only for mode"),
               std::string::npos);
-    EXPECT_NE(parse_error(doc(ok + R"(, "mode": "rigid", "transform": {"scale": -1})")).find("fragments[0].transform.scale: must be > 0"),
+    EXPECT_NE(parse_error(doc(ok + R"(, "mode": "rigid", "transform": {"scale": -1})")).find("fragments[0].transform.scale: must be in [0.015625, 64] (got -1)"),
+              std::string::npos);
+    EXPECT_NE(parse_error(doc(ok + R"(, "mode": "rigid", "transform": {"scale": 1e30})")).find("fragments[0].transform.scale: must be in"),
+              std::string::npos);
+    // Targets are canvas coordinates: at most 4 canvas sizes outside it (64 x 48: x in [-256, 320]).
+    EXPECT_EQ(parse_error(doc(ok + R"(, "scribbles": {"source": [[0, 0], [1, 0]], "target": [[-256, -192], [320, 240]]})")),
+              "accepted");
+    EXPECT_EQ(parse_error(doc(ok + R"(, "scribbles": {"source": [[0, 0], [1, 0]], "target": [[0, 0], [1e9, 5]]})")),
+              "fragments[0].scribbles.target[1]: (1e+09, 5) lies more than 4 image sizes outside the canvas (64x48)");
+    EXPECT_NE(parse_error(doc(ok + R"(, "scribbles": {"source": [[0, 0], [1, 0]], "target": [[0, -193], [5, 0]]})"))
+                  .find("fragments[0].scribbles.target[0]: (0, -193) lies more than 4 image sizes"),
               std::string::npos);
     EXPECT_NE(parse_error(doc(ok + R"(, "mode": "rigid", "transform": {"skew": 1})")).find("fragments[0].transform.skew: unknown key"),
               std::string::npos);
@@ -386,6 +396,32 @@ TEST(CompositionFile, RejectsBadCompositionsNamingThePath)
               std::string::npos);
     EXPECT_NE(parse_error(doc(R"("select": {"points": [[1, 2]]}, )" + scribbles)).find("fragments[0].source: missing"),
               std::string::npos);
+}
+
+// Values only the source image or the fragment can judge are refused by the render, naming the path
+// (issue 21: 1e30 and 1e9 were accepted and composed nothing).
+TEST(Compose, RefusesPlacementsFarOutsideTheSourceOrTheCanvas)
+{
+    const auto refusal = [](const FragmentSpec& f) {
+        try {
+            compose_one(f);
+        } catch (const InvalidArgument& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    FragmentSpec source = shirt(Mode::warp);
+    source.scribble_source[1] = {1e9f, 182.0f};  // the source is 320 x 240
+    EXPECT_EQ(refusal(source),
+              "fragments[0].scribbles.source[1]: (1e+09, 182) lies more than 4 image sizes outside the source image "
+              "(320x240)");
+    FragmentSpec moved = shirt(Mode::rigid);
+    moved.transform.translate = {3e38f, 0.0f};
+    EXPECT_EQ(refusal(moved),
+              "fragments[0].transform.translate: moves the fragment's centre more than 4 canvas sizes outside the "
+              "canvas (320x240)");
+    moved.transform.translate = {-128.0f - 4.0f * 320.0f + 1.0f, 0.0f};  // the centre at x = -1279: placed
+    EXPECT_EQ(refusal(moved), "accepted");
 }
 
 TEST(ComposeCli, WritesTheCompositionOrFailsCleanly)

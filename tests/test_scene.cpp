@@ -275,7 +275,7 @@ TEST(Scene, RejectsMalformedScenes)
                     "labels[1]: must have only one of");
     expect_rejected(head + R"({"name": "x", "color": "#000000", "scale": 2}]})",
                     "labels[1].scale: only allowed with \"texture\"");
-    expect_rejected(head + R"({"name": "x", "texture": "t.png", "scale": 0}]})", "labels[1].scale: must be > 0");
+    expect_rejected(head + R"({"name": "x", "texture": "t.png", "scale": 0}]})", "labels[1].scale: must be in [0.0009765625, 1024] (got 0)");
     expect_rejected(head + R"({"name": "x", "texture": "t.png", "offset": [1]}]})",
                     "labels[1].offset: expected [x, y]");
     expect_rejected(head + R"({"name": "x", "texture": "t.png", "rotation": null}]})",

@@ -36,7 +36,12 @@ int run_compose(const ComposeOptions& o)
     const auto start = std::chrono::steady_clock::now();
     compose::ComposeParams params = o.params;
     params.svg = !o.svg.empty();
-    const compose::ComposeResult r = compose::render_composition(c, o.segmentation.params(), params, exec);
+    compose::ComposeResult r;
+    try {
+        r = compose::render_composition(c, o.segmentation.params(), params, exec);
+    } catch (const InvalidArgument& e) {  // a value only the sources can judge: name the file too
+        throw InvalidArgument(o.composition + ": " + e.what());
+    }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     io::write_png(output, r.image, 8);
     if (!o.svg.empty()) io::write_file_atomic(svg, std::as_bytes(std::span(r.svg.data(), r.svg.size())));

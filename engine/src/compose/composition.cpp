@@ -26,6 +26,31 @@ using namespace json_read;
 
 namespace {
 
+// Placement coordinates must lie within kNear sizes of the image they refer to (the canvas for targets,
+// the source for source scribbles, the canvas for a rigid fragment's new centre): farther off they are a
+// typo or a fuzzed value, and floats that far out lose the precision the warp needs.
+constexpr double kNear = 4.0;
+
+bool near_image(double x, double y, int w, int h)
+{
+    return x >= -kNear * w && x <= (kNear + 1.0) * w && y >= -kNear * h && y <= (kNear + 1.0) * h;
+}
+
+void check_near(const Strip& pts, const std::string& path, int w, int h, const char* image)
+{
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (!near_image(pts[i][0], pts[i][1], w, h)) {
+            // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::string&&.
+            std::string problem = "(";
+            problem += float_text(pts[i][0]);
+            problem += ", ";
+            problem += float_text(pts[i][1]);
+            problem += ") lies more than " + std::to_string(int(kNear)) + " image sizes outside the " + image + " (" +
+                       std::to_string(w) + "x" + std::to_string(h) + ")";
+            fail(index_path(path, i), problem);
+        }
+}
+
 Strip strip_at(const json& j, const std::string& path)
 {
     Strip s = pairs_at(j, path, 2);
@@ -37,7 +62,11 @@ Strip strip_at(const json& j, const std::string& path)
     return s;
 }
 
-FragmentSpec parse_fragment(const json& j, const std::string& path, const std::filesystem::path& base_dir)
+// A rigid scale beyond this factor either way shrinks any fragment to nothing or grows it past any canvas.
+constexpr float kMaxScale = 64.0f;
+
+FragmentSpec parse_fragment(const json& j, const std::string& path, const std::filesystem::path& base_dir, int width,
+                            int height)
 {
     object_at(j, path, {"source", "select", "mode", "scribbles", "transform"});
     FragmentSpec f;
@@ -65,7 +94,8 @@ FragmentSpec parse_fragment(const json& j, const std::string& path, const std::f
             const json& t = object_at(j["transform"], tpath, {"translate", "rotate", "scale", "flip", "mirror"});
             if (t.contains("translate")) f.transform.translate = pair_at(t["translate"], key_path(tpath, "translate"));
             if (t.contains("rotate")) f.transform.rotate = number_at(t["rotate"], key_path(tpath, "rotate"));
-            if (t.contains("scale")) f.transform.scale = positive_at(t["scale"], key_path(tpath, "scale"));
+            if (t.contains("scale"))
+                f.transform.scale = range_at(t["scale"], key_path(tpath, "scale"), 1.0f / kMaxScale, kMaxScale);
             if (t.contains("flip")) f.transform.flip = bool_at(t["flip"], key_path(tpath, "flip"));
             if (t.contains("mirror")) f.transform.mirror = bool_at(t["mirror"], key_path(tpath, "mirror"));
         }
@@ -78,6 +108,7 @@ FragmentSpec parse_fragment(const json& j, const std::string& path, const std::f
     if (!s.contains("target")) fail(key_path(spath, "target"), "missing");
     f.scribble_source = strip_at(s["source"], key_path(spath, "source"));
     f.scribble_target = strip_at(s["target"], key_path(spath, "target"));
+    check_near(f.scribble_target, key_path(spath, "target"), width, height, "canvas");
     return f;
 }
 
@@ -103,7 +134,7 @@ Composition parse_composition(std::string_view json_text, const std::filesystem:
     if (!root.contains("fragments")) fail("fragments", "missing");
     const json& fragments = array_at(root["fragments"], "fragments", false);
     for (std::size_t i = 0; i < fragments.size(); ++i)
-        c.fragments.push_back(parse_fragment(fragments[i], index_path("fragments", i), base_dir));
+        c.fragments.push_back(parse_fragment(fragments[i], index_path("fragments", i), base_dir, c.width, c.height));
     return c;
 }
 
@@ -226,16 +257,21 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
         if (added) {
             auto s = std::make_unique<Source>();
             s->image = io::read_image(spec.source).pixels;
-            try {
-                s->seg = segment::segment(s->image, segment_params, exec);
-            } catch (const InvalidArgument& e) {
-                throw InvalidArgument(spec.source.string() + ": " + e.what());
-            }
-            if (params.svg) s->outline_colour = vector::outline_colour(s->seg, s->image);
             sources.push_back(std::move(s));
             result.sources.push_back(spec.source);
         }
-        const Source& src = *sources[it->second];
+        Source& src = *sources[it->second];
+        if (spec.mode != Mode::rigid)  // before the source's segmentation, the slow part
+            check_near(spec.scribble_source, key_path(key_path(path, "scribbles"), "source"), src.image.width(),
+                       src.image.height(), "source image");
+        if (added) {
+            try {
+                src.seg = segment::segment(src.image, segment_params, exec);
+            } catch (const InvalidArgument& e) {
+                throw InvalidArgument(spec.source.string() + ": " + e.what());
+            }
+            if (params.svg) src.outline_colour = vector::outline_colour(src.seg, src.image);
+        }
         // The selection's cuts split regions of this fragment's copy of the segmentation only.
         std::optional<segment::Segmentation> cut;
         if (!spec.select.cuts.empty()) cut = segment::apply_cuts(src.seg, spec.select.cuts);
@@ -257,6 +293,12 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
                     bx1 = std::max(bx1, x / ss + 1), by1 = std::max(by1, y / ss + 1);
                 }
         placed.bounds = {float(bx0), float(by0), float(bx1), float(by1)};
+        if (spec.mode == Mode::rigid &&
+            !near_image(0.5 * (bx0 + bx1) + double(spec.transform.translate[0]),
+                        0.5 * (by0 + by1) + double(spec.transform.translate[1]), c.width, c.height))
+            fail(key_path(key_path(path, "transform"), "translate"),
+                 "moves the fragment's centre more than " + std::to_string(int(kNear)) + " canvas sizes outside the canvas (" +
+                     std::to_string(c.width) + "x" + std::to_string(c.height) + ")");
         // The warp and its use: internal refusals (a singular map from a degenerate transform or
         // scribble) name the fragment.
         try {

@@ -107,9 +107,16 @@ Label parse_label(const json& j, const std::string& path, const std::filesystem:
         label.kind = LabelKind::texture;
         label.texture_name = file_at(j["texture"], key_path(path, "texture"));
         label.texture = base_dir / label.texture_name;
-        if (j.contains("scale")) label.scale = positive_at(j["scale"], key_path(path, "scale"));
+        if (j.contains("scale"))
+            label.scale = range_at(j["scale"], key_path(path, "scale"), 1.0f / kMaxTextureScale, kMaxTextureScale);
         if (j.contains("rotation")) label.rotation = number_at(j["rotation"], key_path(path, "rotation"));
-        if (j.contains("offset")) label.offset = pair_at(j["offset"], key_path(path, "offset"));
+        if (j.contains("offset")) {
+            const std::string opath = key_path(path, "offset");
+            const json& o = j["offset"];
+            pair_at(o, opath);  // the shape first
+            label.offset = {range_at(o[0], index_path(opath, 0), -kMaxTextureOffset, kMaxTextureOffset),
+                            range_at(o[1], index_path(opath, 1), -kMaxTextureOffset, kMaxTextureOffset)};
+        }
     }
     return label;
 }

@@ -7,25 +7,25 @@
 
 namespace celkit::ops {
 
-// z = M r_cur (with `fold`: r_cur -= alpha q first, into the other r buffer); `indirect`: skipped
+// z = M r_cur (with `fold`: r_cur -= alpha A p first, into the other r buffer); `indirect`: skipped
 // once converged (an iteration's work).
 void GpuSolve::Impl::vcycle(bool fold, bool indirect)
 {
     const Buffer& other = r_cur_ == &c_.r ? c_.r2 : c_.r;
-    c_.mg->record_vcycle(rec_, c_.coef, {c_.state, *r_cur_, c_.q, other, c_.z_pre, c_.z, c_.partials}, fold,
+    c_.mg->record_vcycle(rec_, c_.coef, {c_.state, *r_cur_, *p_cur_, other, c_.z_pre, c_.z, c_.partials}, fold,
                          indirect ? &c_.args : nullptr);
     if (fold) r_cur_ = &other;
 }
 
-// p = z (+ beta p, and e += alpha p: the previous step), q = A p, into the other p buffer.
+// p = z (+ beta p, and e += alpha p: the previous step) into the other p buffer, and p.(A p).
 void GpuSolve::Impl::cg_step(bool first)
 {
     const Buffer& other = p_cur_ == &c_.p ? c_.p2 : c_.p;
     lp::run_groups(rec_, channels_ > 2 ? lp::cg0_c4 : lp::cg0,
                    {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.state, Access::read),
                     Binding::buffer(c_.z, Access::read), Binding::buffer(*p_cur_, Access::read),
-                    Binding::buffer(other, Access::write), Binding::buffer(c_.q, Access::write),
-                    Binding::buffer(c_.e, Access::read_write), Binding::buffer(c_.partials, Access::write)},
+                    Binding::buffer(other, Access::write), Binding::buffer(c_.e, Access::read_write),
+                    Binding::buffer(c_.partials, Access::write)},
                    push0(first ? lp::kPipeFirst : 0, c_.mg->pipe().rows),
                    lp::Groups{c_.mg->pipe().groups, first ? nullptr : &c_.args, 0}, "pcg_step");
     p_cur_ = &other;
@@ -137,7 +137,7 @@ void GpuSolve::Impl::run_multigrid(LaplaceReport& report)
             record_true_residual(true);
             refine(lp::VectorMode::x64_round);
         } else {
-            update(lp::VectorMode::add, c_.e, c_.dummy, c_.x, c_.dummy);
+            update(lp::VectorMode::add, c_.e, c_.dummy, c_.x);
             record_true_residual(false);
         }
         const double rel = read_residual(report, total);
@@ -165,8 +165,8 @@ void GpuSolve::Impl::run_deferred(LaplaceReport* out)
     recorded_ = 0;
     record_pcg_start(kInnerMargin * params_.tolerance, 0.0, budget);
     record_pcg_iterations(budget, budget);
-    update(lp::VectorMode::cg_finish_either, c_.p, c_.p2, c_.e, c_.dummy);
-    update(lp::VectorMode::add, c_.e, c_.dummy, c_.x, c_.dummy);
+    update(lp::VectorMode::cg_finish_either, c_.p, c_.p2, c_.e);
+    update(lp::VectorMode::add, c_.e, c_.dummy, c_.x);
     record_true_residual(false);
     auto state = std::make_shared<lp::State>();
     rec_.download(c_.state, std::as_writable_bytes(std::span<lp::State>(state.get(), 1)));

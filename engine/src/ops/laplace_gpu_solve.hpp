@@ -41,7 +41,7 @@ struct LaplaceGpuCache::Impl {
     bool mixed = false;
     LaplaceMethod method = LaplaceMethod::multigrid;
     std::unique_ptr<laplace::Multigrid> mg;
-    gpu::Buffer coef, x, g, r, r2, z_pre, z, p, p2, q, e, x64, state, partials, dummy;
+    gpu::Buffer coef, x, g, r, r2, z_pre, z, p, p2, e, x64, state, partials, dummy;
     gpu::Buffer args;               // the iterations' indirect dispatch commands: live ones, then their templates
     int shapes = 0;                 // commands in each half
     int last_iterations = 5;        // of the last solve (sizes the first chunk of the next)

@@ -161,7 +161,7 @@ private:
             c_.method = params_.method;
             const VkDeviceSize v = vector_bytes();
             c_.coef = lp::make_buffer(context_, grid_.plane_cells() * 4);
-            for (Buffer* b : {&c_.x, &c_.r, &c_.z, &c_.q, &c_.e}) *b = lp::make_buffer(context_, v);
+            for (Buffer* b : {&c_.x, &c_.r, &c_.z, &c_.e}) *b = lp::make_buffer(context_, v);
             if (params_.method == LaplaceMethod::multigrid)
                 for (Buffer* b : {&c_.r2, &c_.z_pre, &c_.p, &c_.p2}) *b = lp::make_buffer(context_, v);
             if (mixed_) c_.x64 = lp::make_buffer(context_, v * 2);
@@ -339,12 +339,11 @@ private:
                 push0(static_cast<int>(mode)), lp::quad_groups(lp::refine.decl, grid_), "laplace_refine");
     }
 
-    void update(lp::VectorMode mode, const Buffer& a, const Buffer& b, const Buffer& e, const Buffer& r)
+    void update(lp::VectorMode mode, const Buffer& a, const Buffer& b, const Buffer& e)
     {
         lp::run(rec_, lp::update,
                 {Binding::buffer(c_.state, Access::read), Binding::buffer(a, Access::read),
-                 Binding::buffer(b, Access::read), Binding::buffer(e, Access::read_write),
-                 Binding::buffer(r, Access::read_write)},
+                 Binding::buffer(b, Access::read), Binding::buffer(e, Access::read_write)},
                 push0(static_cast<int>(mode)), lp::quad_groups(lp::update.decl, grid_), "pcg_update");
     }
 
@@ -367,8 +366,8 @@ private:
     // out of the traffic counters.
     void sync_stopped_chunk();
 
-    // The last step e += alpha p (r -= alpha q too): the next iteration would have added it.
-    void record_pcg_finish() { update(lp::VectorMode::cg_update, *p_cur_, c_.q, c_.e, *r_cur_); }
+    // The last step e += alpha p: the next iteration would have added it (r is recomputed after it).
+    void record_pcg_finish() { update(lp::VectorMode::cg_finish, *p_cur_, c_.dummy, c_.e); }
 
     double relative() const;
 

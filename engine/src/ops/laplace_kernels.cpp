@@ -54,8 +54,8 @@ const Kernel<GridPush> pre0_c4{{"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4,
 const Kernel<GridPush> post0{{"laplace_post0", celkit_spirv_laplace_post0, {B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post0_c4{
     {"laplace_post0_c4", celkit_spirv_laplace_post0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};
-const Kernel<GridPush> cg0{{"laplace_cg0", celkit_spirv_laplace_cg0, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
-const Kernel<GridPush> cg0_c4{{"laplace_cg0_c4", celkit_spirv_laplace_cg0_c4, {B, B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> cg0{{"laplace_cg0", celkit_spirv_laplace_cg0, {B, B, B, B, B, B, B}, kGrid, kPipe}};
+const Kernel<GridPush> cg0_c4{{"laplace_cg0_c4", celkit_spirv_laplace_cg0_c4, {B, B, B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> pre9{{"laplace_pre9", celkit_spirv_laplace_pre9, {B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> pre9_c4{{"laplace_pre9_c4", celkit_spirv_laplace_pre9_c4, {B, B, B, B, B}, kGrid, kPipe}};
 const Kernel<GridPush> post9{{"laplace_post9", celkit_spirv_laplace_post9, {B, B, B, B, B, B}, kGrid, kPipe}};
@@ -65,7 +65,7 @@ const Kernel<GridPush> residual0_f64{
     {"laplace_residual0_f64", celkit_spirv_laplace_residual0_f64, {B, B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> residual0_x64{
     {"laplace_residual0_x64", celkit_spirv_laplace_residual0_x64, {B, B, B, B, B}, kGrid, kTile}};
-const Kernel<GridPush> update{{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B, B}, kGrid, kTile}};
+const Kernel<GridPush> update{{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B}, kGrid, kTile}};
 const Kernel<GridPush> refine{{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kGrid, kTile}};
 const Kernel<ScalarsPush> scalars{
     {"laplace_scalars", celkit_spirv_laplace_scalars, {B, B, B}, sizeof(ScalarsPush), {256, 1, 1}}};

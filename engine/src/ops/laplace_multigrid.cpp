@@ -136,7 +136,7 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const
     const gpu::Buffer& r = fold ? v.r_out : v.r_in;
     run_groups(rec, c4 ? pre0_c4 : pre0,
                {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read),
-                Binding::buffer(v.r_in, Access::read), Binding::buffer(v.q, Access::read),
+                Binding::buffer(v.r_in, Access::read), Binding::buffer(v.p, Access::read),
                 Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
                 Binding::buffer(l1.b, Access::write)},
                push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");

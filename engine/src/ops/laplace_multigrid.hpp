@@ -87,11 +87,11 @@ public:
     // (laplace_pack.comp).
     void record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const;
     // z = M r, one V-cycle from z = 0. Level 0 is two dispatches: pre0 (with `fold` first r_out = r_in -
-    // alpha q, the conjugate-gradient update; then three half-sweeps into z_pre and the restricted
+    // alpha A p, the conjugate-gradient update; then three half-sweeps into z_pre and the restricted
     // residual) and post0 (the coarse correction and four half-sweeps into z, the partial sums of r.r
     // and r.z into `partials`); the coarse levels in between. r is r_out with `fold`, else r_in.
     struct Vectors {
-        const gpu::Buffer &state, &r_in, &q, &r_out, &z_pre, &z, &partials;
+        const gpu::Buffer &state, &r_in, &p, &r_out, &z_pre, &z, &partials;
     };
     // With `args`, every dispatch is indirect (shapes(): 0 level 0, 1 one workgroup, 2 + l - 1 coarse
     // level l).

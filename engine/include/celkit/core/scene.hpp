@@ -45,7 +45,7 @@ struct Label {
     // and resolved against Scene::base_dir.
     std::string texture_name;
     std::filesystem::path texture;
-    float scale = 1.0f;                       // > 0; default 1
+    float scale = 1.0f;                       // in [1 / kMaxTextureScale, kMaxTextureScale]; default 1
     float rotation = 0.0f;                    // degrees, any finite value; default 0
     std::array<float, 2> offset{0.0f, 0.0f};  // [x, y] in pixels; default [0, 0]
     bool operator==(const Label&) const = default;
@@ -85,6 +85,9 @@ struct Shading {
     bool operator==(const Shading&) const = default;
 };
 
+// A texture's placement: a scale beyond 1024 either way maps a frame to one texel or a texel to more than a
+// frame; offsets within 2^16 px keep texture coordinates to 1/128 px in fp32 (bilinear weights need that).
+inline constexpr float kMaxTextureScale = 1024.0f, kMaxTextureOffset = 65536.0f;
 inline constexpr float kMaxRoundingStrength = 1000.0f;
 struct Rounding {
     float strength = 0.5f;  // in [0, kMaxRoundingStrength]; default 0.5
