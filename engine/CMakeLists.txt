@@ -16,7 +16,6 @@ set(CELKIT_GPU_SOURCES
   src/gpu/context.cpp
   src/gpu/memory.cpp
   src/gpu/kernel.cpp
-  src/gpu/kernels.cpp
   src/gpu/recorder.cpp
   src/gpu/gpu_image.cpp
 )
@@ -28,6 +27,7 @@ set(CELKIT_OPS_SOURCES
   src/ops/morph_cpu.cpp
   src/ops/morph_gpu.cpp
   src/ops/filter_kernels.cpp
+  src/ops/filter_gpu.cpp
   src/ops/separable_cpu.cpp
   src/ops/separable_fast.cpp
   src/ops/separable_sweep.cpp
@@ -67,6 +67,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/track/lattice.cpp
   src/track/registration_cpu.cpp
   src/track/registration_gpu.cpp
+  src/track/registration_kernels.cpp
   src/track/transfer.cpp
   src/track/sequence.cpp
   src/track/cache.cpp

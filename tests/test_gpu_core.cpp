@@ -7,9 +7,9 @@
 #include <cstring>
 #include <numeric>
 
+#include "ops/filter_gpu.hpp"
 #include "celkit/gpu/context.hpp"
 #include "celkit/gpu/gpu_image.hpp"
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/shaders/sample_image.spv.h"
@@ -131,8 +131,8 @@ TEST_F(GpuCore, BarriersOnlyBetweenDependentPasses)
     const std::vector<float> w{1.0f};
     const gpu::Buffer& weights = rec.constants(w);
     EXPECT_EQ(rec.barrier_count(), 0u);
-    namespace k = gpu::kernels;
-    const k::FilterPush push{17, 5, 0, 0};
+    namespace k = ops::filter_gpu;
+    const k::FilterPush push{17, 5, 0, 0, {}};
     auto conv = [&](const gpu::GpuImage& s, const gpu::GpuImage& t) {
         rec.dispatch(k::conv_rows, {gpu::Binding::buffer(s.buffer(), gpu::Access::read),
                                     gpu::Binding::buffer(t.buffer(), gpu::Access::write),
@@ -156,13 +156,28 @@ TEST_F(GpuCore, BarriersOnlyBetweenDependentPasses)
     }
 }
 
+// A typed declaration takes only its own push struct: another of the same size does not compile.
+template <typename Kernel, typename Push>
+concept Dispatchable = requires(gpu::Recorder& rec, const Kernel& kernel, const Push& push) {
+    rec.dispatch(kernel, {}, push, std::array<std::uint32_t, 3>{1, 1, 1}, "x");
+};
+static_assert(Dispatchable<gpu::TypedKernel<ops::filter_gpu::FilterPush>, ops::filter_gpu::FilterPush>);
+static_assert(!Dispatchable<gpu::TypedKernel<ops::filter_gpu::FilterPush>, ops::filter_gpu::UpsamplePush>);
+static_assert(sizeof(ops::filter_gpu::UpsamplePush) == sizeof(ops::filter_gpu::MaskPush));
+static_assert(!Dispatchable<gpu::TypedKernel<ops::filter_gpu::UpsamplePush>, ops::filter_gpu::MaskPush>);
+
 TEST_F(GpuCore, PushConstantAndBindingMismatchesAreRejected)
 {
     gpu::GpuImage a(context(), 4, 4, 1);
     gpu::Recorder rec(context());
-    namespace k = gpu::kernels;
+    namespace k = ops::filter_gpu;
     const k::UpsamplePush wrong{4, 4, 0, 0};
-    EXPECT_THROW(rec.dispatch(k::conv_rows, {gpu::Binding::buffer(a.buffer(), gpu::Access::read)}, wrong, {1, 1, 1}, "x"),
+    // The untyped form checks the size at run time, and the binding count.
+    EXPECT_THROW(rec.dispatch(k::conv_rows.decl, {gpu::Binding::buffer(a.buffer(), gpu::Access::read)}, &wrong,
+                              sizeof wrong, {1, 1, 1}, "x"),
+                 Error);
+    const k::FilterPush right{4, 4, 0, 0, {}};
+    EXPECT_THROW(rec.dispatch(k::conv_rows, {gpu::Binding::buffer(a.buffer(), gpu::Access::read)}, right, {1, 1, 1}, "x"),
                  Error);
     rec.submit();
 }

@@ -7,6 +7,7 @@
 // the dense plane of the 4x LoG), and the FMAs it executes as a share of the FMA kernel's rate
 // (fma_vec4); both yardsticks are measured in the same run. A pass is bound by the larger share.
 #include "bench_filters.hpp"
+#include "bench_model.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -23,7 +24,6 @@
 #include <opencv2/imgproc.hpp>
 #endif
 
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
@@ -65,14 +65,14 @@ double copy_kernel_gbs(gpu::Context& context, VkDeviceSize bytes, int repeat)
     gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local);
     gpu::Buffer b(context, bytes, usage, gpu::MemoryUsage::device_local);
     const auto count = static_cast<std::uint32_t>(bytes / 16), row = 4096u;
-    const gpu::kernels::CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
+    const CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
     std::vector<double> ms;
     for (int r = 0; r < repeat + 1; ++r) {
         gpu::Recorder rec(context);
         rec.fill(a, 0);
-        rec.dispatch(gpu::kernels::copy_vec4,
+        rec.dispatch(copy_vec4,
                      {gpu::Binding::buffer(a, gpu::Access::read), gpu::Binding::buffer(b, gpu::Access::write)}, push,
-                     gpu::groups_for(gpu::kernels::copy_vec4, row, (count + row - 1) / row), "copy_vec4");
+                     gpu::groups_for(copy_vec4, row, (count + row - 1) / row), "copy_vec4");
         const auto t = rec.submit();
         if (r > 0 && !t.empty() && t.back().gpu_ms > 0.0) ms.push_back(t.back().gpu_ms);  // first run: warm-up
     }
@@ -84,14 +84,14 @@ double copy_kernel_gbs(gpu::Context& context, VkDeviceSize bytes, int repeat)
 double fma_kernel_gops(gpu::Context& context, int repeat)
 {
     const std::uint32_t count = 65536, row = 4096;
-    const gpu::kernels::FmaPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row), 64, 0.999f};
+    const FmaPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row), 64, 0.999f};
     gpu::Buffer dst(context, VkDeviceSize(count) * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                     gpu::MemoryUsage::device_local);
     std::vector<double> ms;
     for (int r = 0; r < repeat + 1; ++r) {
         gpu::Recorder rec(context);
-        rec.dispatch(gpu::kernels::fma_vec4, {gpu::Binding::buffer(dst, gpu::Access::write)}, push,
-                     gpu::groups_for(gpu::kernels::fma_vec4, row, count / row), "fma_vec4");
+        rec.dispatch(fma_vec4, {gpu::Binding::buffer(dst, gpu::Access::write)}, push,
+                     gpu::groups_for(fma_vec4, row, count / row), "fma_vec4");
         const auto t = rec.submit();
         if (r > 0 && !t.empty() && t.back().gpu_ms > 0.0) ms.push_back(t.back().gpu_ms);
     }
@@ -107,18 +107,17 @@ struct PassModel {
 
 PassModel pass_model(const std::string& pass, int w, int h, int c, float sigma)
 {
-    namespace k = gpu::kernels;
     const double px = double(w) * h * c, plane = 4.0 * px;
     const int gr = ops::filter_radius(sigma), lr = ops::log_radius(sigma);
-    const int stream_taps = 2 * k::kStreamColumnRadius + 1;
+    const int stream_taps = 2 * ops::kStreamColumnRadius + 1;
     if (pass == "gaussian_rows") return {2 * plane, (2 * gr + 1) * px};
-    if (pass == "gaussian_cols") return {2 * plane, (gr <= k::kStreamColumnRadius ? stream_taps : 2 * gr + 1) * px};
+    if (pass == "gaussian_cols") return {2 * plane, (gr <= ops::kStreamColumnRadius ? stream_taps : 2 * gr + 1) * px};
     if (pass == "log_rows") return {3 * plane, 2.0 * (2 * lr + 1) * px};
-    if (pass == "log_cols") return {3 * plane, 2.0 * (lr <= k::kStreamColumnRadius ? stream_taps : 2 * lr + 1) * px};
+    if (pass == "log_cols") return {3 * plane, 2.0 * (lr <= ops::kStreamColumnRadius ? stream_taps : 2 * lr + 1) * px};
     const int count = ops::polyphase4(ops::log_weights(4.0f * sigma).smooth).count();
     if (pass == "log4x_rows") return {9 * plane, 2.0 * count * 4 * px};  // 1 in, 2 x (4W x H) out
     if (pass == "log4x_cols")                                            // 2 x (4W x H) in, 16 out
-        return {24 * plane, 2.0 * (count <= k::kLog4xStreamTaps ? k::kLog4xStreamTaps : count) * 16 * px};
+        return {24 * plane, 2.0 * (count <= ops::kLog4xStreamTaps ? ops::kLog4xStreamTaps : count) * 16 * px};
     return {};
 }
 

@@ -16,7 +16,6 @@
 
 #include "bench_model.hpp"
 #include "celkit/gpu/context.hpp"
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/laplace.hpp"

@@ -4,12 +4,17 @@
 
 #include <vector>
 
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/recorder.hpp"
+#include "celkit/shaders/copy_vec4.spv.h"
+#include "celkit/shaders/fma_vec4.spv.h"
 #include "celkit/shaders/noop.spv.h"
 #include "commands.hpp"
 
 namespace celkit::cli {
+
+const gpu::TypedKernel<CopyPush> copy_vec4{
+    "copy_vec4", celkit_spirv_copy_vec4, {gpu::BindingKind::storage_buffer, gpu::BindingKind::storage_buffer}, {64, 1, 1}};
+const gpu::TypedKernel<FmaPush> fma_vec4{"fma_vec4", celkit_spirv_fma_vec4, {gpu::BindingKind::storage_buffer}, {64, 1, 1}};
 
 namespace {
 
@@ -25,16 +30,16 @@ MeasuredDevice measure_device(gpu::Context& context, VkDeviceSize bytes, int rep
     gpu::Buffer a(context, bytes, usage, gpu::MemoryUsage::device_local),
         b(context, bytes, usage, gpu::MemoryUsage::device_local);
     const auto count = static_cast<std::uint32_t>(bytes / 16), row = 4096u;
-    const gpu::kernels::CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
+    const CopyPush push{static_cast<std::int32_t>(count), static_cast<std::int32_t>(row)};
     std::vector<double> copy_ms, kernel_ms, noop_ms;
     constexpr int kNoops = 256;
     for (int r = 0; r < repeat + 1; ++r) {  // the first round warms up
         gpu::Recorder rec(context, 2 + kNoops + 2);
         rec.fill(a, 0);
         rec.copy(a, 0, b, 0, bytes);
-        rec.dispatch(gpu::kernels::copy_vec4,
+        rec.dispatch(copy_vec4,
                      {gpu::Binding::buffer(a, gpu::Access::read), gpu::Binding::buffer(b, gpu::Access::write)}, push,
-                     gpu::groups_for(gpu::kernels::copy_vec4, row, (count + row - 1) / row), "copy_vec4");
+                     gpu::groups_for(copy_vec4, row, (count + row - 1) / row), "copy_vec4");
         for (int k = 0; k < kNoops; ++k)
             rec.dispatch(noop, {gpu::Binding::buffer(a, gpu::Access::read_write)}, nullptr, 0, {1, 1, 1}, "noop");
         const auto t = rec.submit();

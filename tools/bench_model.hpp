@@ -8,9 +8,24 @@
 #include <string>
 
 #include "celkit/gpu/context.hpp"
+#include "celkit/gpu/kernel.hpp"
 #include "celkit/gpu/traffic.hpp"
 
 namespace celkit::cli {
+
+// The yardstick kernels (shaders/copy_vec4.comp, fma_vec4.comp): they belong to the measurement, not to
+// an operator.
+struct CopyPush {
+    std::int32_t count, row;  // vec4s to copy; invocations per row of the dispatch grid
+};
+static_assert(sizeof(CopyPush) == 8);
+struct FmaPush {
+    std::int32_t count, row, iters;  // invocations; per row of the dispatch grid; rounds of 8 vec4 FMAs
+    float b;
+};
+static_assert(sizeof(FmaPush) == 16);
+extern const gpu::TypedKernel<CopyPush> copy_vec4;  // src -> dst (the bandwidth yardstick)
+extern const gpu::TypedKernel<FmaPush> fma_vec4;    // -> dst (the FMA-rate yardstick of `bench filters`)
 
 struct MeasuredDevice {
     gpu::DeviceModel model;     // this device: copy-kernel bandwidth, empty-dispatch overhead

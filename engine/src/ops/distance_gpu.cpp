@@ -8,16 +8,48 @@
 
 #include "celkit/gpu/context.hpp"
 #include "celkit/gpu/gpu_image.hpp"
-#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/kernel.hpp"
+#include "celkit/shaders/distance_columns.spv.h"
+#include "celkit/shaders/distance_rows.spv.h"
+#include "celkit/shaders/distance_jfa.spv.h"
+#include "celkit/shaders/distance_signed.spv.h"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/distance.hpp"
 
 namespace celkit::ops {
 
+// The kernels of this pass, declared beside it (shaders/distance_columns*.comp).
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+namespace k {
+
+// Distance transforms (ops/distance.hpp, shaders/distance_*.comp).
+struct DistancePush {
+    std::int32_t width, height, flag, pad;  // flag: invert (columns), with_nearest (rows, signed)
+};
+static_assert(sizeof(DistancePush) == 16);
+struct JfaPush {
+    std::int32_t width, height, mode, step, invert, with_nearest, pad0, pad1;
+};
+static_assert(sizeof(JfaPush) == 32);
+
+// Distance passes: one lane per column / row (sequential scans along it), 64 lanes per group; JFA and
+// the signed combination one lane per pixel, 8 x 8.
+// features -> nearest feature row per column (1 lane/column)
+const gpu::TypedKernel<DistancePush> distance_columns{"distance_columns", celkit_spirv_distance_columns, {B, B}, {64, 1, 1}};
+// near rows, scratch v, z -> distance, nearest (1 lane/row)
+const gpu::TypedKernel<DistancePush> distance_rows{"distance_rows", celkit_spirv_distance_rows, {B, B, B, B, B}, {64, 1, 1}};
+// features, seeds in -> seeds out | distance, nearest
+const gpu::TypedKernel<JfaPush> distance_jfa{"distance_jfa", celkit_spirv_distance_jfa, {B, B, B, B, B}, {8, 8, 1}};
+// features, inside distance/nearest -> signed (in place)
+const gpu::TypedKernel<DistancePush> distance_signed{"distance_signed", celkit_spirv_distance_signed, {B, B, B, B, B}, {8, 8, 1}};
+
+}  // namespace k
+}  // namespace
+
 namespace {
 
-namespace k = gpu::kernels;
 using gpu::Access;
 using gpu::Binding;
 using gpu::Buffer;

@@ -1,6 +1,5 @@
 // GPU Gaussian blur: conv_rows into a scratch image with vec4-padded rows, then conv_cols (streaming,
 // radius <= 8) or conv_cols_wide into dst (shaders/conv_*.comp).
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
 #include "filter_gpu.hpp"
@@ -11,7 +10,7 @@ namespace celkit::ops {
 void gaussian_blur_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImage& dst,
                        const GaussianParams& params)
 {
-    namespace k = gpu::kernels;
+    namespace k = filter_gpu;
     using gpu::Access;
     using gpu::Binding;
     const std::vector<float> g = gaussian_weights(params.sigma);
@@ -20,7 +19,7 @@ void gaussian_blur_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::
         rec.transient<gpu::GpuImage>(rec.context(), detail::padded_width(src.width()), src.height(), src.channels());
     const int r = filter_radius(params.sigma);
     k::FilterPush push{src.width(), src.height(), r, 0, {}};
-    if (r <= k::kInlineGaussianRadius) {  // push constants: cheap uniform loads (see kernels.hpp)
+    if (r <= k::kInlineGaussianRadius) {  // push constants: cheap uniform loads (see filter_gpu.hpp)
         push.inline_weights = 1;
         for (int i = 0; i <= r; ++i) push.w[i] = g[r + i];
     }
@@ -31,7 +30,7 @@ void gaussian_blur_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::
                   Binding::buffer(weights, Access::read)},
                  push, gpu::groups_for(k::conv_rows, w, h, c, {k::kRowOutputsPerInvocation, 1, 1}), "gaussian_rows");
     const bool stream = r <= k::kStreamColumnRadius;
-    const gpu::KernelDecl& cols = stream ? k::conv_cols : k::conv_cols_wide;
+    const auto& cols = stream ? k::conv_cols : k::conv_cols_wide;
     rec.dispatch(cols,
                  {Binding::buffer(tmp.buffer(), Access::read), Binding::buffer(dst.buffer(), Access::write),
                   Binding::buffer(weights, Access::read)},

@@ -55,12 +55,8 @@ inline constexpr std::uint32_t kBlock = 4;
 // Largest coarsest level the one-workgroup dense solve takes (MAX_CELLS in laplace_coarse.comp).
 inline constexpr int kCoarseCells = 64;
 
-// A kernel declaration bound to its push-constant type, so a dispatch cannot pass another struct.
 template <typename Push>
-struct Kernel {
-    gpu::KernelDecl decl;
-    using push_type = Push;
-};
+using Kernel = gpu::TypedKernel<Push>;
 
 extern const Kernel<WindowPush> pack;     // kind, weights, values, rhs, initial -> coef, x, g
 extern const Kernel<GridPush> pweights0;  // coef -> pw (level 0 -> 1 prolongation weights)
@@ -70,20 +66,20 @@ extern const Kernel<GridPush> galerkin9;  // a9, pw -> a9 of the next level
 extern const Kernel<GridPush> coarse_solve;   // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
 // Level-0 V-cycle halves and conjugate-gradient step, several half-sweeps per dispatch
 // (laplace_pipe0.glsl); _c4 for 3-4 channels. 64 lanes per workgroup, split into subgroups.
-extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, q, r out, z, coarse b
+extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, p, r out, z, coarse b
 extern const Kernel<GridPush> post0, post0_c4;  // coef, r, z pre, pw, coarse x, z, partials
-extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, q, e, partials
+extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, e, partials
 // Coarse-level V-cycle halves, two four-colour sweeps per dispatch (laplace_pipe9.glsl).
 extern const Kernel<GridPush> pre9, pre9_c4;    // a9, b, x pre, pw, next b
 extern const Kernel<GridPush> post9, post9_c4;  // a9, b, x pre, pw, next x, x
 inline constexpr std::uint32_t kPipeLanes = 64;
 // Pipe kernel modes (bits of GridPush::mode; param = rows per workgroup, even).
-inline constexpr std::int32_t kPipeFold = 2;   // pre0: r -= alpha q first
+inline constexpr std::int32_t kPipeFold = 2;   // pre0: r -= alpha A p first
 inline constexpr std::int32_t kPipeFirst = 2;  // cg0: the first direction p = z
 extern const Kernel<GridPush> residual0;       // coef, g, x -> r, partials (fp32)
 extern const Kernel<GridPush> residual0_f64;   // same, fp64 arithmetic
 extern const Kernel<GridPush> residual0_x64;   // same, fp64 x
-extern const Kernel<GridPush> update;          // state, a, b, e, r
+extern const Kernel<GridPush> update;          // state, a, b, e
 extern const Kernel<GridPush> refine;          // e, x, x64
 extern const Kernel<ScalarsPush> scalars;      // partials, state, indirect args (one workgroup)
 extern const Kernel<GridPush> jacobi0;         // coef, g, x in -> x out

@@ -53,7 +53,7 @@ template <typename Push>
 void run(gpu::Recorder& rec, const Kernel<Push>& kernel, std::initializer_list<gpu::Binding> bindings,
          const typename Kernel<Push>::push_type& push, std::array<std::uint32_t, 3> groups, const char* name)
 {
-    rec.dispatch(kernel.decl, bindings, push, groups, name);
+    rec.dispatch(kernel, bindings, push, groups, name);
 }
 
 // The workgroup counts of a dispatch: direct, or shape `shape` of an indirect-argument buffer
@@ -69,9 +69,9 @@ void run_groups(gpu::Recorder& rec, const Kernel<Push>& kernel, std::initializer
                 const typename Kernel<Push>::push_type& push, const Groups& g, const char* name)
 {
     if (g.args)
-        rec.dispatch_indirect(kernel.decl, bindings, push, *g.args, VkDeviceSize(g.shape) * 12, name);
+        rec.dispatch_indirect(kernel, bindings, push, *g.args, VkDeviceSize(g.shape) * 12, name);
     else
-        rec.dispatch(kernel.decl, bindings, push, g.direct, name);
+        rec.dispatch(kernel, bindings, push, g.direct, name);
 }
 
 class Multigrid {

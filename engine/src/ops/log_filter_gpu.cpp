@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstring>
 
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/log_filter.hpp"
 #include "filter_gpu.hpp"
@@ -13,7 +12,7 @@
 
 namespace celkit::ops {
 
-namespace k = gpu::kernels;
+namespace k = filter_gpu;
 using gpu::Access;
 using gpu::Binding;
 
@@ -55,7 +54,7 @@ void log_passes(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::GpuImag
                   Binding::buffer(second.buffer(), Access::write), Binding::buffer(weights, Access::read)},
                  push, gpu::groups_for(k::log_rows, w, h, c, {k::kRowOutputsPerInvocation, 1, 1}), "log_rows");
     const bool stream = r <= k::kStreamColumnRadius;  // (always inline weights)
-    const gpu::KernelDecl& cols = stream ? k::log_cols : k::log_cols_wide;
+    const auto& cols = stream ? k::log_cols : k::log_cols_wide;
     rec.dispatch(cols,
                  {Binding::buffer(smooth.buffer(), Access::read), Binding::buffer(second.buffer(), Access::read),
                   Binding::buffer(dst.buffer(), Access::write), Binding::buffer(weights, Access::read)},
@@ -123,7 +122,7 @@ void log4x_band_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, const gpu::Gpu
     const auto& smooth = rec.transient<gpu::GpuImage>(ctx, 4 * w, stride_rows, c);
     const auto& second = rec.transient<gpu::GpuImage>(ctx, 4 * w, stride_rows, c);
     const bool stream = count <= k::kLog4xStreamTaps;
-    const gpu::KernelDecl& cols = stream ? k::log4x_cols : k::log4x_cols_wide;
+    const auto& cols = stream ? k::log4x_cols : k::log4x_cols_wide;
     for (int a = row0; a < row0 + rows; a += band) {
         const int b = std::min(row0 + rows, a + band);
         const int ra = std::max(0, a + pg.lo), rb = std::min(h, b + pg.hi);  // input rows the taps reach

@@ -2,15 +2,36 @@
 // (shaders/morph_over.comp).
 #include <vector>
 
-#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/kernel.hpp"
+#include "celkit/shaders/morph_over.spv.h"
 #include "celkit/ops/morph.hpp"
 
 namespace celkit::ops {
 
+// The kernels of this pass, declared beside it (shaders/morph_over*.comp).
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+namespace k {
+
+// Composition (ops/morph.hpp, shaders/morph_over.comp): source, feature lines -> canvas (read-write).
+struct MorphPush {
+    std::int32_t width, height, src_width, src_height;
+    std::int32_t mode, pairs, supersample, pad0;
+    float source_scale, a, b, p;
+    float perpendicular_scale, pad1, pad2, pad3;
+    float m[6];
+    float pad4, pad5;
+};
+static_assert(sizeof(MorphPush) == 96);
+
+const gpu::TypedKernel<MorphPush> morph_over{"morph_over", celkit_spirv_morph_over, {B, B, B}, {8, 8, 1}};
+
+}  // namespace k
+}  // namespace
+
 void morph_over_gpu(gpu::Recorder& rec, const gpu::GpuImage& source, float source_scale, const InverseWarp& warp,
                     const MorphParams& params, const gpu::GpuImage& canvas)
 {
-    namespace k = gpu::kernels;
     check_morph(source.channels(), canvas.channels(), source_scale, warp, params);
     std::vector<float> lines;
     for (const FeatureLinePair& l : warp.pairs)

@@ -5,11 +5,38 @@
 #include <string>
 
 #include "celkit/gpu/context.hpp"
-#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/kernel.hpp"
+#include "celkit/shaders/texture_sample.spv.h"
 #include "celkit/ops/texture_sample.hpp"
 #include "gpu_run.hpp"
 
 namespace celkit::ops {
+
+// The kernels of this pass, declared beside it (shaders/texture_sample*.comp).
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+namespace k {
+
+// Texture sampling (ops/texture_sample.hpp, shaders/texture_sample.comp).
+struct TextureSamplePush {
+    std::int32_t width, height, label, pad0;
+    std::int32_t x0, y0, x1, y1;  // pixels written: [x0, x1) x [y0, y1), inside the image
+    float m[6];                   // coordinate map -> level-0 texel coordinates (Affine2)
+    float inv_size[2];            // 1 / level-0 texture size
+    float max_lod;                // levels - 1
+    float pad1;
+};
+static_assert(sizeof(TextureSamplePush) == 72);
+// Consecutive pixels of a row per invocation (BLOCK in texture_sample.comp).
+inline constexpr std::uint32_t kTextureSampleBlock = 4;
+
+// Texture sampling: 8 x 8 lanes of kTextureSampleBlock pixels each, a 32 x 8 tile (on lavapipe within
+// noise of 16 x 4 and of 4-row column blocks; blocks of 8 pixels were slower).
+// texture (sampled), coords, labels -> rgba (label's pixels)
+const gpu::TypedKernel<TextureSamplePush> texture_sample{"texture_sample", celkit_spirv_texture_sample, {gpu::BindingKind::sampled_image, B, B, B}, {8, 8, 1}};
+
+}  // namespace k
+}  // namespace
 
 namespace {
 
@@ -56,7 +83,6 @@ GpuTexture::GpuTexture(gpu::Recorder& recorder, const MipChain& chain)
 void sample_texture_gpu(gpu::Recorder& rec, GpuTexture& texture, const gpu::GpuImage& coords, const gpu::Buffer& labels,
                         int label, const Affine2& map, const gpu::GpuImage& rgba_out, std::optional<PixelRect> region)
 {
-    namespace k = gpu::kernels;
     using gpu::Access;
     using gpu::Binding;
     if (coords.channels() != 2) throw InvalidArgument("sample_texture_gpu: the coordinate map needs 2 channels");

@@ -2,12 +2,35 @@
 // shaders/composite.comp.
 #include <cmath>
 
-#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/kernel.hpp"
+#include "celkit/shaders/composite.spv.h"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
 #include "celkit/render/composite.hpp"
 
 namespace celkit::render {
+
+// The kernels of this pass, declared beside it (shaders/composite*.comp).
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+namespace k {
+
+// Compositing of a rendered frame (render/composite.hpp, shaders/composite.comp).
+struct CompositePush {
+    std::int32_t width, height, use_envmap, flags;  // flags: 1 no shading, 2 no lines
+    float light[3];  // normalised (a vec3 at offset 16, std430-aligned)
+    float ambient;
+    float ao_strength;
+    float pad[3];
+};
+static_assert(sizeof(CompositePush) == 48);
+
+// Compositing: one lane per pixel, 8 x 8.
+// envmap (sampled), labels, table, depth, blurred, normals, ink, base -> color, shade, ao, base out
+const gpu::TypedKernel<CompositePush> composite{"composite", celkit_spirv_composite, {gpu::BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B, B}, {8, 8, 1}};
+
+}  // namespace k
+}  // namespace
 
 std::vector<float> label_table(const std::vector<LabelStyle>& styles)
 {
@@ -21,7 +44,6 @@ void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buff
                    ops::GpuTexture& envmap, bool use_envmap, const CompositeParams& params,
                    const GpuCompositeTargets& out, const gpu::GpuImage& blurred, bool blur_depth)
 {
-    namespace k = gpu::kernels;
     using gpu::Access;
     using gpu::Binding;
     if (ink.channels() != 3) throw InvalidArgument("composite_gpu: the line art must have 3 channels");

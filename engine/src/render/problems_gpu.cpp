@@ -46,15 +46,12 @@ constexpr float kRimSigma = 2.0f;
 
 constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
 // Word kernels: one invocation per word of kinds (4 pixels), 64 per group, folded into rows of groups.
-const gpu::KernelDecl surface_keys{"surface_keys", celkit_spirv_surface_keys, {B, B, B}, sizeof(ProblemPush), {8, 8, 1}};
-const gpu::KernelDecl normal_problem_k{
-    "normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, sizeof(ProblemPush), {64, 1, 1}};
-const gpu::KernelDecl normal_rim{"normal_rim", celkit_spirv_normal_rim, {B, B, B}, sizeof(RimPush), {64, 1, 1}};
-const gpu::KernelDecl rounding_problem_k{
-    "rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, sizeof(ProblemPush), {64, 1, 1}};
-const gpu::KernelDecl region_inradius{"region_inradius", celkit_spirv_region_inradius, {B, B, B}, sizeof(ProblemPush), {8, 8, 1}};
-const gpu::KernelDecl region_anchor{
-    "region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}, sizeof(ProblemPush), {64, 1, 1}};
+const gpu::TypedKernel<ProblemPush> surface_keys{"surface_keys", celkit_spirv_surface_keys, {B, B, B}, {8, 8, 1}};
+const gpu::TypedKernel<ProblemPush> normal_problem_k{"normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, {64, 1, 1}};
+const gpu::TypedKernel<RimPush> normal_rim{"normal_rim", celkit_spirv_normal_rim, {B, B, B}, {64, 1, 1}};
+const gpu::TypedKernel<ProblemPush> rounding_problem_k{"rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, {64, 1, 1}};
+const gpu::TypedKernel<ProblemPush> region_inradius{"region_inradius", celkit_spirv_region_inradius, {B, B, B}, {8, 8, 1}};
+const gpu::TypedKernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}, {64, 1, 1}};
 
 constexpr std::uint32_t kWordGroupsPerRow = 4096;
 

@@ -2,17 +2,42 @@
 // rounding_weights.comp and compose_coords.comp.
 #include "celkit/render/surface_gpu.hpp"
 
-#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/kernel.hpp"
+#include "celkit/shaders/normals_complete.spv.h"
+#include "celkit/shaders/rounding_weights.spv.h"
+#include "celkit/shaders/compose_coords.spv.h"
 
 namespace celkit::render {
 
+// The kernels of this pass, declared beside it (shaders/normals_complete*.comp).
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+namespace k {
+
+// The surface passes between the render's solves (render/normals.hpp, render/rounding.hpp), one lane
+// per pixel; `flags` holds per label (shaded, textured) as a vec2.
+struct SurfacePush {
+    std::int32_t width, height, mode, pad;
+};
+static_assert(sizeof(SurfacePush) == 16);
+
+
+// labels, flags, nxy -> normals
+const gpu::TypedKernel<SurfacePush> normals_complete{"normals_complete", celkit_spirv_normals_complete, {B, B, B, B}, {8, 8, 1}};
+// labels, flags, scale, normals -> weights
+const gpu::TypedKernel<SurfacePush> rounding_weights{"rounding_weights", celkit_spirv_rounding_weights, {B, B, B, B, B}, {8, 8, 1}};
+// labels, flags, rounded, coords -> uv (mode: 1 rounded, 2 coords)
+const gpu::TypedKernel<SurfacePush> compose_coords{"compose_coords", celkit_spirv_compose_coords, {B, B, B, B, B}, {8, 8, 1}};
+
+}  // namespace k
+}  // namespace
+
 namespace {
 
-namespace k = gpu::kernels;
 using gpu::Access;
 using gpu::Binding;
 
-std::array<std::uint32_t, 3> pixel_groups(const gpu::KernelDecl& kernel, const gpu::GpuImage& image)
+std::array<std::uint32_t, 3> pixel_groups(const gpu::TypedKernel<k::SurfacePush>& kernel, const gpu::GpuImage& image)
 {
     return gpu::groups_for(kernel, static_cast<std::uint32_t>(image.width()), static_cast<std::uint32_t>(image.height()));
 }

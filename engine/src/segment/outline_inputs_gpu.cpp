@@ -7,14 +7,33 @@
 #include <cstring>
 
 #include "../ops/gpu_run.hpp"
-#include "celkit/gpu/kernels.hpp"
+#include "celkit/gpu/kernel.hpp"
+#include "celkit/shaders/segment_outline_inputs.spv.h"
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/log_filter.hpp"
 #include "celkit/segment/outline.hpp"
 
 namespace celkit::segment {
 
-namespace k = gpu::kernels;
+// The kernels of this pass, declared beside it (shaders/segment_outline_inputs*.comp).
+namespace {
+constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
+namespace k {
+
+// Segmentation outline inputs (segment/outline.hpp): pixels [first, first + count) of the band.
+struct SegmentInputsPush {
+    std::int32_t first, count;
+    float threshold;
+    std::int32_t stride;  // words per row of the 2-D dispatch grid
+};
+static_assert(sizeof(SegmentInputsPush) == 16);
+
+// intensity, response -> sharpened, packed mask bytes
+const gpu::TypedKernel<SegmentInputsPush> segment_outline_inputs{"segment_outline_inputs", celkit_spirv_segment_outline_inputs, {B, B, B, B}, {64, 1, 1}};
+
+}  // namespace k
+}  // namespace
+
 using gpu::Access;
 using gpu::Binding;
 

@@ -19,12 +19,12 @@
 #include <vector>
 
 #include "celkit/gpu/context.hpp"
-#include "celkit/gpu/kernels.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/distance.hpp"
 #include "celkit/track/registration.hpp"
 #include "distance_field.hpp"
+#include "registration_kernels.hpp"
 
 namespace celkit::track {
 
@@ -32,7 +32,7 @@ namespace {
 
 using detail::DistanceField;
 
-namespace k = gpu::kernels;
+namespace k = registration_gpu;
 using gpu::Access;
 using gpu::Binding;
 using gpu::Buffer;

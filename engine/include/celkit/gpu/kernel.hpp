@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace celkit::gpu {
@@ -23,10 +25,31 @@ struct KernelDecl {
     std::array<std::uint32_t, 3> local_size;
 };
 
+// A declaration bound to its push-constant struct: Recorder::dispatch takes only that struct for it, so
+// a kernel dispatched with another block of the same size no longer compiles. Operators declare their
+// kernels this way, once, beside themselves (e.g. ops/laplace_kernels.cpp, ops/filter_gpu.cpp).
+template <typename Push>
+struct TypedKernel {
+    static_assert(std::is_trivially_copyable_v<Push>);
+    using push_type = Push;
+    TypedKernel(const char* name, std::span<const std::uint32_t> spirv, std::vector<BindingKind> bindings,
+                std::array<std::uint32_t, 3> local_size)
+        : decl{name, spirv, std::move(bindings), sizeof(Push), local_size}
+    {
+    }
+    KernelDecl decl;
+};
+
 // Workgroup counts covering x*y*z items when each invocation covers `per_invocation` items per axis
 // (rounded up: shaders bounds-check).
 std::array<std::uint32_t, 3> groups_for(const KernelDecl& decl, std::uint32_t x, std::uint32_t y = 1,
                                         std::uint32_t z = 1, std::array<std::uint32_t, 3> per_invocation = {1, 1, 1});
+template <typename Push>
+std::array<std::uint32_t, 3> groups_for(const TypedKernel<Push>& kernel, std::uint32_t x, std::uint32_t y = 1,
+                                        std::uint32_t z = 1, std::array<std::uint32_t, 3> per_invocation = {1, 1, 1})
+{
+    return groups_for(kernel.decl, x, y, z, per_invocation);
+}
 
 class Kernel {
 public:

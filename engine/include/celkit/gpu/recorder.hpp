@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "celkit/gpu/kernel.hpp"
 #include "celkit/gpu/memory.hpp"
 
 namespace celkit::gpu {
@@ -72,25 +73,27 @@ public:
 
     Context& context() { return context_; }
 
+    // A kernel with the push-constant struct it is declared with (kernel.hpp).
+    template <typename Push>
+    void dispatch(const TypedKernel<Push>& kernel, std::initializer_list<Binding> bindings,
+                  const std::type_identity_t<Push>& push, std::array<std::uint32_t, 3> groups, const char* pass_name)
+    {
+        dispatch(kernel.decl, bindings, &push, sizeof(Push), groups, pass_name);
+    }
+    // An untyped declaration (push checked against its size at run time; a kernel without push
+    // constants passes nullptr, 0).
     void dispatch(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const void* push,
                   std::size_t push_size, std::array<std::uint32_t, 3> groups, const char* pass_name);
-    template <typename Push>
-    void dispatch(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const Push& push,
-                  std::array<std::uint32_t, 3> groups, const char* pass_name)
-    {
-        static_assert(std::is_trivially_copyable_v<Push>);
-        dispatch(kernel, bindings, &push, sizeof(Push), groups, pass_name);
-    }
 
     // As dispatch(), with the workgroup counts read on the device from `args` at `offset` (a
     // VkDispatchIndirectCommand written by an earlier pass; zero counts skip the work). `args` needs
     // VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT.
     template <typename Push>
-    void dispatch_indirect(const KernelDecl& kernel, std::initializer_list<Binding> bindings, const Push& push,
-                           const Buffer& args, VkDeviceSize offset, const char* pass_name)
+    void dispatch_indirect(const TypedKernel<Push>& kernel, std::initializer_list<Binding> bindings,
+                           const std::type_identity_t<Push>& push, const Buffer& args, VkDeviceSize offset,
+                           const char* pass_name)
     {
-        static_assert(std::is_trivially_copyable_v<Push>);
-        dispatch_impl(kernel, bindings, &push, sizeof(Push), {1, 1, 1}, &args, offset, pass_name);
+        dispatch_impl(kernel.decl, bindings, &push, sizeof(Push), {1, 1, 1}, &args, offset, pass_name);
     }
 
     // Host data -> buffer through a staging buffer owned by the recorder until submit().

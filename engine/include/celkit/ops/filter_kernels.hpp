@@ -13,6 +13,11 @@
 
 namespace celkit::ops {
 
+// The GPU passes' windows (ops/filter_gpu.hpp), public for the benches' traffic model: the streaming
+// column passes take radii up to kStreamColumnRadius, the 4x LoG's up to kLog4xStreamTaps taps per phase.
+inline constexpr int kStreamColumnRadius = 8;
+inline constexpr int kLog4xStreamTaps = 16;
+
 inline constexpr float kMinSigma = 0.1f;    // below this every kernel is the identity to float precision
 inline constexpr float kMaxSigma = 100.0f;  // radius 300 px; larger is almost surely a mistake
 
