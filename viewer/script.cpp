@@ -2,6 +2,7 @@
 #include "script.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -101,6 +102,20 @@ std::vector<Action> parse_script(const std::filesystem::path& file)
         actions.push_back(std::move(a));
     }
     return actions;
+}
+
+void check_script(const std::vector<Action>& script, const Scene& scene, const std::filesystem::path& file)
+{
+    const int n = static_cast<int>(scene.frames.size());
+    for (const Action& a : script) {
+        const std::string where = file.string() + ":" + std::to_string(a.line) + ": ";
+        if (a.kind == Action::Kind::frame &&
+            (a.values[0] < 1 || a.values[0] > static_cast<float>(n) || a.values[0] != std::floor(a.values[0])))
+            throw InvalidArgument(where + "frame " + std::to_string(a.values[0]) + " is not one of 1-" + std::to_string(n));
+        if (a.kind == Action::Kind::scribble &&
+            std::none_of(scene.labels.begin(), scene.labels.end(), [&](const Label& l) { return l.name == a.name; }))
+            throw InvalidArgument(where + "the scene has no label \"" + a.name + "\"");
+    }
 }
 
 }  // namespace celkit::viewer

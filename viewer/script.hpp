@@ -19,6 +19,10 @@
 #include <string>
 #include <vector>
 
+namespace celkit {
+struct Scene;
+}
+
 namespace celkit::viewer {
 
 struct Action {
@@ -29,5 +33,7 @@ struct Action {
 };
 
 std::vector<Action> parse_script(const std::filesystem::path& file);
+// The actions' frames and labels against the scene, before the window opens (errors name file:line).
+void check_script(const std::vector<Action>& script, const Scene& scene, const std::filesystem::path& file);
 
 }  // namespace celkit::viewer
