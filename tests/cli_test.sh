@@ -122,7 +122,7 @@ expect_fail "render bad pattern" "$work/r3.png" "%d-style" render "$char/scene.j
 "$celkit" filter gaussian --sigma 1 "$sample" "$work/char/other_size.png" >/dev/null 2>&1
 sed -e 's/"frame02.png"/"other_size.png"/' "$work/char/scene.json" >"$work/char/sizes.json"
 cp "$char/textures/dots.png" "$work/char/textures/dots.png"
-sed -e 's/"fps": 12/"pins": [{"frame": 2, "from": [340, 260], "to": [900, 260]}], "fps": 12/' "$char/scene.json" >"$work/char/badpin.json"
+sed -e 's/"pins": \[\]/"pins": [{"frame": 2, "from": [340, 260], "to": [900, 260]}]/' "$char/scene.json" >"$work/char/badpin.json"
 expect_fail "render pin outside the frame" "$work/r5_002.png" "pins\[0\]\.to.*outside" render "$work/char/badpin.json" --frames 1-2 -o "$work/r5_%03d.png" --backend cpu
 expect_fail "render frames of different sizes" "$work/r4_002.png" "one size" render "$work/char/sizes.json" --frames 1-2 -o "$work/r4_%03d.png" --backend cpu
 # Values a later stage would refuse or overflow on (issue 21: 1e30 crashed, 1e6 hung) name their field.

@@ -32,7 +32,7 @@ if(OpenCV_FOUND)
 endif()
 
 # The bundled character sample (assets/samples/character): `celkit-make-sample [OUT_DIR]`.
-add_executable(celkit_make_sample make_sample.cpp sample_textures.cpp)
+add_executable(celkit_make_sample make_sample.cpp sample_character.cpp sample_raster.cpp sample_scene.cpp sample_textures.cpp)
 set_target_properties(celkit_make_sample PROPERTIES OUTPUT_NAME celkit-make-sample)
 target_link_libraries(celkit_make_sample PRIVATE celkit CLI11::CLI11)
 

@@ -27,31 +27,46 @@ ordered tidy(float v)
     return std::strtod(float_text(v).c_str(), nullptr);
 }
 
-// Pretty printing with arrays of numbers (points, vectors) on one line. Recursive over the writer's own
-// tree, which is at most five levels deep.
-void write_pretty(const ordered& j, int indent, std::string& out)
+// The value on one line, with ", " and ": " between items (what a person would type).
+std::string one_line(const ordered& j)
 {
-    const std::string pad(static_cast<std::size_t>(indent + 4), ' ');
-    bool flat = j.is_array();
-    for (const auto& element : j) flat = flat && element.is_primitive();
-    if (!j.is_structured() || j.empty() || flat) {
-        if (!j.is_array() || j.empty()) {
-            out += j.dump();
-            return;
-        }
-        out += "[";
-        for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + j[i].dump();
-        out += "]";
+    if (!j.is_structured() || j.empty()) return j.dump();
+    std::string out = j.is_array() ? "[" : "{";
+    bool first = true;
+    for (const auto& item : j.items()) {
+        out += first ? "" : ", ";
+        first = false;
+        if (j.is_object()) out += ordered(item.key()).dump() + ": ";
+        out += one_line(item.value());
+    }
+    return out + (j.is_array() ? "]" : "}");
+}
+
+// Pretty printing: a value goes on one line when it fits within kLineWidth columns there (a label, a
+// short scribble, a point list) or is an array of numbers, else one item per line. Recursive over the
+// writer's own tree, which is at most five levels deep.
+constexpr std::size_t kLineWidth = 120;
+
+void write_pretty(const ordered& j, int indent, std::size_t column, std::string& out)
+{
+    const std::string line = one_line(j);
+    bool numbers = j.is_array();
+    for (const auto& element : j) numbers = numbers && element.is_primitive();
+    if (!j.is_structured() || j.empty() || numbers || column + line.size() <= kLineWidth) {
+        out += line;
         return;
     }
+    const std::string pad(static_cast<std::size_t>(indent + 4), ' ');
     out += j.is_array() ? "[\n" : "{\n";
     bool first = true;
     for (const auto& item : j.items()) {
         out += first ? "" : ",\n";
         first = false;
         out += pad;
-        if (j.is_object()) out += ordered(item.key()).dump() + ": ";
-        write_pretty(item.value(), indent + 4, out);
+        std::string key;
+        if (j.is_object()) key = ordered(item.key()).dump() + ": ";
+        out += key;
+        write_pretty(item.value(), indent + 4, pad.size() + key.size() + 1, out);  // + 1: the comma after it
     }
     out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + (j.is_array() ? "]" : "}");
 }
@@ -413,7 +428,7 @@ std::string scene_to_json(const Scene& scene)
 
     try {
         std::string out;
-        write_pretty(root, 0, out);
+        write_pretty(root, 0, 0, out);
         return out + "\n";
     } catch (const ordered::exception& e) {  // a name or path that is not valid UTF-8
         throw InvalidArgument(std::string("scene: cannot write as JSON: ") + e.what());

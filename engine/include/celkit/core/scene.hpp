@@ -138,7 +138,8 @@ Scene parse_scene(std::string_view json_text, const std::filesystem::path& base_
 // `scene.json: frames[0]: file "x.png" not found (relative to DIR)`.
 Scene load_scene(const std::filesystem::path& file);
 
-// Canonical pretty JSON (4-space indent, arrays of numbers on one line, keys in the documented order,
+// Canonical pretty JSON (4-space indent, a value on one line where it fits in 120 columns and arrays of
+// numbers always, keys in the documented order,
 // every field written including defaults, whole numbers without ".0", other numbers as the shortest text
 // that reads back as the same float, paths as written). InvalidArgument if the scene is inconsistent (e.g. a scribble's
 // label index out of range, frame_names and frames of different lengths).
