@@ -7,6 +7,7 @@ set(CELKIT_CORE_SOURCES
   src/core/pfm_io.cpp
   src/core/json_read.cpp
   src/core/scene.cpp
+  src/core/scene_write.cpp
   src/core/output_group.cpp
   src/core/pixel_budget.cpp
 )

@@ -29,6 +29,7 @@ add_executable(celkit_tests
   test_distance_cpu.cpp
   test_distance_conformance.cpp
   test_texture_sample.cpp
+  test_texture_sample_conformance.cpp
   test_pack_rgba8.cpp
   test_registration.cpp
   test_registration_conformance.cpp

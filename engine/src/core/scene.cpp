@@ -1,5 +1,6 @@
 // Scene files: JSON parsing (nlohmann-json) with validation that names the JSON path of every problem,
-// the canonical writer, and the frame-bounds check of the points. The format is in core/scene.hpp.
+// and the frame-bounds check of the points (the writer is scene_write.cpp). The format is in
+// core/scene.hpp.
 #include "celkit/core/scene.hpp"
 
 #include <cmath>
@@ -17,59 +18,6 @@ namespace celkit {
 namespace {
 
 using namespace json_read;
-using ordered = nlohmann::ordered_json;  // the writer keeps the documented key order
-
-// The value written for a float: an integer when it is one ("3", not "3.0"), else the double nearest its
-// shortest decimal text, so that the file shows "0.4".
-ordered tidy(float v)
-{
-    if (std::isfinite(v) && v == std::trunc(v) && std::fabs(v) < 1e15f) return static_cast<std::int64_t>(v);
-    return std::strtod(float_text(v).c_str(), nullptr);
-}
-
-// The value on one line, with ", " and ": " between items (what a person would type).
-std::string one_line(const ordered& j)
-{
-    if (!j.is_structured() || j.empty()) return j.dump();
-    std::string out = j.is_array() ? "[" : "{";
-    bool first = true;
-    for (const auto& item : j.items()) {
-        out += first ? "" : ", ";
-        first = false;
-        if (j.is_object()) out += ordered(item.key()).dump() + ": ";
-        out += one_line(item.value());
-    }
-    return out + (j.is_array() ? "]" : "}");
-}
-
-// Pretty printing: a value goes on one line when it fits within kLineWidth columns there (a label, a
-// short scribble, a point list) or is an array of numbers, else one item per line. Recursive over the
-// writer's own tree, which is at most five levels deep.
-constexpr std::size_t kLineWidth = 120;
-
-void write_pretty(const ordered& j, int indent, std::size_t column, std::string& out)
-{
-    const std::string line = one_line(j);
-    bool numbers = j.is_array();
-    for (const auto& element : j) numbers = numbers && element.is_primitive();
-    if (!j.is_structured() || j.empty() || numbers || column + line.size() <= kLineWidth) {
-        out += line;
-        return;
-    }
-    const std::string pad(static_cast<std::size_t>(indent + 4), ' ');
-    out += j.is_array() ? "[\n" : "{\n";
-    bool first = true;
-    for (const auto& item : j.items()) {
-        out += first ? "" : ",\n";
-        first = false;
-        out += pad;
-        std::string key;
-        if (j.is_object()) key = ordered(item.key()).dump() + ": ";
-        out += key;
-        write_pretty(item.value(), indent + 4, pad.size() + key.size() + 1, out);  // + 1: the comma after it
-    }
-    out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + (j.is_array() ? "]" : "}");
-}
 
 ScenePoint point_at(const json& j, const std::string& path)
 {
@@ -279,24 +227,6 @@ Scene parse_document(const json& root, const std::filesystem::path& base_dir)
     return scene;
 }
 
-ordered point_json(const ScenePoint& p)
-{
-    return ordered::array({tidy(p.x), tidy(p.y)});
-}
-
-std::string color_text(const std::array<float, 3>& rgb)
-{
-    static constexpr char digits[] = "0123456789abcdef";
-    std::string s = "#";
-    for (const float v : rgb) {
-        const float clamped = std::isfinite(v) ? std::fmin(std::fmax(v, 0.0f), 1.0f) : 0.0f;
-        const int n = static_cast<int>(std::lround(clamped * 255.0f));
-        s += digits[n / 16];
-        s += digits[n % 16];
-    }
-    return s;
-}
-
 void check_inside(const ScenePoint& p, const std::string& path, int width, int height)
 {
     if (!(p.x >= 0.0f && p.x < float(width) && p.y >= 0.0f && p.y < float(height)))
@@ -342,120 +272,6 @@ Scene load_scene(const std::filesystem::path& file)
                     key_path(index_path("labels", i), "texture"));
     if (!scene.shading.envmap_name.empty()) require(scene.shading.envmap, scene.shading.envmap_name, "shading.envmap");
     return scene;
-}
-
-std::string scene_to_json(const Scene& scene)
-{
-    if (scene.frame_names.size() != scene.frames.size())
-        throw InvalidArgument("scene: frame_names has " + std::to_string(scene.frame_names.size()) +
-                              " entries but frames has " + std::to_string(scene.frames.size()));
-    ordered root = ordered::object();
-    root["frames"] = scene.frame_names;
-    ordered labels = ordered::array();
-    for (const Label& label : scene.labels) {
-        ordered l = ordered::object();
-        l["name"] = label.name;
-        switch (label.kind) {
-            case LabelKind::transparent:
-                l["transparent"] = true;
-                break;
-            case LabelKind::color:
-                l["color"] = color_text(label.color);
-                if (!label.gradient.empty()) {
-                    ordered stops = ordered::array();
-                    for (const GradientStop& g : label.gradient)
-                        stops.push_back(ordered{{"point", point_json(g.point)}, {"color", color_text(g.color)}});
-                    l["gradient"] = std::move(stops);
-                }
-                break;
-            case LabelKind::texture:
-                l["texture"] = label.texture_name;
-                l["scale"] = tidy(label.scale);
-                l["rotation"] = tidy(label.rotation);
-                l["offset"] = {tidy(label.offset[0]), tidy(label.offset[1])};
-                break;
-        }
-        labels.push_back(std::move(l));
-    }
-    root["labels"] = std::move(labels);
-
-    ordered scribbles = ordered::array();
-    for (std::size_t i = 0; i < scene.scribbles.size(); ++i) {
-        const Scribble& s = scene.scribbles[i];
-        if (s.label < 0 || static_cast<std::size_t>(s.label) >= scene.labels.size())
-            fail(key_path(index_path("scribbles", i), "label"), "index " + std::to_string(s.label) +
-                                                                    " is not a label (" +
-                                                                    std::to_string(scene.labels.size()) + " labels)");
-        ordered points = ordered::array();
-        for (const ScenePoint& p : s.points) points.push_back(point_json(p));
-        ordered o = ordered::object();
-        o["label"] = scene.labels[static_cast<std::size_t>(s.label)].name;
-        o["points"] = std::move(points);
-        o["width"] = tidy(s.width);
-        o["hard"] = s.hard;
-        o["frame"] = s.frame;
-        scribbles.push_back(std::move(o));
-    }
-    root["scribbles"] = std::move(scribbles);
-
-    ordered depth = ordered::array();
-    for (const DepthConstraint& d : scene.depth) {
-        ordered o = ordered::object();
-        if (d.kind == DepthKind::front_back) {
-            o["front"] = point_json(d.front);
-            o["back"] = point_json(d.back);
-        } else {
-            ordered points = ordered::array();
-            for (const ScenePoint& p : d.equal) points.push_back(point_json(p));
-            o["equal"] = std::move(points);
-        }
-        depth.push_back(std::move(o));
-    }
-    root["depth"] = std::move(depth);
-
-    root["shading"] = {
-        {"light", {tidy(scene.shading.light[0]), tidy(scene.shading.light[1]), tidy(scene.shading.light[2])}},
-        {"ambient", tidy(scene.shading.ambient)}};
-    if (!scene.shading.envmap_name.empty()) root["shading"]["envmap"] = scene.shading.envmap_name;
-    root["rounding"] = {{"strength", tidy(scene.rounding.strength)}};
-    root["occlusion"] = {{"radius", tidy(scene.occlusion.radius)}, {"strength", tidy(scene.occlusion.strength)}};
-
-    ordered pins = ordered::array();
-    for (const Pin& p : scene.pins)
-        pins.push_back({{"frame", p.frame}, {"from", point_json(p.from)}, {"to", point_json(p.to)}});
-    root["pins"] = std::move(pins);
-    root["fps"] = tidy(scene.fps);
-
-    try {
-        std::string out;
-        write_pretty(root, 0, 0, out);
-        return out + "\n";
-    } catch (const ordered::exception& e) {  // a name or path that is not valid UTF-8
-        throw InvalidArgument(std::string("scene: cannot write as JSON: ") + e.what());
-    }
-}
-
-void save_scene(const Scene& scene, const std::filesystem::path& file)
-{
-    const std::string text = scene_to_json(scene);
-    io::write_file_atomic(file, std::as_bytes(std::span(text.data(), text.size())));
-}
-
-Scene rebase_scene(const Scene& scene, const std::filesystem::path& dir)
-{
-    namespace fs = std::filesystem;
-    const fs::path to = fs::weakly_canonical(fs::absolute(dir));
-    auto rename = [&](std::string& name, fs::path& resolved) {
-        if (name.empty() || fs::path(name).is_absolute()) return;
-        name = fs::weakly_canonical(fs::absolute(resolved)).lexically_relative(to).generic_string();
-        resolved = to / name;
-    };
-    Scene out = scene;
-    for (std::size_t i = 0; i < out.frames.size(); ++i) rename(out.frame_names[i], out.frames[i]);
-    for (Label& l : out.labels) rename(l.texture_name, l.texture);
-    rename(out.shading.envmap_name, out.shading.envmap);
-    out.base_dir = to;
-    return out;
 }
 
 void check_points_inside(const Scene& scene, int width, int height)
