@@ -178,6 +178,13 @@ std::size_t Allocator::allocation_count() const
     return allocations_;
 }
 
+Buffer storage_buffer(Context& context, VkDeviceSize bytes, VkBufferUsageFlags extra)
+{
+    return Buffer(context, std::max<VkDeviceSize>(bytes, 16),
+                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extra,
+                  MemoryUsage::device_local);
+}
+
 Buffer::Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUsage memory)
     : allocator_(&context.allocator()), device_(context.device()), size_(size)
 {

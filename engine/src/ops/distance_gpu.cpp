@@ -54,13 +54,6 @@ using gpu::Access;
 using gpu::Binding;
 using gpu::Buffer;
 
-Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
-{
-    return Buffer(context, std::max<VkDeviceSize>(bytes, 16),
-                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                  gpu::MemoryUsage::device_local);
-}
-
 struct Field {  // one unsigned transform's outputs
     Buffer dist, nearest;
 };
@@ -74,12 +67,12 @@ public:
         const VkDeviceSize n = cells();
         gpu::Context& context = context_;
         if (params.method == DistanceMethod::exact) {
-            near_row_ = make_buffer(context, n * 4);
-            v_ = make_buffer(context, n * 4);
-            z_ = make_buffer(context, (n + static_cast<VkDeviceSize>(height_)) * 4);
+            near_row_ = gpu::storage_buffer(context, n * 4);
+            v_ = gpu::storage_buffer(context, n * 4);
+            z_ = gpu::storage_buffer(context, (n + static_cast<VkDeviceSize>(height_)) * 4);
         } else {
-            seeds_[0] = make_buffer(context, n * 4);
-            seeds_[1] = make_buffer(context, n * 4);
+            seeds_[0] = gpu::storage_buffer(context, n * 4);
+            seeds_[1] = gpu::storage_buffer(context, n * 4);
         }
     }
 
@@ -87,7 +80,7 @@ public:
 
     Field run(bool invert)
     {
-        Field f{make_buffer(context_, cells() * 4), make_buffer(context_, params_.nearest ? cells() * 8 : 16)};
+        Field f{gpu::storage_buffer(context_, cells() * 4), gpu::storage_buffer(context_, params_.nearest ? cells() * 8 : 16)};
         run(invert, f.dist, f.nearest);
         return f;
     }
@@ -181,7 +174,7 @@ DistanceResult distance_transform_gpu(const ImageU8& features, const DistancePar
                                    : "distance: every pixel is a feature, so the signed transform has no outside "
                                      "(use allow_empty for -inf inside)");
     gpu::Recorder rec(context, pass_times ? 64u : 0u);
-    Buffer mask = make_buffer(context, (features.data().size() + 3) / 4 * 4);
+    Buffer mask = gpu::storage_buffer(context, (features.data().size() + 3) / 4 * 4);
     rec.upload(mask, std::as_bytes(features.data()));
     GpuDistance transform(rec, mask, features.width(), features.height(), params);
     const Field outside = transform.run(false);
@@ -214,7 +207,7 @@ void distance_transform_gpu(gpu::Recorder& rec, const gpu::Buffer& features, con
     // The scratch buffers live as long as the recording.
     const DistanceParams& kept = rec.transient<DistanceParams>(params);
     auto& transform = rec.transient<GpuDistance>(rec, features, w, h, kept);
-    const Buffer& nearest = rec.transient<Buffer>(make_buffer(rec.context(), 16));
+    const Buffer& nearest = rec.transient<Buffer>(gpu::storage_buffer(rec.context(), 16));
     transform.run(false, distance.buffer(), nearest);
 }
 

@@ -160,13 +160,13 @@ private:
             c_.mixed = mixed_;
             c_.method = params_.method;
             const VkDeviceSize v = vector_bytes();
-            c_.coef = lp::make_buffer(context_, grid_.plane_cells() * 4);
-            for (Buffer* b : {&c_.x, &c_.r, &c_.z, &c_.e}) *b = lp::make_buffer(context_, v);
+            c_.coef = gpu::storage_buffer(context_, grid_.plane_cells() * 4);
+            for (Buffer* b : {&c_.x, &c_.r, &c_.z, &c_.e}) *b = gpu::storage_buffer(context_, v);
             if (params_.method == LaplaceMethod::multigrid)
-                for (Buffer* b : {&c_.r2, &c_.z_pre, &c_.p, &c_.p2}) *b = lp::make_buffer(context_, v);
-            if (mixed_) c_.x64 = lp::make_buffer(context_, v * 2);
-            c_.state = lp::make_buffer(context_, sizeof(lp::State));
-            c_.dummy = lp::make_buffer(context_, 16);
+                for (Buffer* b : {&c_.r2, &c_.z_pre, &c_.p, &c_.p2}) *b = gpu::storage_buffer(context_, v);
+            if (mixed_) c_.x64 = gpu::storage_buffer(context_, v * 2);
+            c_.state = gpu::storage_buffer(context_, sizeof(lp::State));
+            c_.dummy = gpu::storage_buffer(context_, 16);
             if (params_.method == LaplaceMethod::multigrid)
                 c_.mg = std::make_unique<lp::Multigrid>(context_, grid_, channels_);
             const auto g = lp::quad_groups(lp::residual0.decl, grid_);
@@ -178,15 +178,13 @@ private:
                 std::vector<std::uint32_t> words;
                 for (int half = 0; half < 2; ++half)
                     for (const auto& groups : shapes) words.insert(words.end(), groups.begin(), groups.end());
-                c_.args = Buffer(context_, words.size() * sizeof(std::uint32_t),
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
-                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                 gpu::MemoryUsage::device_local);
+                c_.args = gpu::storage_buffer(context_, words.size() * sizeof(std::uint32_t),
+                                              VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
                 rec_.upload(c_.args, std::as_bytes(std::span<const std::uint32_t>(words)));
             }
-            c_.partials = lp::make_buffer(context_, VkDeviceSize{std::max(c_.groups0, c_.pipe_groups)} * 2 * 16);
+            c_.partials = gpu::storage_buffer(context_, VkDeviceSize{std::max(c_.groups0, c_.pipe_groups)} * 2 * 16);
         }
-        if (in_.has_rhs() && c_.g.size() < vector_bytes()) c_.g = lp::make_buffer(context_, vector_bytes());
+        if (in_.has_rhs() && c_.g.size() < vector_bytes()) c_.g = gpu::storage_buffer(context_, vector_bytes());
         hit_ = layout_ok && c_.valid && key != 0 && key == c_.key;
         c_.valid = false;  // until the setup below has run
         c_.key = key;
@@ -220,7 +218,7 @@ public:
         const LaplaceProblem* host = in_.host;
         if (!hit_) {
             if (host) {
-                kind = &rec_.transient<Buffer>(lp::make_buffer(context_, (count + 3) / 4 * 4));
+                kind = &rec_.transient<Buffer>(gpu::storage_buffer(context_, (count + 3) / 4 * 4));
                 rec_.upload(*kind, std::as_bytes(host->kind.data()));
             } else {
                 kind = in_.kinds;
@@ -230,7 +228,7 @@ public:
             } else if (host->weights.empty()) {
                 flags |= static_cast<int>(lp::PackFlag::unit_weights);
             } else {
-                weights = &rec_.transient<Buffer>(lp::make_buffer(context_, count * 2 * sizeof(float)));
+                weights = &rec_.transient<Buffer>(gpu::storage_buffer(context_, count * 2 * sizeof(float)));
                 rec_.upload(*weights, std::as_bytes(host->weights.data()));
             }
             flags |= static_cast<int>(lp::PackFlag::coef);
@@ -238,12 +236,12 @@ public:
         const VkDeviceSize input_bytes = count * static_cast<std::size_t>(channels_) * sizeof(float);
         const Buffer* values = in_.values;
         if (host) {
-            values = &rec_.transient<Buffer>(lp::make_buffer(context_, input_bytes));
+            values = &rec_.transient<Buffer>(gpu::storage_buffer(context_, input_bytes));
             rec_.upload(*values, std::as_bytes(host->values.data()));
         }
         const Buffer* rhs = &c_.dummy;
         if (in_.has_rhs()) {
-            rhs = &rec_.transient<Buffer>(lp::make_buffer(context_, input_bytes));
+            rhs = &rec_.transient<Buffer>(gpu::storage_buffer(context_, input_bytes));
             rec_.upload(*rhs, std::as_bytes(host->rhs.data()));
             flags |= static_cast<int>(lp::PackFlag::rhs);
         }
@@ -271,7 +269,7 @@ public:
         if (device_initial_) {
             initial = &device_initial_->buffer();
         } else if (params_.initial) {
-            initial = &rec_.transient<Buffer>(lp::make_buffer(context_, input_bytes));
+            initial = &rec_.transient<Buffer>(gpu::storage_buffer(context_, input_bytes));
             rec_.upload(*initial, std::as_bytes(params_.initial->data()));
         }
         if (initial)

@@ -40,6 +40,13 @@ public:
         if (y + 1 < height_ && kind(i + width_) != PixelKind::outside) fn(i + width_, weight(down_, i));
     }
 
+    // The weight of the edge between neighbours a and b = a + 1 (same row) or b = a + width (with
+    // width 1 both are a + 1: b starts a row then).
+    double weight(std::size_t a, std::size_t b) const
+    {
+        return weight(b == a + 1 && b % width_ != 0 ? right_ : down_, a);
+    }
+
 private:
     static double weight(std::span<const float> plane, std::size_t i)
     {

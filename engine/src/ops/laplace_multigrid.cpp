@@ -10,13 +10,6 @@ namespace celkit::ops::laplace {
 using gpu::Access;
 using gpu::Binding;
 
-gpu::Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes)
-{
-    constexpr VkBufferUsageFlags usage =
-        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    return gpu::Buffer(context, std::max<VkDeviceSize>(bytes, 16), usage, gpu::MemoryUsage::device_local);
-}
-
 std::array<std::uint32_t, 3> quad_groups(const gpu::KernelDecl& decl, const Grid& g)
 {
     return gpu::groups_for(decl, static_cast<std::uint32_t>(g.quads_per_row()), static_cast<std::uint32_t>(g.height), 1,
@@ -62,19 +55,19 @@ Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
         grid = grid.coarser();
         Level& l = levels_.emplace_back();
         l.grid = grid;
-        l.a9 = make_buffer(context, grid.plane_quads() * 16 * 5);
-        l.b = make_buffer(context, grid.plane_quads() * 16 * ch);
-        l.x = make_buffer(context, grid.plane_quads() * 16 * ch);
+        l.a9 = gpu::storage_buffer(context, grid.plane_quads() * 16 * 5);
+        l.b = gpu::storage_buffer(context, grid.plane_quads() * 16 * ch);
+        l.x = gpu::storage_buffer(context, grid.plane_quads() * 16 * ch);
     } while (static_cast<long long>(grid.width) * grid.height > kCoarseCells);
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
         Level& level = levels_[l];
-        level.pw = make_buffer(context, level.grid.plane_cells() * 8);
+        level.pw = gpu::storage_buffer(context, level.grid.plane_cells() * 8);
         if (l > 0) {
-            level.x_pre = make_buffer(context, level.grid.plane_quads() * 16 * ch);
+            level.x_pre = gpu::storage_buffer(context, level.grid.plane_quads() * 16 * ch);
             level.pipe = pipe_shape(context, level.grid, LAPLACE_COARSE_SWEEPS);
         }
     }
-    factor_ = make_buffer(context, VkDeviceSize{kCoarseCells} * kCoarseCells * sizeof(float));
+    factor_ = gpu::storage_buffer(context, VkDeviceSize{kCoarseCells} * kCoarseCells * sizeof(float));
 }
 
 GridPush Multigrid::push(int level, int mode, int param, float fparam) const

@@ -30,8 +30,6 @@ struct Grid {
     Grid coarser() const { return {(width + 1) / 2, (height + 1) / 2}; }
 };
 
-gpu::Buffer make_buffer(gpu::Context& context, VkDeviceSize bytes);
-
 // Workgroups of a quad kernel over a grid (kBlock quads of a row per lane).
 std::array<std::uint32_t, 3> quad_groups(const gpu::KernelDecl& decl, const Grid& g);
 // Workgroups of a cell kernel over a grid's padded cells (padded = true) or its cells.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "celkit/ops/components.hpp"
 #include "celkit/ops/laplace.hpp"
 #include "laplace_grid.hpp"
 
@@ -154,47 +155,40 @@ GaugedProblem apply_gauge(const LaplaceProblem& problem, const ImageF* initial)
     const std::size_t n = grid.size();
     const int channels = g.channels();
 
-    // Components by breadth-first search in scan order: the pixel that starts a search is the first of
-    // its component in scan order (all earlier pixels are labelled), i.e. its anchor.
-    std::vector<bool> seen(n, false);
-    std::vector<std::size_t> members;  // the search queue; afterwards the component
-    std::vector<double> mean(static_cast<std::size_t>(channels));
-    for (std::size_t start = 0; start < n; ++start) {
-        if (seen[start] || grid.kind(start) == PixelKind::outside) continue;
-        members.clear();
-        members.push_back(start);
-        seen[start] = true;
-        bool has_dirichlet = false;
-        for (std::size_t head = 0; head < members.size(); ++head) {
-            const std::size_t i = members[head];
-            has_dirichlet = has_dirichlet || grid.kind(i) == PixelKind::dirichlet;
-            grid.for_each_edge(i, [&](std::size_t j, double w) {
-                if (w > 0.0 && !seen[j]) {
-                    seen[j] = true;
-                    members.push_back(j);
-                }
-            });
-        }
-        if (has_dirichlet) continue;
-
-        // Every member is free. Project b onto sum(b) = 0 over the component (mean taken before the anchor
-        // turns Dirichlet, so it includes the anchor), then anchor.
-        if (!g.rhs.empty()) {
-            for (int c = 0; c < channels; ++c) {
-                const std::span<float> b = g.rhs.plane(c);
-                double sum = 0.0;
-                for (std::size_t i : members) sum += b[i];
-                mean[static_cast<std::size_t>(c)] = sum / static_cast<double>(members.size());
-            }
-            for (int c = 0; c < channels; ++c) {
-                const std::span<float> b = g.rhs.plane(c);
-                const double m = mean[static_cast<std::size_t>(c)];
-                if (m != 0.0)
-                    for (std::size_t i : members) b[i] = static_cast<float>(static_cast<double>(b[i]) - m);
+    // Components of the pixels coupled by edges of positive weight; a component's anchor is its first
+    // pixel in scan order.
+    const ops::Components comp = ops::components4(
+        g.width(), g.height(), [&](std::size_t i) { return grid.kind(i) != PixelKind::outside; },
+        [&](std::size_t a, std::size_t b) { return grid.weight(a, b) > 0.0; });
+    const auto count = static_cast<std::size_t>(comp.count());
+    std::vector<std::uint8_t> has_dirichlet(count, 0);
+    std::vector<std::size_t> size(count, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (comp.id[i] < 0) continue;
+        const auto k = static_cast<std::size_t>(comp.id[i]);
+        ++size[k];
+        if (grid.kind(i) == PixelKind::dirichlet) has_dirichlet[k] = 1;
+    }
+    // In a component without Dirichlet pixels every member is free: project b onto sum(b) = 0 over it
+    // (mean taken before the anchor turns Dirichlet, so it includes the anchor), then anchor it.
+    if (!g.rhs.empty())
+        for (int c = 0; c < channels; ++c) {
+            const std::span<float> b = g.rhs.plane(c);
+            std::vector<double> sum(count, 0.0);
+            for (std::size_t i = 0; i < n; ++i)
+                if (comp.id[i] >= 0) sum[static_cast<std::size_t>(comp.id[i])] += b[i];
+            for (std::size_t i = 0; i < n; ++i) {
+                if (comp.id[i] < 0) continue;
+                const auto k = static_cast<std::size_t>(comp.id[i]);
+                const double m = sum[k] / static_cast<double>(size[k]);
+                if (!has_dirichlet[k] && m != 0.0) b[i] = static_cast<float>(static_cast<double>(b[i]) - m);
             }
         }
-        g.kind.data()[start] = static_cast<std::uint8_t>(PixelKind::dirichlet);
-        for (int c = 0; c < channels; ++c) g.values.plane(c)[start] = initial ? initial->plane(c)[start] : 0.0f;
+    for (std::size_t k = 0; k < count; ++k) {
+        if (has_dirichlet[k]) continue;
+        const std::size_t anchor = comp.first[k];
+        g.kind.data()[anchor] = static_cast<std::uint8_t>(PixelKind::dirichlet);
+        for (int c = 0; c < channels; ++c) g.values.plane(c)[anchor] = initial ? initial->plane(c)[anchor] : 0.0f;
         ++out.gauge_components;
     }
     for (std::size_t i = 0; i < n; ++i)

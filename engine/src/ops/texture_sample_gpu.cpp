@@ -126,9 +126,7 @@ ImageF sample_texture(const MipChain& texture, const ImageF& coords, const Image
     GpuTexture gpu_texture(rec, texture);
     gpu::GpuImage gpu_coords(context, coords.width(), coords.height(), 2);
     gpu::GpuImage rgba(context, coords.width(), coords.height(), 4);
-    const gpu::Buffer label_buffer(context, labels.plane_size() * sizeof(std::int32_t),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                   gpu::MemoryUsage::device_local);
+    const gpu::Buffer label_buffer = gpu::storage_buffer(context, labels.plane_size() * sizeof(std::int32_t));
     gpu::upload(rec, gpu_coords, coords);
     gpu::upload(rec, rgba, rgba_in);
     rec.upload(label_buffer, std::as_bytes(labels.data()));

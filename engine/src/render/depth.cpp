@@ -1,4 +1,5 @@
-// Depth layering (render/depth.hpp): two-pass connected components, constraint groups by union-find,
+// Depth layering (render/depth.hpp): regions and constraint groups as connected components
+// (ops/components.hpp),
 // and levels as longest paths in the constraint graph, found by an iterative DFS that also finds cycles.
 #include "celkit/render/depth.hpp"
 
@@ -10,6 +11,8 @@
 #include <limits>
 #include <map>
 #include <string>
+
+#include "celkit/ops/components.hpp"
 
 namespace celkit::render {
 
@@ -39,64 +42,23 @@ std::string depth_path(std::size_t k)
     return "depth[" + std::to_string(k) + "]";
 }
 
-// Root of i with path halving; roots are the smallest member, so a root is its set's first element.
-template <typename T>
-T find_root(std::vector<T>& parent, T i)
-{
-    while (parent[static_cast<std::size_t>(i)] != i) {
-        const std::size_t s = static_cast<std::size_t>(i);
-        parent[s] = parent[static_cast<std::size_t>(parent[s])];
-        i = parent[s];
-    }
-    return i;
-}
-
-template <typename T>
-void unite(std::vector<T>& parent, T a, T b)
-{
-    a = find_root(parent, a);
-    b = find_root(parent, b);
-    if (a < b)
-        parent[static_cast<std::size_t>(b)] = a;
-    else if (b < a)
-        parent[static_cast<std::size_t>(a)] = b;
-}
-
 // Regions: 4-connected components of equal label (union with the left and upper neighbours, then one
 // pass in scan order that numbers each root when it is met; roots are first pixels, so they come first).
 void label_regions(const ImageI32& labels, std::size_t label_count, DepthLayers& out)
 {
     const int w = labels.width(), h = labels.height();
-    const std::size_t n = labels.plane_size();
-    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-        throw InvalidArgument("resolve_depth: label image too large");
     const std::span<const std::int32_t> value = labels.plane(0);
-    std::vector<std::int32_t> parent(n);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::size_t i =
-                static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-            const std::int32_t v = value[i];
-            if (v < 0 || static_cast<std::size_t>(v) >= label_count)
-                throw InvalidArgument("resolve_depth: label " + std::to_string(v) + " at (" + std::to_string(x) + ", " +
-                                      std::to_string(y) + ") is not one of the scene's " + std::to_string(label_count) +
-                                      " labels");
-            const auto si = static_cast<std::int32_t>(i);
-            parent[i] = si;
-            if (x > 0 && value[i - 1] == v) unite(parent, si, si - 1);
-            if (y > 0 && value[i - static_cast<std::size_t>(w)] == v) unite(parent, si, si - w);
-        }
+    for (std::size_t i = 0; i < value.size(); ++i)
+        if (value[i] < 0 || static_cast<std::size_t>(value[i]) >= label_count)
+            throw InvalidArgument("resolve_depth: label " + std::to_string(value[i]) + " at (" +
+                                  std::to_string(i % static_cast<std::size_t>(w)) + ", " +
+                                  std::to_string(i / static_cast<std::size_t>(w)) + ") is not one of the scene's " +
+                                  std::to_string(label_count) + " labels");
+    const ops::Components c = ops::components4(
+        w, h, [](std::size_t) { return true; }, [&](std::size_t a, std::size_t b) { return value[a] == value[b]; });
     out.region = ImageI32(w, h, 1);
-    const std::span<std::int32_t> region = out.region.plane(0);
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto root = static_cast<std::size_t>(find_root(parent, static_cast<std::int32_t>(i)));
-        if (root == i) {
-            region[i] = static_cast<std::int32_t>(out.label.size());
-            out.label.push_back(value[i]);
-        } else {
-            region[i] = region[root];  // root < i: already numbered
-        }
-    }
+    std::copy(c.id.begin(), c.id.end(), out.region.plane(0).begin());
+    for (const std::size_t f : c.first) out.label.push_back(value[f]);
 }
 
 struct Edge {
@@ -195,16 +157,12 @@ private:
     void make_groups()
     {
         const auto regions = static_cast<std::size_t>(region_count());
-        std::vector<int> parent(regions);
-        for (std::size_t r = 0; r < regions; ++r) parent[r] = static_cast<int>(r);
+        ops::DisjointSets sets(regions);
         for (const std::vector<int>& e : equal_)
-            for (int r : e) unite(parent, e.front(), r);
-        out_.group.assign(regions, -1);
-        int groups = 0;
-        for (std::size_t r = 0; r < regions; ++r) {
-            const auto root = static_cast<std::size_t>(find_root(parent, static_cast<int>(r)));
-            out_.group[r] = root == r ? groups++ : out_.group[root];
-        }
+            for (int r : e) sets.unite(e.front(), r);
+        std::vector<std::size_t> first;
+        const std::vector<std::int32_t> id = sets.number([](std::size_t) { return true; }, first);
+        out_.group.assign(id.begin(), id.end());
     }
 
     // Shortest chain of equal constraints from region `from` to region `to` (same group, from != to);

@@ -100,13 +100,9 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         g->normal_weights = image(2), g->normal_values = image(2), g->rounding_values = image(2);
         const VkDeviceSize kind_bytes = (labels.plane_size() + 3) / 4 * 4;
         for (auto* kinds : {&g->normal_kinds, &g->rounding_kinds})
-            *kinds = std::make_unique<gpu::Buffer>(ctx, kind_bytes,
-                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                   gpu::MemoryUsage::device_local);
+            *kinds = std::make_unique<gpu::Buffer>(gpu::storage_buffer(ctx, kind_bytes));
         g->builder = std::make_unique<GpuProblemBuilder>(ctx);
-        g->labels = std::make_unique<gpu::Buffer>(ctx, labels.plane_size() * sizeof(std::int32_t),
-                                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                  gpu::MemoryUsage::device_local);
+        g->labels = std::make_unique<gpu::Buffer>(gpu::storage_buffer(ctx, labels.plane_size() * sizeof(std::int32_t)));
         if (gpu_)
             g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap),
             g->flags = std::move(gpu_->flags);
@@ -116,9 +112,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
     auto rec = std::make_unique<gpu::Recorder>(ctx, 4096u);
     if (g.textures.empty()) {  // once per renderer: every texture, the matcap and the label flags
         const std::vector<float> f = surface_flags(labels_);
-        g.flags = std::make_unique<gpu::Buffer>(ctx, f.size() * sizeof(float),
-                                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                gpu::MemoryUsage::device_local);
+        g.flags = std::make_unique<gpu::Buffer>(gpu::storage_buffer(ctx, f.size() * sizeof(float)));
         rec->upload(*g.flags, std::as_bytes(std::span<const float>(f)));
         g.textures.resize(labels_.size());
         for (std::size_t l = 0; l < labels_.size(); ++l)

@@ -55,13 +55,6 @@ const gpu::TypedKernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_
 
 constexpr std::uint32_t kWordGroupsPerRow = 4096;
 
-Buffer storage(gpu::Context& context, VkDeviceSize bytes, VkBufferUsageFlags extra = 0)
-{
-    return Buffer(context, std::max<VkDeviceSize>(bytes, 16),
-                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extra,
-                  gpu::MemoryUsage::device_local);
-}
-
 void check_image(const gpu::GpuImage& image, int width, int height, int channels, const char* what)
 {
     if (image.width() != width || image.height() != height || image.channels() != channels)
@@ -82,7 +75,7 @@ void GpuProblemBuilder::upload(gpu::Recorder& rec, const DepthLayers& layers)
     auto replace = [&](Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags extra = 0) {
         if (b.handle() && b.size() >= bytes) return;
         if (b.handle()) (void)rec.transient<Buffer>(std::move(b));
-        b = storage(context_, bytes, extra);
+        b = gpu::storage_buffer(context_, bytes, extra);
     };
     if (w != width_ || h != height_) {
         replace(region_, pixels * 4);

@@ -5,35 +5,27 @@
 #include <limits>
 #include <vector>
 
+#include "celkit/ops/components.hpp"
 #include "celkit/segment/regions.hpp"
-#include "segment/grow4.hpp"
 
 namespace celkit::segment {
 
 DenseRegions label_regions(const ImageU8& outline, int min_area)
 {
     const int w = outline.width(), h = outline.height();
-    const std::size_t n = outline.plane_size();
     const std::uint8_t* o = outline.data().data();
+    const ops::Components c = ops::components4(
+        w, h, [&](std::size_t p) { return o[p] == 0; }, [](std::size_t, std::size_t) { return true; });
+    // Regions of at least min_area pixels, numbered 1, 2, ... in the scan order of their first pixel.
+    std::vector<int> area(static_cast<std::size_t>(c.count()), 0);
+    for (const std::int32_t id : c.id)
+        if (id >= 0) ++area[static_cast<std::size_t>(id)];
+    std::vector<std::int32_t> number(area.size(), 0);
     DenseRegions out{ImageI32(w, h, 1), 0};
+    for (std::size_t k = 0; k < area.size(); ++k)
+        if (area[k] >= min_area) number[k] = ++out.count;
     std::int32_t* labels = out.labels.data().data();
-    std::vector<int> queue;
-    for (std::size_t start = 0; start < n; ++start) {
-        if (o[start] || labels[start]) continue;
-        const std::int32_t id = ++out.count;
-        labels[start] = id;
-        queue.assign(1, static_cast<int>(start));
-        grow4(queue, w, h, [&](int, int q) {
-            if (o[q] || labels[q]) return false;
-            labels[q] = id;
-            return true;
-        });
-        if (static_cast<int>(queue.size()) < min_area) {
-            for (int p : queue) labels[p] = -1;  // visited, keeps the scan from restarting here; cleared below
-            --out.count;
-        }
-    }
-    for (std::size_t p = 0; p < n; ++p) labels[p] = std::max(labels[p], 0);
+    for (std::size_t p = 0; p < c.id.size(); ++p) labels[p] = c.id[p] < 0 ? 0 : number[static_cast<std::size_t>(c.id[p])];
     return out;
 }
 

@@ -180,19 +180,11 @@ Setup make_setup(const Lattice& lat, const ImageF& source, const ImageU8& suppor
     return s;
 }
 
-Buffer storage(gpu::Context& context, std::size_t bytes)
-{
-    return Buffer(
-        context, std::max<VkDeviceSize>(bytes, 16),
-        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-        gpu::MemoryUsage::device_local);
-}
-
 // A device buffer holding `values`, uploaded by `rec`.
 template <typename T>
 Buffer resident(gpu::Context& context, gpu::Recorder& rec, const std::vector<T>& values)
 {
-    Buffer b = storage(context, values.size() * sizeof(T));
+    Buffer b = gpu::storage_buffer(context, values.size() * sizeof(T));
     rec.upload(b, std::as_bytes(std::span(values)));
     return b;
 }
@@ -271,10 +263,10 @@ Registration register_frames_gpu(const ImageF& source, const ImageU8& mask, cons
     const Buffer rest = resident(context, setup, s.rest);
     const Buffer pos = resident(context, setup, s.rest);  // the lattice starts at rest
     const Buffer distinct = resident(context, setup, std::vector<float>(n_cells, 1.0f));
-    const Buffer disp = storage(context, std::size_t{n_cells} * 8);
-    const Buffer prediction = storage(context, std::size_t{n_cells} * 32);
-    const Buffer moved = storage(context, std::size_t{n_corners} * 4);
-    const Buffer total = storage(context, 4);
+    const Buffer disp = gpu::storage_buffer(context, std::size_t{n_cells} * 8);
+    const Buffer prediction = gpu::storage_buffer(context, std::size_t{n_cells} * 32);
+    const Buffer moved = gpu::storage_buffer(context, std::size_t{n_corners} * 4);
+    const Buffer total = gpu::storage_buffer(context, 4);
 
     append(pass_times, setup.submit());
 
@@ -332,7 +324,7 @@ Registration register_frames_gpu(const ImageF& source, const ImageU8& mask, cons
     mask_bytes.resize((mask_bytes.size() + 3) / 4 * 4, 0);
     const Buffer mask_buf = resident(context, last, mask_bytes);
     const Buffer corner_id = resident(context, last, lat.corner_id);
-    const Buffer deformation = storage(context, mask.plane_size() * 2 * sizeof(float));
+    const Buffer deformation = gpu::storage_buffer(context, mask.plane_size() * 2 * sizeof(float));
     last.dispatch(k::registration_deform,
                   {Binding::buffer(mask_buf, Access::read), Binding::buffer(grid, Access::read),
                    Binding::buffer(corner_id, Access::read), Binding::buffer(pos, Access::read),

@@ -95,6 +95,10 @@ private:
     Allocation allocation_;
 };
 
+// The buffer every pass binds: device-local storage of at least `bytes` (16 at the least: Vulkan has no
+// empty buffers), a copy source and destination (uploads, readbacks, fills), plus `extra` usage.
+Buffer storage_buffer(Context& context, VkDeviceSize bytes, VkBufferUsageFlags extra = 0);
+
 // A 2D image usable as storage image and sampled texture, always kept in VK_IMAGE_LAYOUT_GENERAL after
 // its first use (the recorder performs the one UNDEFINED -> GENERAL transition, of all mip levels).
 // With mip_levels > 1 (level k: max(1, width >> k) x max(1, height >> k)) the view covers every level:
