@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "celkit/ops/texture_sample.hpp"
 #include "celkit/render/normals.hpp"
 #include "celkit/render/rounding.hpp"
 #include "celkit/render/problems_gpu.hpp"
@@ -171,7 +172,7 @@ TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
     std::uniform_real_distribution<float> unit(-0.8f, 0.8f), jitter(-3.0f, 3.0f);
     ImageF nxy(w, h, 2);
     for (float& v : nxy.data()) v = unit(rng);
-    ImageF rounded = render::identity_coords(w, h), coords = render::identity_coords(w, h);
+    ImageF rounded = ops::identity_coords(w, h), coords = ops::identity_coords(w, h);
     for (float& v : rounded.data()) v += jitter(rng);
     for (float& v : coords.data()) v = 0.5f * v + jitter(rng);
     const render::RoundingDomain domain = render::rounding_domain(layers, scene_labels, 0.7f);
@@ -213,7 +214,7 @@ TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
     EXPECT_LE(max_diff(got_normals, normals), 1e-5);
     EXPECT_LE(max_diff(got_weights, weights), 1e-5);
     // CPU references of the four modes: the identity stands for a missing input.
-    const ImageF id = render::identity_coords(w, h);
+    const ImageF id = ops::identity_coords(w, h);
     auto cpu_uv = [&](const ImageF& r, const ImageF* c) {
         if (c) return render::compose_coords(r, *c, labels, scene_labels);
         ImageF out = id;  // no carried coordinates: r in texture labels, the identity elsewhere
@@ -298,7 +299,7 @@ TEST_F(RenderSurface, DeviceBuiltProblemsMatchTheCpuBuilders)
     const float strength = 0.6f;
     const render::RoundingDomain domain = render::rounding_domain(layers, scene_labels, strength);
     ASSERT_GT(domain.problem.width(), 0);
-    const ImageF flat = render::identity_coords(w, h);
+    const ImageF flat = ops::identity_coords(w, h);
     const ops::GaugedProblem rounding = ops::apply_gauge(domain.problem, &flat);
     ASSERT_GE(normal.gauge_components, 1);  // the wall
 

@@ -10,6 +10,17 @@
 
 namespace celkit::ops {
 
+ImageF identity_coords(int width, int height)
+{
+    ImageF c(width, height, 2);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            c.at(x, y, 0) = static_cast<float>(x) + 0.5f;
+            c.at(x, y, 1) = static_cast<float>(y) + 0.5f;
+        }
+    return c;
+}
+
 namespace {
 
 float quantise(float v)

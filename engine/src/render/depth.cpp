@@ -10,6 +10,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "celkit/ops/components.hpp"
@@ -84,16 +85,18 @@ public:
         label_regions(labels, scene_labels.size(), out_);
     }
 
-    DepthLayers run()
+    // The layers, or nullopt with problem() saying which constraint is inconsistent and why.
+    std::optional<DepthLayers> run()
     {
-        resolve_points();
+        if (!resolve_points()) return std::nullopt;
         make_groups();
-        check_self_constraints();
+        if (!check_self_constraints()) return std::nullopt;
         make_graph();
-        level_nodes();
+        if (!level_nodes()) return std::nullopt;
         assign_levels();
         return std::move(out_);
     }
+    const std::string& problem() const { return problem_; }
 
 private:
     int region_count() const { return static_cast<int>(out_.label.size()); }
@@ -108,26 +111,38 @@ private:
     }
     int group_of(int r) const { return out_.group[static_cast<std::size_t>(r)]; }
 
-    int region_at(const ScenePoint& p, const std::string& path) const
+    bool fail(std::string problem)
+    {
+        problem_ = std::move(problem);
+        return false;
+    }
+
+    // The region under p, or -1 (problem_ set) outside the frame.
+    int region_at(const ScenePoint& p, const std::string& path)
     {
         const int w = out_.region.width(), h = out_.region.height();
-        if (!(p.x >= 0.0f && p.x < static_cast<float>(w) && p.y >= 0.0f && p.y < static_cast<float>(h)))
-            throw InvalidArgument(path + ": " + point_text(p) + " is outside the frame (" + std::to_string(w) + "x" +
-                                  std::to_string(h) + ")");
+        if (!(p.x >= 0.0f && p.x < static_cast<float>(w) && p.y >= 0.0f && p.y < static_cast<float>(h))) {
+            fail(path + ": " + point_text(p) + " is outside the frame (" + std::to_string(w) + "x" + std::to_string(h) +
+                 ")");
+            return -1;
+        }
         return out_.region.at(static_cast<int>(std::floor(p.x)), static_cast<int>(std::floor(p.y)));
     }
 
-    int checked_opaque(const ScenePoint& p, const std::string& path) const
+    // As region_at, and -1 on a transparent region.
+    int checked_opaque(const ScenePoint& p, const std::string& path)
     {
         const int r = region_at(p, path);
-        if (transparent(r))
-            throw InvalidArgument(path + ": " + point_text(p) + " lies on transparent label \"" + label_name(r) +
-                                  "\", which is always farthest");
+        if (r >= 0 && transparent(r)) {
+            fail(path + ": " + point_text(p) + " lies on transparent label \"" + label_name(r) +
+                 "\", which is always farthest");
+            return -1;
+        }
         return r;
     }
 
     // Regions under every point; front and equal points must be opaque (a transparent back is redundant).
-    void resolve_points()
+    bool resolve_points()
     {
         const std::size_t m = constraints_.size();
         front_.assign(m, -1);
@@ -139,18 +154,22 @@ private:
             const std::string path = depth_path(k);
             if (c.kind == DepthKind::front_back) {
                 front_[k] = checked_opaque(c.front, path + ".front");
+                if (front_[k] < 0) return false;
                 back_[k] = region_at(c.back, path + ".back");
+                if (back_[k] < 0) return false;
                 constrained_[static_cast<std::size_t>(front_[k])] = 1;
                 if (!transparent(back_[k])) constrained_[static_cast<std::size_t>(back_[k])] = 1;
             } else {
-                if (c.equal.size() < 2) throw InvalidArgument(path + ".equal: needs at least two points");
+                if (c.equal.size() < 2) return fail(path + ".equal: needs at least two points");
                 for (std::size_t i = 0; i < c.equal.size(); ++i) {
                     const int r = checked_opaque(c.equal[i], path + ".equal[" + std::to_string(i) + "]");
+                    if (r < 0) return false;
                     constrained_[static_cast<std::size_t>(r)] = 1;
                     if (std::find(equal_[k].begin(), equal_[k].end(), r) == equal_[k].end()) equal_[k].push_back(r);
                 }
             }
         }
+        return true;
     }
 
     // Groups: regions joined by equal constraints, numbered in order of their first (smallest) region.
@@ -211,23 +230,23 @@ private:
     }
 
     // A front_back inside one region or one equal group contradicts itself (a cycle of one edge).
-    void check_self_constraints() const
+    bool check_self_constraints()
     {
         for (std::size_t k = 0; k < constraints_.size(); ++k) {
             if (constraints_[k].kind != DepthKind::front_back) continue;
             const int f = front_[k], b = back_[k];
             if (f == b)
-                throw InvalidArgument(depth_path(k) + ": front and back lie in the same region (label \"" +
-                                      label_name(f) + "\")");
+                return fail(depth_path(k) + ": front and back lie in the same region (label \"" + label_name(f) + "\")");
             if (group_of(f) == group_of(b)) {
                 std::string by;
                 for (const EqualStep& s : equal_chain(f, b))
                     by += (by.empty() ? "" : ", ") + depth_path(static_cast<std::size_t>(s.constraint));
-                throw InvalidArgument(depth_path(k) + ": front " + point_text(constraints_[k].front) + " \"" +
-                                      label_name(f) + "\" and back " + point_text(constraints_[k].back) + " \"" +
-                                      label_name(b) + "\" lie in regions made equal by " + by);
+                return fail(depth_path(k) + ": front " + point_text(constraints_[k].front) + " \"" + label_name(f) +
+                            "\" and back " + point_text(constraints_[k].back) + " \"" + label_name(b) +
+                            "\" lie in regions made equal by " + by);
             }
         }
+        return true;
     }
 
     // Nodes: the groups of constrained opaque regions, in group order. Edges: front_back constraints
@@ -279,7 +298,7 @@ private:
 
     // Iterative DFS with colours; a node's level is set when it finishes (its successors are finished
     // then, or one of them is on the stack and closes a cycle).
-    void level_nodes()
+    bool level_nodes()
     {
         const std::size_t nodes = edges_.size();
         enum : unsigned char { white, grey, black };
@@ -307,7 +326,7 @@ private:
                         std::vector<int> cycle{e.constraint};
                         for (std::size_t i = stack.size() - 1; stack[i].node != to; --i) cycle.push_back(stack[i].via);
                         std::reverse(cycle.begin(), cycle.end());  // the order of the edges along the cycle
-                        fail_cycle(cycle);
+                        return fail(cycle_text(cycle));
                     }
                     continue;
                 }
@@ -319,11 +338,12 @@ private:
                 stack.pop_back();
             }
         }
+        return true;
     }
 
     // cycle: front_back constraints, each one's back group is the next one's front group. Named from the
     // smallest index, with the equal constraints that join a back region to the next front region.
-    [[noreturn]] void fail_cycle(std::vector<int> cycle) const
+    std::string cycle_text(std::vector<int> cycle) const
     {
         std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
         std::string text;
@@ -334,7 +354,7 @@ private:
             if (back_[k] != front_[next])
                 for (const EqualStep& s : equal_chain(back_[k], front_[next])) text += ", " + describe_equal(s);
         }
-        throw InvalidArgument("depth constraints contradict each other: " + text + " form a cycle");
+        return "depth constraints contradict each other: " + text + " form a cycle";
     }
 
     void assign_levels()
@@ -359,6 +379,7 @@ private:
     const std::vector<Label>& scene_labels_;
     const std::vector<DepthConstraint>& constraints_;
     DepthLayers out_;
+    std::string problem_;                       // why run() found the constraints inconsistent
     std::vector<int> front_, back_;             // per constraint: regions under front / back (front_back)
     std::vector<std::vector<int>> equal_;       // per constraint: distinct regions under the points (equal)
     std::vector<unsigned char> constrained_;    // per region: an opaque region under some constraint point
@@ -372,7 +393,17 @@ private:
 DepthLayers resolve_depth(const ImageI32& labels, const std::vector<Label>& scene_labels,
                           const std::vector<DepthConstraint>& constraints)
 {
-    return Resolver(labels, scene_labels, constraints).run();
+    Resolver resolver(labels, scene_labels, constraints);
+    std::optional<DepthLayers> layers = resolver.run();
+    if (!layers) throw InvalidArgument(resolver.problem());
+    return std::move(*layers);
+}
+
+std::string depth_conflict(const ImageI32& labels, const std::vector<Label>& scene_labels,
+                           const std::vector<DepthConstraint>& constraints)
+{
+    Resolver resolver(labels, scene_labels, constraints);
+    return resolver.run() ? std::string() : resolver.problem();
 }
 
 ImageF depth_map(const DepthLayers& layers)

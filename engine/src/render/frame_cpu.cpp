@@ -32,7 +32,7 @@ void FrameRenderer::render_cpu(const Inputs& in, const Plan& plan, FramePasses& 
     const bool reuse_rounding = plan.same_surface && plan.same_strength && !last_uv_.empty();
     RoundingDomain domain = reuse_rounding ? RoundingDomain{} : rounding_domain(in.layers, labels_, plan.strength);
     const bool rounded_any = reuse_rounding || domain.problem.width() != 0;
-    ImageF rounded = identity_coords(in.width, in.height);
+    ImageF rounded = ops::identity_coords(in.width, in.height);
     if (reuse_rounding) {
         rounded = last_uv_;
         stats.rounding_reused = true;
@@ -43,7 +43,7 @@ void FrameRenderer::render_cpu(const Inputs& in, const Plan& plan, FramePasses& 
         domain.problem.weights = rounding_weights(domain, out.normals);
         // Cold: start from the flat coordinates (the solution at strength 0), which the rounded ones
         // stay close to; warm: from the last ones.
-        const ImageF flat = identity_coords(in.width, in.height);
+        const ImageF flat = ops::identity_coords(in.width, in.height);
         params.initial = plan.same_frame && last_uv_.width() == in.width ? &last_uv_ : &flat;
         ops::LaplaceResult r = ops::solve_laplace(domain.problem, params, exec);
         stats.rounding = r.report;

@@ -189,7 +189,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
             RoundingDomain domain = rounding_domain(in.layers, labels_, plan.strength);
             domain.problem.weights =
                 rounding_weights(domain, complete_normals(g.host_nxy, shaded_mask(in.layers, labels_)));
-            const ImageF flat = identity_coords(w, h);
+            const ImageF flat = ops::identity_coords(w, h);
             ops::LaplaceParams rp = params;
             rp.initial = warm_rounded && !g.host_rounded.empty() ? &g.host_rounded : &flat;
             ops::LaplaceResult r = ops::solve_laplace_cpu(domain.problem, rp);

@@ -5,19 +5,9 @@
 #include <cmath>
 
 #include "celkit/ops/distance.hpp"
+#include "celkit/ops/texture_sample.hpp"
 
 namespace celkit::render {
-
-ImageF identity_coords(int width, int height)
-{
-    ImageF c(width, height, 2);
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            c.at(x, y, 0) = static_cast<float>(x) + 0.5f;
-            c.at(x, y, 1) = static_cast<float>(y) + 0.5f;
-        }
-    return c;
-}
 
 std::vector<float> region_inradius(const DepthLayers& layers)
 {
@@ -60,7 +50,7 @@ RoundingDomain rounding_domain(const DepthLayers& layers, const std::vector<Labe
     ops::LaplaceProblem& p = d.problem;
     p = ops::make_laplace_problem(w, h, 2);
     p.weights = ImageF(w, h, 2, 0.0f);
-    p.values = identity_coords(w, h);
+    p.values = ops::identity_coords(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const int r = layers.region.at(x, y);

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "celkit/render/depth.hpp"
-#include "celkit/render/rounding.hpp"
+#include "celkit/ops/texture_sample.hpp"
 
 namespace celkit::track {
 
@@ -56,7 +56,7 @@ FrameState first_frame(const Scene& scene, const ImageF& grey, const SequencePar
     f.scribbles = scribbles_of_frame(scene, 1);
     f.depth = scene.depth;
     f.labels = paint::lazybrush(grey, f.scribbles, static_cast<int>(scene.labels.size()), params.lazybrush, exec);
-    f.coords = render::identity_coords(grey.width(), grey.height());
+    f.coords = ops::identity_coords(grey.width(), grey.height());
     for (const Pin& p : scene.pins) f.pin_points.push_back(p.from);
     return f;
 }
@@ -125,11 +125,7 @@ FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& 
     std::vector<DepthConstraint> kept;
     for (const DepthConstraint& c : f.depth) {
         kept.push_back(c);
-        try {
-            (void)render::resolve_depth(f.labels, scene.labels, kept);
-        } catch (const InvalidArgument&) {
-            kept.pop_back();
-        }
+        if (!render::depth_conflict(f.labels, scene.labels, kept).empty()) kept.pop_back();
     }
     f.depth = std::move(kept);
     const CoordTransfer pushed = push_coords(prev.coords, prev.labels, W, f.labels, scene.labels);

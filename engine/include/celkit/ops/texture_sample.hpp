@@ -44,6 +44,10 @@ struct MipChain {
 // (so the mean is kept and no row or column is dropped); then each level is quantised.
 MipChain build_mip_chain(const ImageF& texture);
 
+// Identity texture coordinates: the pixel centres (x + 0.5, y + 0.5), 2 channels (frame 1's coordinates
+// in the animation chain, and flat regions' in the render).
+ImageF identity_coords(int width, int height);
+
 // Coordinate map -> level-0 texel coordinates: texel = (m[0] x + m[1] y + m[2], m[3] x + m[4] y + m[5]).
 struct Affine2 {
     std::array<float, 6> m{1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f};

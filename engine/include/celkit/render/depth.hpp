@@ -14,6 +14,7 @@
 // "body"), depth[3] (front ... ) form a cycle`.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "celkit/core/image.hpp"
@@ -41,6 +42,12 @@ DepthLayers resolve_depth(const ImageI32& labels, const std::vector<Label>& scen
                           const std::vector<DepthConstraint>& constraints);
 
 // The depth pass d: per pixel, float(level of its region); larger = nearer.
+// Whether the constraints are consistent with the labels, without throwing: "" when resolve_depth would
+// succeed, else its message (a point outside the frame or on a transparent label, front and back in
+// one region or equal group, a cycle). InvalidArgument only for a malformed label image, as there.
+std::string depth_conflict(const ImageI32& labels, const std::vector<Label>& scene_labels,
+                           const std::vector<DepthConstraint>& constraints);
+
 ImageF depth_map(const DepthLayers& layers);
 
 }  // namespace celkit::render

@@ -19,9 +19,6 @@
 
 namespace celkit::render {
 
-// Identity coordinates: (x + 0.5, y + 0.5) per pixel, 2 channels.
-ImageF identity_coords(int width, int height);
-
 // Per region: its inradius in pixels (largest Euclidean distance from a pixel of the region to the
 // nearest pixel of another region; the image border does not count), at least 1.
 std::vector<float> region_inradius(const DepthLayers& layers);
