@@ -71,6 +71,7 @@ set(CELKIT_PIPELINE_SOURCES
   src/track/registration_kernels.cpp
   src/track/transfer.cpp
   src/track/sequence.cpp
+  src/track/chain.cpp
   src/track/cache.cpp
   src/segment/sigma_fit.cpp
   src/segment/outline_inputs_cpu.cpp

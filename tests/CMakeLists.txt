@@ -28,6 +28,7 @@ add_executable(celkit_tests
   test_laplace_conformance.cpp
   test_distance_cpu.cpp
   test_distance_conformance.cpp
+  test_chain.cpp
   test_components.cpp
   test_texture_sample.cpp
   test_texture_sample_conformance.cpp

@@ -16,7 +16,7 @@
 #include "celkit/core/output_group.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/render/frame.hpp"
-#include "celkit/track/cache.hpp"
+#include "celkit/track/chain.hpp"
 #include "celkit/track/sequence.hpp"
 #include "commands.hpp"
 
@@ -166,9 +166,6 @@ int run_render(RenderOptions o)
     const ops::Exec& exec = use.exec;
     track::SequenceParams sp;
     sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
-    const std::vector<std::uint64_t> keys =
-        o.cache.empty() ? std::vector<std::uint64_t>{}
-                        : track::chain_keys(o.scene, scene.frames, last, "extrapolation=" + o.extrapolation);
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     const std::string device = use.decision.summary();
     const auto start = Clock::now();
@@ -186,7 +183,11 @@ int run_render(RenderOptions o)
 
     render::FrameRenderer renderer(scene.labels, std::move(assets), exec);
     const render::RenderSettings settings = render::RenderSettings::of(scene);
-    track::FrameState state;
+    track::Chain chain(scene, sp, exec);
+    if (!o.cache.empty())
+        chain.use_cache(o.cache, o.scene, "extrapolation=" + o.extrapolation, last, [&](const std::string& warning) {
+            std::fprintf(stderr, "%scelkit render: warning: %s\n", tty ? "\r" : "", warning.c_str());
+        });
     double chain_ms = 0.0;
     render::FrameStats stats;
     for (int k = 1; k <= last; ++k) {
@@ -194,27 +195,15 @@ int run_render(RenderOptions o)
         const auto t0 = Clock::now();
         const io::LoadedImage image = k == 1 ? frame1 : io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]);
         const ImageF grey = io::to_luminance(image.pixels);
-        std::optional<track::FrameState> cached;
-        if (!o.cache.empty()) {
-            std::string problem;
-            cached = track::load_state(o.cache, k, keys[static_cast<std::size_t>(k - 1)],
-                                       static_cast<int>(scene.labels.size()), &problem);
-            if (!problem.empty())
-                std::fprintf(stderr, "%scelkit render: warning: cache entry %s; recomputed\n", tty ? "\r" : "",
-                             problem.c_str());
+        const track::FrameState* computed = nullptr;
+        try {
+            computed = &chain.state(k, &grey, progress);
+        } catch (const InvalidArgument& e) {
+            throw InvalidArgument(o.scene + ": " + e.what());
         }
-        if (cached && cached->labels.width() == grey.width() && cached->labels.height() == grey.height()) {
-            state = std::move(*cached);
-            state.grey = grey;
-        } else {
-            progress(k == 1 ? "paint" : "registration");
-            try {
-                state = k == 1 ? track::first_frame(scene, grey, sp, exec) : track::next_frame(scene, state, grey, sp, exec);
-            } catch (const InvalidArgument& e) {
-                throw InvalidArgument(o.scene + ": " + e.what());
-            }
-            if (!o.cache.empty()) track::save_state(o.cache, state, keys[static_cast<std::size_t>(k - 1)]);
-        }
+        const track::FrameState& state = *computed;
+        chain.release_before(k);  // forward only: the last state is all the next frame needs
+        const bool cached = chain.times(k).cached;
         chain_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         if (k < first) continue;
         const ImageF lineart = render::lineart_of(image.pixels);

@@ -13,7 +13,8 @@ namespace celkit::viewer {
 
 FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& context, const ops::Exec& chain_exec,
                          bool host_solves)
-    : scene_(std::make_shared<const Scene>(std::move(scene))), context_(context), chain_exec_(chain_exec)
+    : scene_(std::make_shared<const Scene>(std::move(scene))), context_(context),
+      chain_(*scene_, track::SequenceParams{}, chain_exec)
 {
     const Scene& s = *scene_;
     const io::LoadedImage first = io::read_image(s.frames.front());
@@ -28,7 +29,6 @@ FrameWorker::FrameWorker(Scene scene, render::SceneAssets assets, gpu::Context& 
     interactive_->set_host_solves(host_solves);
     background_->set_host_solves(host_solves);
     const std::size_t n = s.frames.size();
-    states_.resize(n);
     frames_.resize(n);
     epochs_.assign(n, 0);
     scribbles_.resize(n);
@@ -180,47 +180,40 @@ void FrameWorker::run()
 
 void FrameWorker::compute(int index)
 {
-    using Clock = std::chrono::steady_clock;
     std::shared_ptr<const Scene> scene_ptr;
     std::uint64_t scene_version = 0;
+    int invalidate_from = 0;
     {
         std::lock_guard lock(mutex_);
-        if (invalidate_from_ != 0) {
-            for (int k = invalidate_from_; k <= frame_count_; ++k) states_[static_cast<std::size_t>(k - 1)].reset();
-            invalidate_from_ = 0;
-        }
+        invalidate_from = invalidate_from_;
+        invalidate_from_ = 0;
         scene_ptr = scene_;
         scene_version = scene_version_;
     }
     const Scene& scene = *scene_ptr;  // this round's snapshot
+    if (invalidate_from != 0) chain_.edit(scene, invalidate_from);
     auto edited = [&] {  // an edit since the snapshot: this round's results are stale
         std::lock_guard lock(mutex_);
         return scene_version != scene_version_;
     };
     // The chain runs in order: every state before `index` first (each one a unit of work, so a moved
     // playhead is seen between frames).
-    int first_missing = 1;
-    while (first_missing <= index && states_[static_cast<std::size_t>(first_missing - 1)]) ++first_missing;
     double chain_ms = 0.0;
-    for (int k = first_missing; k <= index; ++k) {
-        const auto t0 = Clock::now();
-        set_stage(k, k == 1 ? "paint" : "registration");
-        const ImageF grey = io::to_luminance(io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]).pixels);
-        states_[static_cast<std::size_t>(k - 1)] =
-            k == 1 ? track::first_frame(scene, grey, params_, chain_exec_)
-                   : track::next_frame(scene, *states_[static_cast<std::size_t>(k - 2)], grey, params_, chain_exec_);
-        chain_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    for (int k = chain_.first_missing(index); k <= index; ++k) {
+        const track::FrameState& computed =
+            chain_.state(k, nullptr, [&](std::string_view stage) { set_stage(k, std::string(stage).c_str()); });
+        chain_ms = chain_.times(k).total_ms;
         if (edited()) return;
         {
             std::lock_guard lock(mutex_);
-            scribbles_[static_cast<std::size_t>(k - 1)] = states_[static_cast<std::size_t>(k - 1)]->scribbles;
-            depth_[static_cast<std::size_t>(k - 1)] = states_[static_cast<std::size_t>(k - 1)]->depth;
+            scribbles_[static_cast<std::size_t>(k - 1)] = computed.scribbles;
+            depth_[static_cast<std::size_t>(k - 1)] = computed.depth;
             if (stop_) return;
             // A frame nearer the playhead than `index` now? Stop here; the next round picks it.
             if (k < index && next_target() != index) return;
         }
     }
-    const track::FrameState& state = *states_[static_cast<std::size_t>(index - 1)];
+    const track::FrameState& state = chain_.state(index);
     const ImageF lineart = render::lineart_of(io::read_image(scene.frames[static_cast<std::size_t>(index - 1)]).pixels);
     auto frame = std::make_shared<Frame>();
     frame->index = index;

@@ -28,7 +28,7 @@
 #include "celkit/gpu/memory.hpp"
 #include "celkit/ops/backend.hpp"
 #include "celkit/render/frame.hpp"
-#include "celkit/track/sequence.hpp"
+#include "celkit/track/chain.hpp"
 
 namespace celkit::viewer {
 
@@ -101,11 +101,9 @@ private:
 
     std::shared_ptr<const Scene> scene_;  // guarded by mutex_; the worker works on a snapshot
     gpu::Context& context_;
-    ops::Exec chain_exec_;
     int width_ = 0, height_ = 0, frame_count_ = 0;
-    track::SequenceParams params_;
     std::unique_ptr<render::FrameRenderer> interactive_, background_;  // worker thread only
-    std::vector<std::optional<track::FrameState>> states_;  // worker thread only; index k - 1
+    track::Chain chain_;                                                // worker thread only
 
     mutable std::mutex mutex_;  // guards what follows
     std::condition_variable wake_;

@@ -60,12 +60,23 @@ ImageU8 drawing_mask(const ImageI32& labels, const ImageF& grey, const std::vect
 // The scribbles drawn on a given frame.
 std::vector<Scribble> scribbles_of_frame(const Scene& scene, int frame);
 
+// Wall times of one frame's chain step, ms, by stage (frame 1 has only `paint`).
+struct StepTimes {
+    double registration = 0.0;  // the whole drawing
+    double regions = 0.0;       // the textured regions on their own
+    int region_count = 0;       // regions registered on their own
+    double carry = 0.0;         // scribbles, depth and pins moved, the carried depth re-checked
+    double paint = 0.0;         // LazyBrush
+    double coords = 0.0;        // texture coordinates pushed forward and extrapolated
+};
+
 // Frame 1: painted from its scribbles, identity coordinates.
-FrameState first_frame(const Scene& scene, const ImageF& grey, const SequenceParams& params, const ops::Exec& exec);
+FrameState first_frame(const Scene& scene, const ImageF& grey, const SequenceParams& params, const ops::Exec& exec,
+                       StepTimes* times = nullptr);
 
 // Frame prev.frame + 1 from prev and its line art (same size as prev's; InvalidArgument otherwise).
-// `deformation` (optional) receives the combined W_{k,k+1}.
+// `deformation` (optional) receives the combined W_{k,k+1}, `times` the stages' times.
 FrameState next_frame(const Scene& scene, const FrameState& prev, const ImageF& grey, const SequenceParams& params,
-                      const ops::Exec& exec, ImageF* deformation = nullptr);
+                      const ops::Exec& exec, ImageF* deformation = nullptr, StepTimes* times = nullptr);
 
 }  // namespace celkit::track
