@@ -35,6 +35,8 @@ Command add_devices_command(CLI::App& app)
                 std::printf("\n  storage images: r32f %s, rgba32f %s, rgba8 %s; unified memory %s\n",
                             c.storage_image_r32f ? "yes" : "no", c.storage_image_rgba32f ? "yes" : "no",
                             c.storage_image_rgba8 ? "yes" : "no", c.unified_memory ? "yes" : "no");
+                std::printf("  quirks: per-lane memory access %s, streaming column passes %u rows, Laplace pipe %u rows\n",
+                            c.quirks.per_lane_memory ? "yes" : "no", c.quirks.stream_column_rows, c.quirks.pipe_rows);
                 // What --backend auto runs on this device (backend_policy.cpp).
                 std::string gpu_ops, cpu_ops;
                 for (const CpuDeviceMeasure& m : cpu_device_measures()) {

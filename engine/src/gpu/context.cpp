@@ -353,6 +353,10 @@ void Context::read_caps()
             mem.memoryHeaps[mem.memoryTypes[i].heapIndex].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT &&
             (caps_.type == VK_PHYSICAL_DEVICE_TYPE_CPU || caps_.type == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU))
             caps_.unified_memory = true;
+
+    // The one CPU implementation celkit is measured on (lavapipe) has per-lane memory access; other
+    // CPU drivers are assumed alike.
+    if (caps_.type == VK_PHYSICAL_DEVICE_TYPE_CPU) caps_.quirks = {true, 64, 64};
 }
 
 void Context::create_device()

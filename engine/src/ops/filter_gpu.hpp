@@ -105,13 +105,11 @@ inline int padded_width(int width)
     return (width + 3) / 4 * 4;
 }
 
-// Rows each invocation of a streaming column pass covers (the shader derives it from the dispatch).
-// On a CPU implementation (lavapipe) every storage-buffer access is a loop over the SIMD lanes, so long
-// runs that read each sample about once win (64 rows: 1.5x faster than 16 there); a GPU wants the
-// invocations instead, and its caches absorb the window's re-reads.
+// Rows each invocation of a streaming column pass covers (the shader derives it from the dispatch):
+// the device's DeviceQuirks::stream_column_rows.
 inline std::uint32_t stream_rows(const gpu::DeviceCaps& caps)
 {
-    return caps.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 64u : 16u;
+    return caps.quirks.stream_column_rows;
 }
 
 // Invocations along y that cover `rows` rows in runs of stream_rows.

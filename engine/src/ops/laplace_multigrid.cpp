@@ -34,9 +34,8 @@ PipeShape pipe_shape(const gpu::Context& context, const Grid& grid, int halo_qua
     const std::uint32_t quads =
         (kPipeLanes / s) * (s - 2 * static_cast<std::uint32_t>(halo_quads));  // owned per workgroup
     PipeShape p;
-    // Rows per workgroup: the halo rows (8 of the 3 kernels' windows) against parallelism. On a CPU
-    // device each workgroup is a thread's task: fewer, taller ones.
-    p.rows = context.caps().is_cpu() ? 64 : 32;
+    // Rows per workgroup: the halo rows (8 of the 3 kernels' windows) against parallelism (DeviceQuirks).
+    p.rows = static_cast<int>(context.caps().quirks.pipe_rows);
     p.groups = {(static_cast<std::uint32_t>(grid.quads_per_row()) + quads - 1) / quads,
                 (static_cast<std::uint32_t>(grid.height) + static_cast<std::uint32_t>(p.rows) - 1) /
                     static_cast<std::uint32_t>(p.rows),

@@ -23,6 +23,22 @@ class Allocator;
 class Kernel;
 struct KernelDecl;
 
+// How the device runs compute where that changes the best kernel shape, named once (as Granite's and
+// ncnn's quirks records) instead of each operator testing the device type.
+struct DeviceQuirks {
+    // Every storage-buffer and shared-memory access runs as a loop over the SIMD lanes with a bounds
+    // check per component (llvmpipe, Mesa 22), while arithmetic is vectorised: kernels should touch
+    // memory as few times as they can and give each invocation long runs of work.
+    bool per_lane_memory = false;
+    // Rows per invocation of the filters' streaming column passes (ops/filter_gpu.hpp): 64 with
+    // per-lane memory (each sample read about once: 1.5x faster than 16 there), 16 on a GPU (its
+    // caches absorb the window's re-reads; it wants the invocations).
+    std::uint32_t stream_column_rows = 16;
+    // Rows per workgroup of the Laplace solver's pipe kernels (ops/laplace_multigrid.hpp): the halo
+    // rows against parallelism; on a CPU device each workgroup is a thread's task, so fewer, taller.
+    std::uint32_t pipe_rows = 32;
+};
+
 // Everything code paths may branch on, read once at device creation.
 struct DeviceCaps {
     std::string name;
@@ -47,7 +63,7 @@ struct DeviceCaps {
     bool subgroup_arithmetic = false;             // subgroupAdd & co. in compute shaders
     bool subgroup_shuffle_relative = false;       // subgroupShuffleUp/Down in compute shaders
     bool unified_memory = false;                  // device-local memory is host-visible (CPU drivers, iGPUs)
-    bool is_cpu() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+    DeviceQuirks quirks;
 };
 
 struct DeviceInfo {
