@@ -231,7 +231,7 @@ int run_render(RenderOptions o)
         if (tty) std::fprintf(stderr, "\r%*s\r", 60, "");
         std::printf("%s: frame %d of %s (%dx%d, %zu labels) rendered on %s in %.0f ms (%s %.0f ms)%s%s%s\n", out.c_str(), k,
                     sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device.c_str(), frame_ms,
-                    k == 1 ? "paint" : cached ? "cached chain" : "registration + transfer + paint", chain_ms,
+                    cached ? "cached chain" : k == 1 ? "paint" : "registration + transfer + paint", chain_ms,
                     o.passes.empty() ? "" : "; passes in ", o.passes.c_str(), o.passes.empty() ? "" : "/");
         std::fflush(stdout);
         if (o.stats) {
