@@ -1,7 +1,7 @@
 // A coarse level's part of the V-cycle's way up, in one dispatch (laplace_pipe9.glsl): x = x_pre +
 // P x_coarse (this level's prolongation weights), then two sweeps of four-colour Gauss-Seidel in the
 // reverse order (colours 3 2 1 0 3 2 1 0, the adjoint of the way down). Writes x of the owned rows.
-// Window: rows t - STAGES - 1 .. t (slots 0 .. SLOTS - 1). Included with CHANNELS 2 or 4.
+// Window: laplace_window9.glsl. Included with CHANNELS 2 or 4.
 #define LAPLACE_STENCIL9_QUADS
 #include "laplace_common.glsl"
 
@@ -14,11 +14,7 @@ layout(std430, set = 0, binding = 5) writeonly buffer X { vec4 xv[]; };
 
 #include "laplace_stencil9.glsl"
 #include "laplace_pipe9.glsl"
-
-const int SLOTS = STAGES + 2;  // rows t - STAGES - 1 .. t
-Row9 rs[SLOTS];
-vec4 bv[SLOTS][CHANNELS];
-vec4 xs[SLOTS][CHANNELS];
+#include "laplace_window9.glsl"
 
 #define LAPLACE_PROLONGATION
 #include "laplace_transfer.glsl"
@@ -28,15 +24,9 @@ void main()
     const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
     const Lane l = lane_of(nq, pc.param);
     const int ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
-    [[unroll]] for (int i = 0; i < SLOTS; ++i) {
-        rs[i] = empty_row9();
-        [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = xs[i][c] = vec4(0.0);
-    }
+    window_clear();
     for (int t = max(ystart - 1, 0); t <= l.y1 + STAGES - 1; ++t) {
-        [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
-            rs[i] = rs[i + 1];
-            [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = bv[i + 1][c], xs[i][c] = xs[i + 1][c];
-        }
+        window_shift();
         const bool loaded = t < yend && l.valid, entries_only = t < ystart;
         const bool values = loaded && !entries_only;
         const int o = t * nq + l.q;

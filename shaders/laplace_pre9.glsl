@@ -2,7 +2,7 @@
 // four-colour Gauss-Seidel on A x = b from x = 0 (colours 0 1 2 3 0 1 2 3; the first needs no
 // neighbours), the residual s = b - A x and its restriction to the next level (this level's
 // prolongation weights, laplace_pweights9.comp). Writes x and the next level's b for the owned rows.
-// Window: rows t - STAGES - 1 .. t (slots 0 .. SLOTS - 1). Included with CHANNELS 2 or 4.
+// Window: laplace_window9.glsl. Included with CHANNELS 2 or 4.
 #define LAPLACE_STENCIL9_QUADS
 #include "laplace_common.glsl"
 
@@ -14,11 +14,7 @@ layout(std430, set = 0, binding = 4) writeonly buffer BC { float bc[]; };
 
 #include "laplace_stencil9.glsl"
 #include "laplace_pipe9.glsl"
-
-const int SLOTS = STAGES + 2;  // rows t - STAGES - 1 .. t
-Row9 rs[SLOTS];
-vec4 bv[SLOTS][CHANNELS];
-vec4 xs[SLOTS][CHANNELS];
+#include "laplace_window9.glsl"
 #define LAPLACE_RESTRICTION
 #include "laplace_transfer.glsl"
 
@@ -27,18 +23,12 @@ void main()
     const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
     const Lane l = lane_of(nq, pc.param);
     const int ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
-    [[unroll]] for (int i = 0; i < SLOTS; ++i) {
-        rs[i] = empty_row9();
-        [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = xs[i][c] = vec4(0.0);
-    }
+    window_clear();
     restriction_begin();
     int last_rr = -1;
     // Row ystart - 1 lends its entries (the next row's N, NW, NE) and nothing else.
     for (int t = max(ystart - 1, 0); t <= l.y1 + STAGES - 1; ++t) {
-        [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
-            rs[i] = rs[i + 1];
-            [[unroll]] for (int c = 0; c < CHANNELS; ++c) bv[i][c] = bv[i + 1][c], xs[i][c] = xs[i + 1][c];
-        }
+        window_shift();
         const bool loaded = t < yend && l.valid, entries_only = t < ystart;
         const int o = t * nq + l.q;
         rs[SLOTS - 1] = load_row9(l.q, t, loaded, nq, plane, rs[SLOTS - 2]);

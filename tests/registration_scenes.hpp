@@ -91,4 +91,23 @@ inline Case make_case(int w, int h, const Ink& ink, const Motion& inverse, Image
             std::move(mask)};
 }
 
+inline Motion shift(float dx, float dy)
+{
+    return [=](ScenePoint p) { return ScenePoint{p.x + dx, p.y + dy}; };
+}
+
+// A ring with a cross near the right border of a 200x160 frame, moved by shift(14, 3): its right part
+// leaves the frame. The mask is the disc around the ring.
+inline Case leaving_frame_case()
+{
+    const auto ink = [](float x, float y) {
+        return std::min(ring(x, y, 172, 80, 18),
+                        std::min(segment(x, y, 160, 80, 184, 80), segment(x, y, 172, 68, 172, 92)));
+    };
+    ImageU8 mask(200, 160, 1, 0);
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 200; ++x) mask.at(x, y) = std::hypot(x + 0.5f - 172, y + 0.5f - 80) < 22 ? 1 : 0;
+    return make_case(200, 160, ink, shift(-14, -3), std::move(mask));
+}
+
 }  // namespace celkit::test::registration_scenes

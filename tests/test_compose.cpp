@@ -56,6 +56,23 @@ FragmentSpec shirt(Mode mode)
     return f;
 }
 
+// Two shirts: one bent along a curved target, one rigidly turned 30 degrees (and then `scale`d and
+// mirrored as asked) to the right.
+Composition bent_and_turned(int width, int height, float scale, bool mirror)
+{
+    FragmentSpec bent = shirt(Mode::uniform);
+    bent.scribble_target = {{60.0f, 100.0f}, {110.0f, 80.0f}, {150.0f, 110.0f}};
+    FragmentSpec turned = shirt(Mode::rigid);
+    turned.select.points = {{250.0f, 60.0f}};
+    turned.transform.rotate = 30.0f;
+    turned.transform.scale = scale;
+    turned.transform.mirror = mirror;
+    Composition c;
+    c.width = width, c.height = height;
+    c.fragments = {bent, turned};
+    return c;
+}
+
 compose::ComposeResult compose_one(const FragmentSpec& f, const ops::Exec& exec = ops::Exec::cpu())
 {
     Composition c;
@@ -261,15 +278,7 @@ TEST(Compose, LaterFragmentsLieOnTop)
 
 TEST(Compose, SvgDrawsWhatTheRasterShows)
 {
-    FragmentSpec bent = shirt(Mode::uniform);
-    bent.scribble_target = {{60.0f, 100.0f}, {110.0f, 80.0f}, {150.0f, 110.0f}};
-    FragmentSpec turned = shirt(Mode::rigid);
-    turned.select.points = {{250.0f, 60.0f}};
-    turned.transform.rotate = 30.0f;
-    turned.transform.mirror = true;
-    Composition c;
-    c.width = 320, c.height = 240;
-    c.fragments = {bent, turned};
+    const Composition c = bent_and_turned(320, 240, 1.0f, true);
     compose::ComposeParams params;
     params.svg = true;
     const compose::ComposeResult r = compose::render_composition(c, {}, params, ops::Exec::cpu());
@@ -294,15 +303,7 @@ class ComposeConformance : public GpuTest {};
 
 TEST_F(ComposeConformance, GpuComposesTheCpuPicture)
 {
-    FragmentSpec bent = shirt(Mode::uniform);
-    bent.scribble_target = {{60.0f, 100.0f}, {110.0f, 80.0f}, {150.0f, 110.0f}};
-    FragmentSpec turned = shirt(Mode::rigid);
-    turned.select.points = {{250.0f, 60.0f}};
-    turned.transform.rotate = 30.0f;
-    turned.transform.scale = 1.3f;
-    Composition c;
-    c.width = 301, c.height = 223;  // no multiple of the 8 x 8 workgroup
-    c.fragments = {bent, turned};
+    const Composition c = bent_and_turned(301, 223, 1.3f, false);  // no multiple of the 8 x 8 workgroup
     const compose::ComposeResult cpu = compose::render_composition(c, {}, {}, ops::Exec::cpu());
     const compose::ComposeResult gpu = compose::render_composition(c, {}, {}, ops::Exec::gpu(context()));
     ASSERT_EQ(gpu.fragments.size(), 2u);

@@ -158,20 +158,9 @@ TEST(Registration, PinPullsTowardItsTarget)
 TEST(Registration, RegionLeavingTheFrame)
 {
     // One ring with a cross near the right border moves 14 px right: its right part leaves the frame.
-    const auto ink = [](float x, float y) {
-        return std::min(ring(x, y, 172, 80, 18),
-                        std::min(segment(x, y, 160, 80, 184, 80), segment(x, y, 172, 68, 172, 92)));
-    };
-    ImageU8 mask(200, 160, 1, 0);
-    for (int y = 0; y < 160; ++y)
-        for (int x = 0; x < 200; ++x) mask.at(x, y) = std::hypot(x + 0.5f - 172, y + 0.5f - 80) < 22 ? 1 : 0;
-    const Case c = make_case(
-        200, 160, ink,
-        [](ScenePoint p) {
-            return ScenePoint{p.x - 14, p.y - 3};
-        },
-        mask);
-    const Motion motion = [](ScenePoint p) { return ScenePoint{p.x + 14, p.y + 3}; };
+    const Case c = leaving_frame_case();
+    const ImageU8& mask = c.mask;
+    const Motion motion = shift(14, 3);
     const track::Registration reg = run(c);
     for (int y = 0; y < 160; ++y)
         for (int x = 0; x < 200; ++x)

@@ -60,11 +60,6 @@ Motion rotation(float degrees, float cx, float cy)
     };
 }
 
-Motion shift(float dx, float dy)
-{
-    return [=](ScenePoint p) { return ScenePoint{p.x + dx, p.y + dy}; };
-}
-
 Motion bend(float sign)
 {
     return [=](ScenePoint p) { return ScenePoint{p.x + sign * 3 * std::sin(p.y / 40), p.y}; };
@@ -188,14 +183,7 @@ TEST_F(RegistrationConformance, Pins)
 
 TEST_F(RegistrationConformance, RegionLeavingTheFrame)
 {
-    const auto ink = [](float x, float y) {
-        return std::min(ring(x, y, 172, 80, 18),
-                        std::min(segment(x, y, 160, 80, 184, 80), segment(x, y, 172, 68, 172, 92)));
-    };
-    ImageU8 mask(200, 160, 1, 0);
-    for (int y = 0; y < 160; ++y)
-        for (int x = 0; x < 200; ++x) mask.at(x, y) = std::hypot(x + 0.5f - 172, y + 0.5f - 80) < 22 ? 1 : 0;
-    const Case c = make_case(200, 160, ink, shift(-14, -3), mask);
+    const Case c = leaving_frame_case();
     const Pair p = run_both(c);
     const Errors e = endpoint_errors(p.gpu, c, shift(14, 3), [](ScenePoint t) { return t.x < 198; });
     std::cout << "  GPU in-frame endpoint error: line " << e.line << " px, all " << e.all << " px\n";

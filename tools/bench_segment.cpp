@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "celkit/segment/segment.hpp"
+#include "bench_stages.hpp"
 #include "commands.hpp"
 #include "segment_cartoon.hpp"
 
@@ -30,14 +31,7 @@ int run_bench_segment(const std::vector<std::pair<int, int>>& sizes, int repeat)
         std::size_t regions = 0;
         auto run = [&](const ops::Exec& exec, std::map<std::string, std::vector<double>>& into) {
             const segment::Segmentation s = segment::segment(image, {}, exec);
-            double total = 0.0;
-            names.clear();
-            for (const auto& t : s.times) {
-                names.push_back(t.name);
-                into[t.name].push_back(t.ms);
-                total += t.ms;
-            }
-            into["total"].push_back(total);
+            into["total"].push_back(add_stage_times(s.times, names, into));
             sigma = s.sigma;
             regions = s.regions.size();
         };

@@ -13,6 +13,7 @@
 #include "celkit/core/image_io.hpp"
 #include "celkit/vector/quality.hpp"
 #include "celkit/vector/svg.hpp"
+#include "bench_stages.hpp"
 #include "commands.hpp"
 #include "segment_cartoon.hpp"
 
@@ -162,13 +163,7 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
     vector::VectorImage v;
     for (int r = 0; r < repeat; ++r) {
         v = vector::vectorize(s, params);
-        double total = 0.0;
-        names.clear();
-        for (const auto& t : v.times) {
-            names.push_back(t.name);
-            ms[t.name].push_back(t.ms);
-            total += t.ms;
-        }
+        const double total = add_stage_times(v.times, names, ms);
         const auto t0 = std::chrono::steady_clock::now();
         const std::string svg = vector::to_svg(v);
         ms["svg writing"].push_back(ms_since(t0));

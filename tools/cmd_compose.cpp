@@ -28,7 +28,7 @@ int run_compose(const ComposeOptions& o)
     require_extension(o.svg, ".svg", "--svg");
     io::OutputGroup outputs;  // all or nothing, checked before any work
     const std::filesystem::path output = outputs.stage(o.output, "-o");
-    const std::filesystem::path svg = o.svg.empty() ? std::filesystem::path() : outputs.stage(o.svg, "--svg");
+    const std::filesystem::path svg = outputs.stage_optional(o.svg, "--svg");
     const compose::Composition c = compose::load_composition(o.composition);
     std::unique_ptr<gpu::Context> context;
     const BackendUse use = o.backend.resolve("compose", context);

@@ -65,7 +65,7 @@ int run_distance(const DistanceOptions& o)
     }
     io::OutputGroup outputs;  // all or nothing; two names of one file are refused here
     const std::filesystem::path output = outputs.stage(o.output, "the output");
-    const std::filesystem::path nearest = o.nearest.empty() ? std::filesystem::path() : outputs.stage(o.nearest, "--nearest");
+    const std::filesystem::path nearest = outputs.stage_optional(o.nearest, "--nearest");
     const ops::DistanceMethod method = ops::parse_distance_method(o.method);
     BackendChoice backend = o.backend;
     if (method == ops::DistanceMethod::jfa) {

@@ -32,7 +32,7 @@ int run_extract(const ExtractOptions& o)
     require_extension(o.regions, ".png", "--regions");
     io::OutputGroup outputs;  // all or nothing, checked before any work
     const std::filesystem::path output = outputs.stage(o.output, "-o");
-    const std::filesystem::path regions_out = o.regions.empty() ? std::filesystem::path() : outputs.stage(o.regions, "--regions");
+    const std::filesystem::path regions_out = outputs.stage_optional(o.regions, "--regions");
     const segment::Selection selection = segment::load_selection(o.select);
     const io::LoadedImage in = io::read_image(o.input);
 

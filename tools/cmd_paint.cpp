@@ -32,7 +32,7 @@ int run_paint(const PaintOptions& o)
         throw IoError(o.labels + ": the label pass is a 16-bit PNG (use .png)");
     io::OutputGroup outputs;  // all or nothing, checked before any work
     const std::filesystem::path output = outputs.stage(o.output, "-o");
-    const std::filesystem::path labels_out = o.labels.empty() ? std::filesystem::path() : outputs.stage(o.labels, "--labels");
+    const std::filesystem::path labels_out = outputs.stage_optional(o.labels, "--labels");
     const Scene scene = load_scene(o.scene);
     const io::LoadedImage frame = io::read_image(scene.frames.front());
     const int w = frame.pixels.width(), h = frame.pixels.height();

@@ -29,11 +29,10 @@ int run_segment(const SegmentOptions& o)
     require_extension(o.preview, ".png", "--preview");
     require_extension(o.palette, ".json", "--palette");
     io::OutputGroup outputs;  // all or nothing, checked before any work
-    const auto stage = [&](const std::string& path, const char* what) {
-        return path.empty() ? std::filesystem::path() : outputs.stage(path, what);
-    };
-    const std::filesystem::path labels_out = stage(o.labels, "--labels"), classes_out = stage(o.classes, "--classes"),
-                                palette_out = stage(o.palette, "--palette"), preview_out = stage(o.preview, "--preview");
+    const std::filesystem::path labels_out = outputs.stage_optional(o.labels, "--labels"),
+                                classes_out = outputs.stage_optional(o.classes, "--classes"),
+                                palette_out = outputs.stage_optional(o.palette, "--palette"),
+                                preview_out = outputs.stage_optional(o.preview, "--preview");
     const io::LoadedImage in = io::read_image(o.input);
     std::unique_ptr<gpu::Context> context;
     const BackendUse use = o.backend.resolve("segment", context);

@@ -335,14 +335,7 @@ VkCommandBuffer Presenter::begin_once()
 void Presenter::end_once(VkCommandBuffer cmd)
 {
     CELKIT_VK_CHECK(vkEndCommandBuffer(cmd));
-    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd;
-    {
-        std::lock_guard lock(context_.queue_mutex());
-        CELKIT_VK_CHECK(vkQueueSubmit(context_.queue(), 1, &submit, VK_NULL_HANDLE));
-        CELKIT_VK_CHECK(vkQueueWaitIdle(context_.queue()));
-    }
+    context_.submit(cmd, VK_NULL_HANDLE, /*wait=*/true);
     vkFreeCommandBuffers(context_.device(), pool_, 1, &cmd);
 }
 

@@ -43,7 +43,6 @@ void keep_drivers_loaded()
 #endif
 }
 
-
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
 bool has_layer(const char* name)
@@ -389,6 +388,16 @@ const Kernel& Context::kernel(const KernelDecl& decl)
     auto& slot = kernels_[&decl];
     if (!slot) slot = std::make_unique<Kernel>(*this, decl);
     return *slot;
+}
+
+void Context::submit(VkCommandBuffer cmd, VkFence fence, bool wait) const
+{
+    VkSubmitInfo info{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    info.commandBufferCount = 1;
+    info.pCommandBuffers = &cmd;
+    std::lock_guard lock(queue_mutex_);
+    CELKIT_VK_CHECK(vkQueueSubmit(queue_, 1, &info, fence));
+    if (wait) CELKIT_VK_CHECK(vkQueueWaitIdle(queue_));
 }
 
 void Context::wait_idle() const

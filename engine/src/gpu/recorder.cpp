@@ -436,13 +436,7 @@ std::vector<PassTime> Recorder::execute()
     }
     recording_ = false;
     CELKIT_VK_CHECK(vkEndCommandBuffer(cmd_));
-    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd_;
-    {
-        std::lock_guard lock(context_.queue_mutex());
-        CELKIT_VK_CHECK(vkQueueSubmit(context_.queue(), 1, &submit, fence_));
-    }
+    context_.submit(cmd_, fence_);
     ++submits_;
     context_.traffic().add_submit();
     CELKIT_VK_CHECK(vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));

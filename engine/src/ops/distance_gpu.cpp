@@ -46,9 +46,6 @@ const gpu::TypedKernel<JfaPush> distance_jfa{"distance_jfa", celkit_spirv_distan
 const gpu::TypedKernel<DistancePush> distance_signed{"distance_signed", celkit_spirv_distance_signed, {B, B, B, B, B}, {8, 8, 1}};
 
 }  // namespace k
-}  // namespace
-
-namespace {
 
 using gpu::Access;
 using gpu::Binding;

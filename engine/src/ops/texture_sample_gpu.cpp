@@ -36,9 +36,6 @@ inline constexpr std::uint32_t kTextureSampleBlock = 4;
 const gpu::TypedKernel<TextureSamplePush> texture_sample{"texture_sample", celkit_spirv_texture_sample, {gpu::BindingKind::sampled_image, B, B, B}, {8, 8, 1}};
 
 }  // namespace k
-}  // namespace
-
-namespace {
 
 std::uint32_t checked_levels(const MipChain& chain)
 {

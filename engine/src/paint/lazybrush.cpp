@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "celkit/ops/log_filter.hpp"
+#include "celkit/ops/components.hpp"
 #include "celkit/ops/distance.hpp"
+#include "celkit/ops/log_filter.hpp"
 #include "cut_graph.hpp"
 
 namespace celkit::paint {
@@ -113,9 +114,7 @@ void LazyBrush::flood_reach()
     for (std::size_t head = 0; head < queue.size(); ++head) {
         const std::size_t i = queue[head];
         if (boosted_.data()[i] < params_.line_threshold && scribbled_.data()[i] < 0) continue;
-        const std::size_t x = i % w, y = i / w;
-        const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - w : i, y + 1 < h ? i + w : i};
-        for (std::size_t j : nb)
+        for (std::size_t j : ops::neighbours4(i, w, h))
             if (!reached_[j]) {
                 reached_[j] = 1;
                 queue.push_back(j);
@@ -129,7 +128,7 @@ void LazyBrush::flood_reach()
 void LazyBrush::cut_sequence(const std::vector<int>& order)
 {
     const int w = boosted_.width(), h = boosted_.height();
-    const std::size_t sw = static_cast<std::size_t>(w), n = boosted_.plane_size();
+    const std::size_t sw = static_cast<std::size_t>(w), sh = static_cast<std::size_t>(h), n = boosted_.plane_size();
     const float k = 2.0f * static_cast<float>(w + h);
     const float* bright = boosted_.data().data();
     int* labels = labels_.data().data();
@@ -158,9 +157,7 @@ void LazyBrush::cut_sequence(const std::vector<int>& order)
                 const int s = scribbled_.data()[i];
                 if (s == label) source = true;
                 else if (s >= 0) sink = true;
-                const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - sw : i,
-                                           y + 1 < h ? i + sw : i};
-                for (std::size_t j : nb) {
+                for (std::size_t j : ops::neighbours4(i, sw, sh)) {
                     if (j == i) continue;
                     if (labels[j] < 0) {
                         if (component[j] < 0) {
@@ -186,11 +183,7 @@ void LazyBrush::cut_sequence(const std::vector<int>& order)
                 if (deep_[i]) {
                     area.assign(1, i);
                     for (std::size_t head = 0; head < area.size(); ++head) {
-                        const std::size_t a = area[head];
-                        const std::size_t ax = a % sw, ay = a / sw;
-                        const std::size_t nb[4] = {ax > 0 ? a - 1 : a, ax + 1 < sw ? a + 1 : a, ay > 0 ? a - sw : a,
-                                                   ay + 1 < static_cast<std::size_t>(h) ? a + sw : a};
-                        for (std::size_t j : nb)
+                        for (std::size_t j : ops::neighbours4(area[head], sw, sh))
                             if (component[j] == id && deep_[j] && node[j] == kNone) {
                                 node[j] = static_cast<std::uint32_t>(nodes);
                                 area.push_back(j);
@@ -207,9 +200,7 @@ void LazyBrush::cut_sequence(const std::vector<int>& order)
                 if (y + 1 < h && component[i + sw] == id && node[i + sw] != node[i])
                     cut.add_edge(node[i], node[i + sw], smooth(i, i + sw));
                 float to_source = 0.0f, to_sink = 0.0f;
-                const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - sw : i,
-                                           y + 1 < h ? i + sw : i};
-                for (std::size_t j : nb)
+                for (std::size_t j : ops::neighbours4(i, sw, sh))
                     if (j != i && labels[j] >= 0 && reached_[j] && labels[j] > label) to_sink += smooth(i, j);
                 const int s = scribbled_.data()[i];
                 if (s >= 0) {

@@ -55,13 +55,6 @@ const gpu::TypedKernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_
 
 constexpr std::uint32_t kWordGroupsPerRow = 4096;
 
-void check_image(const gpu::GpuImage& image, int width, int height, int channels, const char* what)
-{
-    if (image.width() != width || image.height() != height || image.channels() != channels)
-        throw InvalidArgument(std::string("render: the ") + what + " image must have " + std::to_string(channels) +
-                              " channels and the frame's size");
-}
-
 }  // namespace
 
 GpuProblemBuilder::GpuProblemBuilder(gpu::Context& context) : context_(context) {}
@@ -136,15 +129,27 @@ void GpuProblemBuilder::anchor(gpu::Recorder& rec, int mode, float strength, con
                  push, groups, "region_anchor");
 }
 
+void GpuProblemBuilder::check(const gpu::GpuImage& image, int channels, const char* what) const
+{
+    if (width_ == 0) throw InvalidArgument("render: the problem builder has no layers uploaded");
+    if (image.width() != width_ || image.height() != height_ || image.channels() != channels)
+        throw InvalidArgument(std::string("render: the ") + what + " image must have " + std::to_string(channels) +
+                              " channels and the frame's size");
+}
+
+void GpuProblemBuilder::clear_regions(gpu::Recorder& rec)
+{
+    rec.fill(dirichlet_, 0);
+    rec.fill(first_, 0xffffffffu);
+}
+
 void GpuProblemBuilder::normal_problem(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
                                        const gpu::Buffer& kinds, const gpu::GpuImage& weights,
                                        const gpu::GpuImage& values)
 {
-    if (width_ == 0) throw InvalidArgument("render: the problem builder has no layers uploaded");
-    check_image(weights, width_, height_, 2, "normal weights");
-    check_image(values, width_, height_, 2, "normal values");
-    rec.fill(dirichlet_, 0);
-    rec.fill(first_, 0xffffffffu);
+    check(weights, 2, "normal weights");
+    check(values, 2, "normal values");
+    clear_regions(rec);
     rec.fill(rim_, 0);
     const auto [push, groups] = word_grid(width_, height_, 0, 0.0f);
     rec.dispatch(normal_problem_k,
@@ -168,11 +173,9 @@ void GpuProblemBuilder::rounding_problem(gpu::Recorder& rec, const gpu::Buffer& 
                                          float strength, const gpu::Buffer& kinds, const gpu::GpuImage& values,
                                          const gpu::GpuImage& scale)
 {
-    if (width_ == 0) throw InvalidArgument("render: the problem builder has no layers uploaded");
-    check_image(values, width_, height_, 2, "rounding values");
-    check_image(scale, width_, height_, 1, "rounding scale");
-    rec.fill(dirichlet_, 0);
-    rec.fill(first_, 0xffffffffu);
+    check(values, 2, "rounding values");
+    check(scale, 1, "rounding scale");
+    clear_regions(rec);
     const auto [push, groups] = word_grid(width_, height_, 0, strength);
     rec.dispatch(rounding_problem_k,
                  {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
@@ -205,8 +208,7 @@ void GpuProblemBuilder::rounding_problem(gpu::Recorder& rec, const gpu::Buffer& 
 void GpuProblemBuilder::rounding_scale(gpu::Recorder& rec, float strength, const gpu::Buffer& kinds,
                                        const gpu::GpuImage& scale)
 {
-    if (width_ == 0) throw InvalidArgument("render: the problem builder has no layers uploaded");
-    check_image(scale, width_, height_, 1, "rounding scale");
+    check(scale, 1, "rounding scale");
     anchor(rec, 3, strength, kinds, scale.buffer());
 }
 

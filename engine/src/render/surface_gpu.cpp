@@ -21,7 +21,6 @@ struct SurfacePush {
 };
 static_assert(sizeof(SurfacePush) == 16);
 
-
 // labels, flags, nxy -> normals
 const gpu::TypedKernel<SurfacePush> normals_complete{"normals_complete", celkit_spirv_normals_complete, {B, B, B, B}, {8, 8, 1}};
 // labels, flags, scale, normals -> weights
@@ -30,9 +29,6 @@ const gpu::TypedKernel<SurfacePush> rounding_weights{"rounding_weights", celkit_
 const gpu::TypedKernel<SurfacePush> compose_coords{"compose_coords", celkit_spirv_compose_coords, {B, B, B, B, B}, {8, 8, 1}};
 
 }  // namespace k
-}  // namespace
-
-namespace {
 
 using gpu::Access;
 using gpu::Binding;

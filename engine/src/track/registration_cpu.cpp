@@ -25,7 +25,6 @@ struct Vec2 {
     float x = 0.0f, y = 0.0f;
 };
 
-
 struct Cell {
     int i = 0, j = 0;
     std::array<std::int32_t, 4> corners{};  // lattice corner ids: top-left, top-right, bottom-left, bottom-right
@@ -45,7 +44,6 @@ Vec2 bilinear(const std::array<Vec2, 4>& q, float u, float v)
     return {wa * q[0].x + wb * q[1].x + wc * q[2].x + wd * q[3].x,
             wa * q[0].y + wb * q[1].y + wc * q[2].y + wd * q[3].y};
 }
-
 
 DistanceField target_distance(const ImageF& target, float threshold, float max_distance, float outside)
 {

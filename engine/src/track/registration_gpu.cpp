@@ -46,7 +46,6 @@ void check(const ImageF& source, const ImageU8& mask, const ImageF& target, cons
                               std::to_string(kRegistrationGpuMaxRadius + 1));
 }
 
-
 DistanceField target_field(const ImageF& target, const RegistrationParams& params, float max_distance, gpu::Context& context,
                    std::vector<gpu::PassTime>* pass_times)
 {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "celkit/ops/components.hpp"
 #include "celkit/ops/laplace.hpp"
 
 namespace celkit::track {
@@ -23,28 +24,13 @@ bool inside(const ScenePoint& p, int width, int height)
 // 4-connected components of equal label among pixels where `member` holds; -1 elsewhere.
 ImageI32 components(const ImageI32& labels, const std::vector<unsigned char>& member, int& count)
 {
-    const int w = labels.width(), h = labels.height();
-    ImageI32 comp(w, h, 1, -1);
-    std::vector<std::size_t> queue;
-    count = 0;
-    const std::size_t sw = static_cast<std::size_t>(w);
-    for (std::size_t seed = 0; seed < member.size(); ++seed) {
-        if (!member[seed] || comp.data()[seed] >= 0) continue;
-        const int id = count++;
-        queue.assign(1, seed);
-        comp.data()[seed] = id;
-        for (std::size_t head = 0; head < queue.size(); ++head) {
-            const std::size_t i = queue[head];
-            const std::size_t x = i % sw, y = i / sw;
-            const std::size_t nb[4] = {x > 0 ? i - 1 : i, x + 1 < sw ? i + 1 : i, y > 0 ? i - sw : i,
-                                       y + 1 < static_cast<std::size_t>(h) ? i + sw : i};
-            for (std::size_t j : nb)
-                if (member[j] && comp.data()[j] < 0 && labels.data()[j] == labels.data()[i]) {
-                    comp.data()[j] = id;
-                    queue.push_back(j);
-                }
-        }
-    }
+    const std::int32_t* l = labels.data().data();
+    const ops::Components c = ops::components4(
+        labels.width(), labels.height(), [&](std::size_t i) { return member[i] != 0; },
+        [&](std::size_t a, std::size_t b) { return l[a] == l[b]; });
+    ImageI32 comp(labels.width(), labels.height(), 1, -1);
+    std::copy(c.id.begin(), c.id.end(), comp.data().begin());
+    count = c.count();
     return comp;
 }
 

@@ -22,6 +22,11 @@ public:
     // in messages, e.g. "--labels") and returns where to write it now: a hidden file in its directory
     // whose name ends in the output's own extension, so format-by-extension writers still apply.
     std::filesystem::path stage(const std::filesystem::path& output, const std::string& what);
+    // stage() of an output the user may leave out: an empty path stays empty (nothing to write).
+    std::filesystem::path stage_optional(const std::filesystem::path& output, const std::string& what)
+    {
+        return output.empty() ? output : stage(output, what);
+    }
 
     // Renames every staged file into place, in the order staged.
     void commit();

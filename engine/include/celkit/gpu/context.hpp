@@ -100,6 +100,9 @@ public:
     // Held around every use of the queue (submits, presents): the viewer computes frames on a worker
     // thread while its UI thread draws.
     std::mutex& queue_mutex() const { return queue_mutex_; }
+    // Submits one command buffer (no semaphores) under the queue mutex; with wait, also waits for the
+    // queue to drain.
+    void submit(VkCommandBuffer cmd, VkFence fence, bool wait = false) const;
     VkSurfaceKHR surface() const { return surface_; }  // VK_NULL_HANDLE without presentation
     std::uint32_t queue_family() const { return queue_family_; }
     std::uint32_t device_index() const { return device_index_; }

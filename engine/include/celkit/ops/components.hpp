@@ -1,10 +1,11 @@
 // Connected components (one implementation for the depth layers' regions and equal-depth groups, the
-// segmentation's regions and the Laplace gauge): disjoint sets, and the 4-connected components of a
+// segmentation's regions, the transfer's label pieces and the Laplace gauge): disjoint sets, and the 4-connected components of a
 // pixel grid by union with the left and upper neighbours, then one pass in scan order that numbers
 // each root when it is met: components are numbered 0, 1, ... in the scan order of their first pixel.
 // CPU only: the callers run on the host between passes.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -62,6 +63,14 @@ public:
 private:
     std::vector<std::int32_t> parent_;
 };
+
+// The 4 neighbours of pixel i of a w x h grid (row-major): left, right, up, down; one outside the grid is
+// i itself, so a flood that skips visited pixels needs no bounds test.
+inline std::array<std::size_t, 4> neighbours4(std::size_t i, std::size_t w, std::size_t h)
+{
+    const std::size_t x = i % w, y = i / w;
+    return {x > 0 ? i - 1 : i, x + 1 < w ? i + 1 : i, y > 0 ? i - w : i, y + 1 < h ? i + w : i};
+}
 
 struct Components {
     std::vector<std::int32_t> id;    // per pixel, row-major: its component, or -1 for a non-member

@@ -44,6 +44,10 @@ public:
 
 private:
     void anchor(gpu::Recorder& rec, int mode, float strength, const gpu::Buffer& kinds, const gpu::Buffer& scale);
+    // Refuses a builder with no layers, and a per-pixel image of another size or channel count.
+    void check(const gpu::GpuImage& image, int channels, const char* what) const;
+    // A problem's first pass: no region has its Dirichlet value or first pixel yet.
+    void clear_regions(gpu::Recorder& rec);
 
     gpu::Context& context_;
     int width_ = 0, height_ = 0, regions_ = 0;
