@@ -44,12 +44,8 @@ void main()
         const int o = t * nq + l.q;
         const uvec4 word = loaded ? coef[o] : uvec4(0u);
         rs[5] = row0(word, rs[4].wd, left_word_of(word, t * nq, l, t < yend));
-        vec4 w0 = vec4(0.0), w1 = vec4(0.0), w2 = vec4(0.0), w3 = vec4(0.0);
-        if (loaded) {
-            const uvec4 p01 = pw[2 * o], p23 = pw[2 * o + 1];
-            w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
-            w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
-        }
+        vec4 w0, w1, w2, w3;
+        quad_pweights(o, loaded, w0, w1, w2, w3);
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
             if (c >= pc.channels) break;
             rv[5][c] = loaded ? r_in[c * plane + o] : vec4(0.0);

@@ -31,12 +31,8 @@ void main()
         const bool values = loaded && !entries_only;
         const int o = t * nq + l.q;
         rs[SLOTS - 1] = load_row9(l.q, t, loaded, nq, plane, rs[SLOTS - 2]);
-        vec4 w0 = vec4(0.0), w1 = vec4(0.0), w2 = vec4(0.0), w3 = vec4(0.0);
-        if (values) {
-            const uvec4 p01 = pw[2 * o], p23 = pw[2 * o + 1];
-            w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
-            w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
-        }
+        vec4 w0, w1, w2, w3;
+        quad_pweights(o, values, w0, w1, w2, w3);
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) {
             if (c >= pc.channels) break;
             bv[SLOTS - 1][c] = values ? b[c * plane + o] : vec4(0.0);

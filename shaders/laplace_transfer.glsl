@@ -3,7 +3,7 @@
 // y >> 1 and (y >> 1) + 1; w0 .. w3 are its cells' weights towards their base, base + x, base + y and
 // base + xy (laplace_pweights*.comp). Before including: CHANNELS, Lane (q, core, y0, y1), and
 // LAPLACE_RESTRICTION with `writeonly buffer BC { float bc[]; }` or LAPLACE_PROLONGATION with
-// `readonly buffer XC { vec4 xc[]; }` (coarse quads; padding 0).
+// `readonly buffer XC { vec4 xc[]; }` (coarse quads; padding 0) and `readonly buffer P { uvec4 pw[]; }`.
 
 #ifdef LAPLACE_RESTRICTION
 // The sums for coarse rows (y >> 1) and (y >> 1) + 1 of the last fine row added, per channel.
@@ -51,6 +51,18 @@ vec3 coarse3(int c, int q, int cy, bool valid)
     const vec4 v = ok ? xc[c * plane_quads(pc.cwidth, pc.cheight) + cy * cq + (q >> 1)] : vec4(0.0);
     const float next = subgroupShuffleDown(v.x, 1);
     return (q & 1) == 0 ? v.xyz : vec3(v.zw, next);
+}
+
+// Quad o's cells' weights w0 .. w3 from `readonly buffer P { uvec4 pw[]; }` (two cells per uvec4);
+// zero where !ok.
+void quad_pweights(int o, bool ok, out vec4 w0, out vec4 w1, out vec4 w2, out vec4 w3)
+{
+    w0 = w1 = w2 = w3 = vec4(0.0);
+    if (ok) {
+        const uvec4 p01 = pw[2 * o], p23 = pw[2 * o + 1];
+        w0 = unpack_pweights(p01.xy), w1 = unpack_pweights(p01.zw);
+        w2 = unpack_pweights(p23.xy), w3 = unpack_pweights(p23.zw);
+    }
 }
 
 // P x_coarse on quad q of fine row y, channel c (call in uniform control flow: it shuffles).

@@ -91,6 +91,16 @@ inline Case make_case(int w, int h, const Ink& ink, const Motion& inverse, Image
             std::move(mask)};
 }
 
+// The 720x576 (PAL) drawing: a 6 x 5 grid of rings with crosses, growing to the lower right.
+inline float grid_ink(float x, float y)
+{
+    const float cx = 60 + 120 * std::clamp(std::round((x - 60) / 120), 0.0f, 5.0f);
+    const float cy = 58 + 115 * std::clamp(std::round((y - 58) / 115), 0.0f, 4.0f);
+    const float r = 30 + 0.05f * cx + 0.04f * cy;
+    return std::min(ring(x, y, cx, cy, r), std::min(segment(x, y, cx - 20, cy - 5, cx + 15, cy + 10),
+                                                    segment(x, y, cx + 3, cy - 22, cx - 4, cy + 18)));
+}
+
 inline Motion shift(float dx, float dy)
 {
     return [=](ScenePoint p) { return ScenePoint{p.x + dx, p.y + dy}; };

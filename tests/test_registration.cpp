@@ -195,15 +195,8 @@ TEST(Registration, RejectsBadInput)
 // 720x576 (PAL) with a grid of rings and crosses, bent; whole frame as the mask. Prints the time.
 TEST(Registration, FullFrameBend)
 {
-    const auto ink = [](float x, float y) {
-        const float cx = 60 + 120 * std::clamp(std::round((x - 60) / 120), 0.0f, 5.0f);
-        const float cy = 58 + 115 * std::clamp(std::round((y - 58) / 115), 0.0f, 4.0f);
-        const float r = 30 + 0.05f * cx + 0.04f * cy;
-        return std::min(ring(x, y, cx, cy, r), std::min(segment(x, y, cx - 20, cy - 5, cx + 15, cy + 10),
-                                                        segment(x, y, cx + 3, cy - 22, cx - 4, cy + 18)));
-    };
     const Case c = make_case(
-        720, 576, ink,
+        720, 576, grid_ink,
         [](ScenePoint p) {
             return ScenePoint{p.x - 3 * std::sin(p.y / 40), p.y};
         },
