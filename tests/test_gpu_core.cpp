@@ -99,7 +99,38 @@ TEST_F(GpuCore, SmallBuffersShareOneMemoryBlock)
         EXPECT_LE(allocator.block_count(), blocks_before + 1);
         EXPECT_GE(allocator.allocation_count(), 100u);
     }
-    EXPECT_EQ(allocator.block_count(), blocks_before);  // empty blocks are returned
+    EXPECT_LE(allocator.block_count(), blocks_before + 1);  // an emptied block may be kept
+    allocator.release_empty();
+    EXPECT_LE(allocator.block_count(), blocks_before);
+}
+
+TEST_F(GpuCore, EmptyBlocksAreKeptWithinTheirBudget)
+{
+    gpu::Allocator& allocator = context().allocator();
+    allocator.release_empty();
+    const std::size_t blocks_before = allocator.block_count();
+    const VkDeviceSize block = gpu::Allocator::kBlockSize;
+    const std::size_t keep = static_cast<std::size_t>(gpu::Allocator::kKeepEmpty / block);
+    std::size_t created = 0;
+    {
+        // A block each (each buffer takes more than half of one); at most one may fit a live block.
+        std::vector<gpu::Buffer> buffers;
+        for (std::size_t i = 0; i < keep + 3; ++i)
+            buffers.emplace_back(context(), block / 2 + 4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                 gpu::MemoryUsage::device_local);
+        created = allocator.block_count() - blocks_before;
+        EXPECT_GE(created, keep + 2);
+    }
+    // Emptied: kKeepEmpty's worth stays, for the next allocations, which take it without allocating.
+    const std::size_t kept = blocks_before + keep;
+    EXPECT_EQ(allocator.block_count(), kept);
+    {
+        gpu::Buffer again(context(), block / 2 + 4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                          gpu::MemoryUsage::device_local);
+        EXPECT_EQ(allocator.block_count(), kept);
+    }
+    allocator.release_empty();
+    EXPECT_EQ(allocator.block_count(), blocks_before);
 }
 
 TEST_F(GpuCore, UploadDownloadRoundTripOddSizes)

@@ -74,7 +74,7 @@ Allocation Allocator::allocate(const VkMemoryRequirements& req, MemoryUsage usag
             b.free_ranges.erase(it);
             if (start > range_start) b.free_ranges[range_start] = start - range_start;
             if (end > start + size) b.free_ranges[start + size] = end - (start + size);
-            ++b.live;
+            if (b.live++ == 0) empty_bytes_ -= b.size;
             ++allocations_;
             return {b.memory, start, size, b.mapped ? b.mapped + start : nullptr,
                     (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0, type, bi};
@@ -108,6 +108,7 @@ Allocation Allocator::allocate(const VkMemoryRequirements& req, MemoryUsage usag
         block.mapped = static_cast<std::byte*>(p);
     }
     block.free_ranges[0] = block.size;
+    empty_bytes_ += block.size;  // carve() below takes it out again
     std::uint32_t bi = 0;
     while (bi < blocks_.size() && blocks_[bi].memory) ++bi;  // reuse a released slot
     if (bi == blocks_.size()) blocks_.push_back(std::move(block));
@@ -135,10 +136,25 @@ void Allocator::free(const Allocation& a)
         b.free_ranges.erase(next);
     }
     --allocations_;
-    if (--b.live == 0) {  // give empty blocks back so long runs do not hoard memory
-        vkFreeMemory(device_, b.memory, nullptr);
-        b = Block{};
+    if (--b.live == 0) {  // keep it for the next frame, within kKeepEmpty
+        if (empty_bytes_ + b.size <= kKeepEmpty) {
+            empty_bytes_ += b.size;
+        } else {
+            vkFreeMemory(device_, b.memory, nullptr);
+            b = Block{};
+        }
     }
+}
+
+void Allocator::release_empty()
+{
+    std::lock_guard lock(mutex_);
+    for (Block& b : blocks_)
+        if (b.memory && b.live == 0) {
+            vkFreeMemory(device_, b.memory, nullptr);
+            empty_bytes_ -= b.size;
+            b = Block{};
+        }
 }
 
 VkMappedMemoryRange Allocator::atom_range(const Allocation& a, VkDeviceSize offset, VkDeviceSize size) const

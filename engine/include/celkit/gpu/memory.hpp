@@ -35,6 +35,10 @@ struct Allocation {
 class Allocator {
 public:
     static constexpr VkDeviceSize kBlockSize = VkDeviceSize{64} << 20;
+    // Empty blocks kept for the next allocations, in bytes: a new frame's images and staging buffers
+    // reuse memory instead of allocating (and, on a CPU device, page-faulting) it again; beyond this
+    // an emptied block is given back.
+    static constexpr VkDeviceSize kKeepEmpty = VkDeviceSize{256} << 20;
 
     explicit Allocator(Context& context);
     ~Allocator();
@@ -48,7 +52,8 @@ public:
     void flush(const Allocation& allocation, VkDeviceSize offset, VkDeviceSize size) const;
     void invalidate(const Allocation& allocation, VkDeviceSize offset, VkDeviceSize size) const;
 
-    std::size_t block_count() const;       // live vkAllocateMemory objects
+    std::size_t block_count() const;       // live vkAllocateMemory objects (the kept empty ones too)
+    void release_empty();                  // gives every empty block back
     std::size_t allocation_count() const;  // live sub-allocations
 
 private:
@@ -70,6 +75,7 @@ private:
     mutable std::mutex mutex_;
     std::vector<Block> blocks_;
     std::size_t allocations_ = 0;
+    VkDeviceSize empty_bytes_ = 0;  // in kept empty blocks
 };
 
 class Buffer {
