@@ -11,6 +11,7 @@ option(CELKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(CELKIT_FUZZ "Build the libFuzzer targets (clang; the engine instrumented, ASan + UBSan) instead of the CLI, viewer and tests" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(CelkitDependencies)
 include(CelkitShaders)
 
@@ -38,6 +39,7 @@ if(CELKIT_FUZZ)
 endif()
 add_subdirectory(tools)
 add_subdirectory(viewer)
+include(CelkitInstall)
 if(CELKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

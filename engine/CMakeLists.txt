@@ -111,17 +111,21 @@ set(CELKIT_LAYERS core gpu ops paint render segment vector compose track)
 foreach(layer IN LISTS CELKIT_LAYERS)
   # engine/src for the private headers of each area ("core/json_read.hpp"); shaders/ for the .glsl
   # headers shared with C++ (laplace_modes.glsl).
-  target_include_directories(celkit_${layer} PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/shaders)
+  target_include_directories(celkit_${layer}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE src ${PROJECT_SOURCE_DIR}/shaders)
 endforeach()
+# The embedded SPIR-V is a build-time input only: an installed consumer never sees celkit_shaders.
+set(CELKIT_SPIRV $<BUILD_INTERFACE:celkit_shaders>)
 target_link_libraries(celkit_core PRIVATE celkit_stb tinyexr::tinyexr PNG::PNG nlohmann_json::nlohmann_json)
 target_link_libraries(celkit_gpu PUBLIC celkit_core Vulkan::Vulkan)
-target_link_libraries(celkit_ops PUBLIC celkit_gpu PRIVATE celkit_shaders Eigen3::Eigen)
+target_link_libraries(celkit_ops PUBLIC celkit_gpu PRIVATE ${CELKIT_SPIRV} Eigen3::Eigen)
 target_link_libraries(celkit_paint PUBLIC celkit_ops PRIVATE celkit_boost_graph)
-target_link_libraries(celkit_render PUBLIC celkit_ops PRIVATE celkit_shaders)
-target_link_libraries(celkit_segment PUBLIC celkit_ops PRIVATE celkit_shaders nlohmann_json::nlohmann_json)
+target_link_libraries(celkit_render PUBLIC celkit_ops PRIVATE ${CELKIT_SPIRV})
+target_link_libraries(celkit_segment PUBLIC celkit_ops PRIVATE ${CELKIT_SPIRV} nlohmann_json::nlohmann_json)
 target_link_libraries(celkit_vector PUBLIC celkit_segment)
 target_link_libraries(celkit_compose PUBLIC celkit_vector PRIVATE nlohmann_json::nlohmann_json)
-target_link_libraries(celkit_track PUBLIC celkit_paint celkit_render PRIVATE celkit_shaders Eigen3::Eigen
+target_link_libraries(celkit_track PUBLIC celkit_paint celkit_render PRIVATE ${CELKIT_SPIRV} Eigen3::Eigen
                       nlohmann_json::nlohmann_json)
 # The animation cache's key covers the version (track/cache.cpp).
 set_source_files_properties(src/track/cache.cpp PROPERTIES COMPILE_DEFINITIONS "CELKIT_VERSION_TEXT=\"${PROJECT_VERSION}\"")

@@ -80,3 +80,12 @@ target_sources(celkit_tests PRIVATE test_vector.cpp test_vector_faces.cpp test_v
 # --backend auto's policy (issue 19), a pure function of the device list compiled from tools/.
 target_sources(celkit_tests PRIVATE test_backend_policy.cpp ${PROJECT_SOURCE_DIR}/tools/backend_policy.cpp)
 target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+
+# The installed tree: a consumer project builds against a staged `cmake --install` (issue 23).
+if(CELKIT_SANITIZE)
+  set(CELKIT_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_and_consume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_consume PROPERTIES ENVIRONMENT "CELKIT_CONSUMER_FLAGS=${CELKIT_CONSUMER_FLAGS}")
+add_test(NAME deb_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR})

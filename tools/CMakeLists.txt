@@ -7,7 +7,7 @@ add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_d
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 target_link_libraries(celkit_cli PRIVATE celkit celkit_shaders CLI11::CLI11)
 # `celkit render` without a scene renders the bundled sample of this source tree.
-target_compile_definitions(celkit_cli PRIVATE CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json"
+target_compile_definitions(celkit_cli PRIVATE CELKIT_VERSION_TEXT="${PROJECT_VERSION}" CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json"
   CELKIT_SAMPLE_CARTOON="${PROJECT_SOURCE_DIR}/assets/clipart/beethoveo_ganson.png")
 
 # Optional: OpenCV as a yardstick in `celkit bench distance` and `celkit bench filters` (not required). The

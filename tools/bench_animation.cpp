@@ -20,6 +20,7 @@
 #include "celkit/core/scene.hpp"
 #include "celkit/render/frame.hpp"
 #include "celkit/track/chain.hpp"
+#include "bundled.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -118,15 +119,15 @@ std::string ratio_text(double gpu, double cpu)
 
 int run_bench_animation(int frames, int repeat)
 {
-    const std::filesystem::path scene_file = CELKIT_SAMPLE_SCENE;
+    const std::filesystem::path scene_file = sample_scene();
     if (!std::filesystem::exists(scene_file))
-        throw IoError(std::string("the bundled sample ") + CELKIT_SAMPLE_SCENE + " is missing");
+        throw IoError("the bundled sample " + scene_file.string() + " is missing");
     Input in;
     in.scene = load_scene(scene_file);
     const int available = static_cast<int>(in.scene.frames.size());
     if (frames == 0) frames = available;
     if (available < 2)
-        throw InvalidArgument(std::string(CELKIT_SAMPLE_SCENE) + ": one frame, no frame pair to register");
+        throw InvalidArgument(scene_file.string() + ": one frame, no frame pair to register");
     if (frames < 2 || frames > available)
         throw InvalidArgument("--frames " + std::to_string(frames) + ": the bundled sample has frames 1-" +
                               std::to_string(available) + " (at least 2 for a frame pair)");

@@ -23,6 +23,7 @@
 #include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/depth.hpp"
 #include "celkit/render/frame.hpp"
+#include "bundled.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -179,9 +180,9 @@ double median_of(const std::map<std::string, std::vector<double>>& m, const std:
 
 int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
 {
-    const std::filesystem::path scene_file = CELKIT_SAMPLE_SCENE;
+    const std::filesystem::path scene_file = sample_scene();
     if (!std::filesystem::exists(scene_file))
-        throw IoError(std::string("the bundled sample ") + CELKIT_SAMPLE_SCENE + " is missing");
+        throw IoError("the bundled sample " + scene_file.string() + " is missing");
     const Scene scene = load_scene(scene_file);
     const io::LoadedImage frame = io::read_image(scene.frames.front());
     const render::SceneAssets assets = render::load_scene_assets(scene);

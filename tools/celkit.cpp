@@ -14,7 +14,7 @@ int main(int argc, char** argv)
 {
     CLI::App app{"celkit - texturing, shading and re-composition of hand-drawn cartoons (Vulkan compute)"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "celkit 0.1.0");
+    app.set_version_flag("--version", "celkit " CELKIT_VERSION_TEXT);
     // The pixel budget (core/pixel_budget.hpp), accepted before or after the subcommand.
     std::string max_pixels;
     app.add_option("--max-pixels", max_pixels,

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bench_filters.hpp"
+#include "bundled.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -28,7 +29,7 @@ struct BenchOptions {
     float sigma = 2.0f;
     std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
     int frames = 0;                                          // animation: frames 1..N of the sample; 0 = all
-    std::vector<std::string> images{CELKIT_SAMPLE_CARTOON};  // vectorize: before the generated sizes
+    std::vector<std::string> images{sample_cartoon().string()};  // vectorize: before the generated sizes
     BackendChoice backend;
 };
 
@@ -68,8 +69,8 @@ int run_bench_what(const BenchOptions& o)
         if (o.what == "vectorize") {
             std::vector<std::string> images;
             for (const std::string& i : o.images) {
-                // The default is the bundled cartoon of the source tree, which a moved binary may lack.
-                if (i == CELKIT_SAMPLE_CARTOON && !std::filesystem::exists(i)) {
+                // The default is the bundled cartoon, which a moved binary may lack.
+                if (i == sample_cartoon().string() && !std::filesystem::exists(i)) {
                     std::printf("(bundled cartoon %s not found: skipped)\n", i.c_str());
                     continue;
                 }

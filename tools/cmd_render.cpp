@@ -18,6 +18,7 @@
 #include "celkit/render/frame.hpp"
 #include "celkit/track/chain.hpp"
 #include "celkit/track/sequence.hpp"
+#include "bundled.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -115,9 +116,9 @@ int run_render(RenderOptions o)
     using Clock = std::chrono::steady_clock;
     const bool sample = o.scene.empty();
     if (sample) {
-        o.scene = CELKIT_SAMPLE_SCENE;
+        o.scene = sample_scene().string();
         if (!fs::exists(o.scene))
-            throw IoError(std::string("no scene given and the bundled sample ") + CELKIT_SAMPLE_SCENE +
+            throw IoError("no scene given and the bundled sample " + o.scene +
                           " is missing: pass a scene file (see celkit render --help)");
     }
     const bool patterned = check_pattern(o.output) == 1;

@@ -15,4 +15,4 @@ set_target_properties(celkit_viewer PROPERTIES OUTPUT_NAME celkit-viewer)
 target_link_libraries(celkit_viewer PRIVATE celkit CLI11::CLI11 PkgConfig::CELKIT_GLFW PkgConfig::CELKIT_IMGUI)
 # Dear ImGui's and GLFW's headers are not -Wconversion clean.
 target_include_directories(celkit_viewer SYSTEM PRIVATE ${CELKIT_IMGUI_INCLUDE_DIRS} ${CELKIT_GLFW_INCLUDE_DIRS})
-target_compile_definitions(celkit_viewer PRIVATE CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json")
+target_compile_definitions(celkit_viewer PRIVATE CELKIT_VERSION_TEXT="${PROJECT_VERSION}" CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json")

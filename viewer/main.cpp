@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app.hpp"
+#include "bundled.hpp"
 #include "celkit/core/error.hpp"
 
 int main(int argc, char** argv)
@@ -18,7 +19,7 @@ int main(int argc, char** argv)
     CLI::App app{"celkit-viewer - live preview and editing of a celkit scene's shaded, textured animation\n"
                  "Keys: left/right frame, Home/End first/last, space play/pause, wheel zoom, right drag pan, F fit, 1 1:1;\n"
                  "left drag: the chosen tool (light, scribble, erase, depth arrow); Ctrl+S saves the scene"};
-    app.set_version_flag("--version", "celkit-viewer 0.1.0");
+    app.set_version_flag("--version", "celkit-viewer " CELKIT_VERSION_TEXT);
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
         return std::string("celkit-viewer: error: ") + e.what() + " (see --help)\n";
     });
@@ -48,7 +49,7 @@ int main(int argc, char** argv)
     }
     try {
         o.sample = scene.empty();
-        o.scene = o.sample ? fs::path(CELKIT_SAMPLE_SCENE) : fs::path(scene);
+        o.scene = o.sample ? celkit::cli::sample_scene() : fs::path(scene);
         if (!fs::exists(o.scene))
             throw celkit::IoError(o.scene.string() + ": no such file" +
                                   (o.sample ? " (the bundled sample is missing: pass a scene file)" : ""));
