@@ -14,6 +14,7 @@ add_executable(celkit_tests
   test_cut_graph.cpp
   test_lazybrush.cpp
   test_paint_cli.cpp
+  test_render_passes.cpp
   test_depth.cpp
   test_render_surface.cpp
   test_render_frame.cpp

@@ -98,6 +98,23 @@ std::size_t check_pattern(const std::string& pattern)
     return conversions;
 }
 
+// --passes F.exr: every pass as a layer of one EXR (layer.channel names; labels as exact integer ids).
+void write_pass_layers(io::OutputGroup& outputs, const fs::path& file, const render::FramePasses& p)
+{
+    ImageF labels(p.labels.width(), p.labels.height(), 1);
+    for (std::size_t i = 0; i < labels.data().size(); ++i) labels.data()[i] = static_cast<float>(p.labels.data()[i]);
+    const ImageF color = with_alpha(p.color);
+    io::write_exr_layers(outputs.stage(file, "--passes"),
+                         {{"color", &color, {"R", "G", "B", "A"}},
+                          {"base", &p.base, {"R", "G", "B", "A"}},
+                          {"shading", &p.shading, {"R", "G", "B"}},
+                          {"ao", &p.ao, {"Y"}},
+                          {"normals", &p.normals, {"X", "Y", "Z"}},
+                          {"depth", &p.depth, {"Z"}},
+                          {"uv", &p.uv, {"U", "V"}},
+                          {"labels", &labels, {"Y"}}});
+}
+
 void write_passes(io::OutputGroup& outputs, const fs::path& dir, const render::FramePasses& p)
 {
     fs::create_directories(dir);
@@ -125,8 +142,10 @@ int run_render(RenderOptions o)
     const io::FileFormat out_format = io::format_from_path(o.output);  // refuse before any work
     if (out_format != io::FileFormat::png && out_format != io::FileFormat::exr)
         throw IoError(o.output + ": the frame is written as .png (8-bit RGBA) or .exr");
-    if (!o.passes.empty() && fs::exists(o.passes) && !fs::is_directory(o.passes))
-        throw IoError(o.passes + ": --passes needs a directory");
+    const bool pass_layers = !o.passes.empty() && fs::path(o.passes).extension() == ".exr";
+    const bool passes_patterned = pass_layers && check_pattern(o.passes) == 1;
+    if (!o.passes.empty() && !pass_layers && fs::exists(o.passes) && !fs::is_directory(o.passes))
+        throw IoError(o.passes + ": --passes needs a directory, or a file name ending in .exr");
     if (!o.cache.empty() && fs::exists(o.cache) && !fs::is_directory(o.cache))
         throw IoError(o.cache + ": --cache needs a directory");
     // The output's directory is created (like out/ in `-o out/frame_%03d.png`) when the first frame is written.
@@ -144,6 +163,8 @@ int run_render(RenderOptions o)
     const bool sequence = last > first;
     if (sequence && !patterned)
         throw InvalidArgument("-o " + o.output + ": several frames need a pattern like out/frame_%03d.png");
+    if (sequence && pass_layers && !passes_patterned)
+        throw InvalidArgument("--passes " + o.passes + ": several frames need a pattern like out/passes_%03d.exr");
 
     const io::LoadedImage frame1 = io::read_image(scene.frames.front());
     const int w = frame1.pixels.width(), h = frame1.pixels.height();
@@ -219,7 +240,11 @@ int run_render(RenderOptions o)
         const std::string out = frame_name(o.output, k);
         fs::create_directories(fs::absolute(out).parent_path());
         const fs::path frame_out = outputs.stage(out, "-o");
-        if (!o.passes.empty()) {
+        if (pass_layers) {
+            const std::string file = frame_name(o.passes, k);
+            fs::create_directories(fs::absolute(file).parent_path());
+            write_pass_layers(outputs, file, p);
+        } else if (!o.passes.empty()) {
             char sub[16];
             std::snprintf(sub, sizeof sub, "%03d", k);
             write_passes(outputs, sequence ? fs::path(o.passes) / sub : fs::path(o.passes), p);
@@ -233,7 +258,9 @@ int run_render(RenderOptions o)
         std::printf("%s: frame %d of %s (%dx%d, %zu labels) rendered on %s in %.0f ms (%s %.0f ms)%s%s%s\n", out.c_str(), k,
                     sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device.c_str(), frame_ms,
                     cached ? "cached chain" : k == 1 ? "paint" : "registration + transfer + paint", chain_ms,
-                    o.passes.empty() ? "" : "; passes in ", o.passes.c_str(), o.passes.empty() ? "" : "/");
+                    o.passes.empty() ? "" : "; passes in ",
+                    pass_layers ? frame_name(o.passes, k).c_str() : o.passes.c_str(),
+                    o.passes.empty() || pass_layers ? "" : "/");
         std::fflush(stdout);
         if (o.stats) {
             std::printf("  %-10s %10s %10s  %s\n", "stage", "wall ms", "gpu ms", "");
@@ -274,7 +301,9 @@ Command add_render_command(CLI::App& app)
         ->check(CLI::IsMember({"harmonic", "thin-plate"}))
         ->capture_default_str();
     cmd->add_option("--passes", o->passes,
-                    "also write labels.png, depth.exr, normals.exr, uv.exr, shading.exr, ao.exr, color.png here");
+                    "also write the passes: DIR gets labels.png, depth.exr, normals.exr, uv.exr, shading.exr, ao.exr, "
+                    "color.png; a name ending in .exr (with %03d for several frames) gets them all as the layers of "
+                    "one EXR (color, base, shading, ao, normals, depth, uv, labels)");
     cmd->add_flag("--stats", o->stats, "print per-stage times and solver reports");
     o->backend.add_option(*cmd);
     cmd->footer(

@@ -1,5 +1,6 @@
 // libFuzzer targets of the image decoders (core/image_io.hpp decode_image, read_image's decoder):
-// CELKIT_FUZZ_FORMAT picks PNG or JPEG (stb_image), EXR (tinyexr) or PFM (the io::FileFormat value).
+// CELKIT_FUZZ_FORMAT picks PNG or JPEG (stb_image), EXR (tinyexr; also decode_exr_channels, the layered
+// reader) or PFM (the io::FileFormat value).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -26,6 +27,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const celkit::io::LoadedImage img = celkit::io::decode_image("fuzz", std::span(data, size), kFormat);
         if (img.pixels.empty()) __builtin_trap();  // a decoder's success is an image
     } catch (const celkit::Error&) {
+    }
+    if (kFormat == celkit::io::FileFormat::exr) {  // the layered reader: any channel count, by name
+        try {
+            const celkit::io::ExrChannels c = celkit::io::decode_exr_channels("fuzz", std::span(data, size));
+            if (c.planes.empty() || c.planes.size() != c.names.size()) __builtin_trap();
+        } catch (const celkit::Error&) {
+        }
     }
     return 0;
 }

@@ -59,6 +59,9 @@ int main(int argc, char** argv)
         celkit::io::write_png(out / "png" / "grey16.png", grey, 16);
         celkit::io::write_exr(out / "exr" / "rgba.exr", small);
         celkit::io::write_exr(out / "exr" / "grey.exr", grey);
+        std::vector<std::string> rgba;
+        for (int c = 0; c < small.channels(); ++c) rgba.emplace_back(1, "RGBA"[c]);
+        celkit::io::write_exr_layers(out / "exr" / "layers.exr", {{"color", &small, rgba}, {"depth", &grey, {"Z"}}});
         celkit::io::write_pfm(out / "pfm" / "grey.pfm", grey);
         std::vector<unsigned char> rgb(24 * 19 * 3);
         for (int y = 0; y < 19; ++y)

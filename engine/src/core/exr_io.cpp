@@ -127,16 +127,16 @@ void check_chunks(const std::string& name, const EXRHeader& h, std::span<const u
 
 // Where each file channel goes: R,G,B,A (and Y,A) are reordered to celkit's order, anything else keeps
 // the file's (alphabetical) order.
-std::vector<int> channel_order(const EXRHeader& h)
+std::vector<int> channel_order(const std::vector<std::string>& names)
 {
-    std::vector<int> order(h.num_channels);
+    const int n = static_cast<int>(names.size());
+    std::vector<int> order(n);
     std::iota(order.begin(), order.end(), 0);
     static constexpr std::array<const char*, 5> known = {"Y", "R", "G", "B", "A"};
-    std::vector<int> rank(h.num_channels);
+    std::vector<int> rank(n);
     bool has_y = false, has_rgb = false;
-    for (int c = 0; c < h.num_channels; ++c) {
-        const auto it = std::find_if(known.begin(), known.end(),
-                                     [&](const char* k) { return std::strcmp(k, h.channels[c].name) == 0; });
+    for (int c = 0; c < n; ++c) {
+        const auto it = std::find_if(known.begin(), known.end(), [&](const char* k) { return names[c] == k; });
         if (it == known.end()) return order;
         rank[c] = static_cast<int>(it - known.begin());
         has_y = has_y || rank[c] == 0;
@@ -147,9 +147,12 @@ std::vector<int> channel_order(const EXRHeader& h)
     return order;
 }
 
+// The chromaticities attribute: 8 little-endian floats (red, green, blue, white; x then y each).
+constexpr const char* kChromaticities = "chromaticities";
+
 }  // namespace
 
-LoadedImage decode_exr(const std::string& name, std::span<const unsigned char> bytes)
+ExrChannels decode_exr_channels(const std::string& name, std::span<const unsigned char> bytes, int max_channels)
 {
     EXRVersion version{};
     if (ParseEXRVersionFromMemory(&version, bytes.data(), bytes.size()) != TINYEXR_SUCCESS)
@@ -164,8 +167,9 @@ LoadedImage decode_exr(const std::string& name, std::span<const unsigned char> b
     const char* err = nullptr;
     if (ParseEXRHeaderFromMemory(&h, &version, bytes.data(), bytes.size(), &err) != TINYEXR_SUCCESS)
         throw IoError(name + ": corrupt or truncated EXR header (" + take_message(err) + ")");
-    if (h.num_channels < 1 || h.num_channels > 4)
-        throw IoError(name + ": EXR file has " + std::to_string(h.num_channels) + " channels; celkit reads 1-4");
+    if (h.num_channels < 1 || h.num_channels > max_channels)
+        throw IoError(name + ": EXR file has " + std::to_string(h.num_channels) + " channels; celkit reads 1-" +
+                      std::to_string(max_channels) + (max_channels == 4 ? " (a layered file: read_exr_channels)" : ""));
     for (int c = 0; c < h.num_channels; ++c) {
         if (h.channels[c].x_sampling != 1 || h.channels[c].y_sampling != 1)
             throw IoError(name + ": EXR channel '" + h.channels[c].name + "' is subsampled (not supported)");
@@ -192,42 +196,68 @@ LoadedImage decode_exr(const std::string& name, std::span<const unsigned char> b
     if (img.images == nullptr || img.width != width || img.height != height || img.num_channels != h.num_channels)
         throw IoError(name + ": EXR decoder returned an unexpected image layout");
 
-    LoadedImage result{ImageF(img.width, img.height, img.num_channels), 32, FileFormat::exr};
-    const std::vector<int> order = channel_order(h);
+    ExrChannels result;
+    result.width = img.width, result.height = img.height;
+    result.planes.resize(static_cast<std::size_t>(img.num_channels));
     for (int c = 0; c < img.num_channels; ++c) {
-        const int src = order[c];
-        auto plane = result.pixels.plane(c);
-        if (h.requested_pixel_types[src] == TINYEXR_PIXELTYPE_UINT) {
-            const auto* samples = reinterpret_cast<const std::uint32_t*>(img.images[src]);
+        result.names.emplace_back(h.channels[c].name);
+        std::vector<float>& plane = result.planes[static_cast<std::size_t>(c)];
+        plane.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+        if (h.requested_pixel_types[c] == TINYEXR_PIXELTYPE_UINT) {
+            const auto* samples = reinterpret_cast<const std::uint32_t*>(img.images[c]);
             std::transform(samples, samples + plane.size(), plane.begin(),
                            [](std::uint32_t v) { return static_cast<float>(v); });
         } else {
-            std::memcpy(plane.data(), img.images[src], plane.size_bytes());
+            std::memcpy(plane.data(), img.images[c], plane.size() * sizeof(float));
+        }
+    }
+    for (int i = 0; i < h.num_custom_attributes; ++i) {
+        const EXRAttribute& at = h.custom_attributes[i];
+        if (std::strcmp(at.name, kChromaticities) == 0 && std::strcmp(at.type, kChromaticities) == 0 &&
+            at.size == 32 && at.value != nullptr) {
+            std::array<float, 8> c{};
+            std::memcpy(c.data(), at.value, sizeof c);
+            result.chromaticities = c;
         }
     }
     return result;
 }
 
-std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& image)
+LoadedImage decode_exr(const std::string& name, std::span<const unsigned char> bytes)
 {
-    // EXR readers expect channels sorted by name, so the file order is A,B,G,R (or G,R / B,G,R).
-    struct Channel {
-        const char* name;
-        int plane;
-    };
-    static const std::vector<Channel> layouts[] = {
-        {{"Y", 0}}, {{"G", 1}, {"R", 0}}, {{"B", 2}, {"G", 1}, {"R", 0}}, {{"A", 3}, {"B", 2}, {"G", 1}, {"R", 0}}};
-    const std::vector<Channel>& layout = layouts[image.channels() - 1];
-    const int n = image.channels();
+    const ExrChannels channels = decode_exr_channels(name, bytes, 4);
+    const int n = static_cast<int>(channels.planes.size());
+    LoadedImage result{ImageF(channels.width, channels.height, n), 32, FileFormat::exr};
+    const std::vector<int> order = channel_order(channels.names);
+    for (int c = 0; c < n; ++c) {
+        const std::vector<float>& from = channels.planes[static_cast<std::size_t>(order[c])];
+        std::copy(from.begin(), from.end(), result.pixels.plane(c).begin());
+    }
+    return result;
+}
 
+std::vector<unsigned char> encode_exr_channels(const std::string& name, int width, int height,
+                                               const std::vector<const float*>& planes,
+                                               const std::vector<std::string>& names,
+                                               const std::optional<std::array<float, 8>>& chromaticities)
+{
+    // EXR readers expect the channels sorted by name.
+    const int n = static_cast<int>(planes.size());
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return names[a] < names[b]; });
     std::vector<EXRChannelInfo> infos(n);
     std::vector<int> pixel_types(n, TINYEXR_PIXELTYPE_FLOAT);
     std::vector<int> requested_types(n, TINYEXR_PIXELTYPE_FLOAT);
-    std::vector<unsigned char*> planes(n);
+    std::vector<unsigned char*> data(n);
     for (int c = 0; c < n; ++c) {
-        std::strncpy(infos[c].name, layout[c].name, sizeof infos[c].name - 1);
+        const std::string& channel = names[order[c]];
+        if (channel.empty() || channel.size() >= sizeof infos[c].name)
+            throw InvalidArgument(name + ": EXR channel name '" + channel + "' is empty or too long");
+        if (c > 0 && channel == names[order[c - 1]]) throw InvalidArgument(name + ": two EXR channels named " + channel);
+        std::strncpy(infos[c].name, channel.c_str(), sizeof infos[c].name - 1);
         // tinyexr's EXRImage has no const member; it only reads the planes it is given.
-        planes[c] = reinterpret_cast<unsigned char*>(const_cast<float*>(image.plane(layout[c].plane).data()));
+        data[c] = reinterpret_cast<unsigned char*>(const_cast<float*>(planes[order[c]]));
     }
 
     // Only the fields tinyexr's writer reads are filled; the header is never passed to FreeEXRHeader.
@@ -238,13 +268,24 @@ std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& ima
     header.pixel_types = pixel_types.data();
     header.requested_pixel_types = requested_types.data();
     header.compression_type = TINYEXR_COMPRESSIONTYPE_ZIP;
+    EXRAttribute chroma{};
+    std::array<float, 8> chroma_value{};
+    if (chromaticities) {
+        chroma_value = *chromaticities;
+        std::strncpy(chroma.name, kChromaticities, sizeof chroma.name - 1);
+        std::strncpy(chroma.type, kChromaticities, sizeof chroma.type - 1);
+        chroma.value = reinterpret_cast<unsigned char*>(chroma_value.data());
+        chroma.size = static_cast<int>(sizeof chroma_value);
+        header.num_custom_attributes = 1;
+        header.custom_attributes = &chroma;
+    }
 
     EXRImage exr;
     InitEXRImage(&exr);
     exr.num_channels = n;
-    exr.width = image.width();
-    exr.height = image.height();
-    exr.images = planes.data();
+    exr.width = width;
+    exr.height = height;
+    exr.images = data.data();
 
     unsigned char* memory = nullptr;
     const char* err = nullptr;
@@ -253,6 +294,14 @@ std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& ima
     if (size == 0 || memory == nullptr)
         throw IoError(name + ": tinyexr could not encode the EXR (" + take_message(err) + ")");
     return {memory, memory + size};
+}
+
+std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& image)
+{
+    static const std::vector<std::string> layouts[] = {{"Y"}, {"R", "G"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
+    std::vector<const float*> planes;
+    for (int c = 0; c < image.channels(); ++c) planes.push_back(image.plane(c).data());
+    return encode_exr_channels(name, image.width(), image.height(), planes, layouts[image.channels() - 1], {});
 }
 
 }  // namespace celkit::io::detail

@@ -243,6 +243,53 @@ void write_exr(const std::filesystem::path& path, const ImageF& image)
     write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
 
+void write_exr_layers(const std::filesystem::path& path, const std::vector<ExrLayer>& layers)
+{
+    if (layers.empty()) throw InvalidArgument(path.string() + ": an EXR needs at least one layer");
+    std::vector<const float*> planes;
+    std::vector<std::string> names;
+    const ImageF& first = *layers.front().image;
+    for (const ExrLayer& layer : layers) {
+        require_pixels(path, *layer.image);
+        const ImageF& image = *layer.image;
+        if (image.width() != first.width() || image.height() != first.height())
+            throw InvalidArgument(path.string() + ": layer " + layer.name + " is " + std::to_string(image.width()) +
+                                  "x" + std::to_string(image.height()) + ", the first " +
+                                  std::to_string(first.width()) + "x" + std::to_string(first.height()));
+        if (static_cast<int>(layer.channels.size()) != image.channels())
+            throw InvalidArgument(path.string() + ": layer " + layer.name + " names " +
+                                  std::to_string(layer.channels.size()) + " channels of " +
+                                  std::to_string(image.channels()));
+        for (int c = 0; c < image.channels(); ++c) {
+            planes.push_back(image.plane(c).data());
+            names.push_back(layer.name + "." + layer.channels[static_cast<std::size_t>(c)]);
+        }
+    }
+    const auto bytes = detail::encode_exr_channels(path.string(), first.width(), first.height(), planes, names,
+                                                   kRec709Chromaticities);
+    write_file_atomic(path, std::as_bytes(std::span(bytes)));
+}
+
+std::span<const float> ExrChannels::plane(const std::string& name) const
+{
+    for (std::size_t c = 0; c < names.size(); ++c)
+        if (names[c] == name) return planes[c];
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw IoError("the EXR has no channel " + name + " (it has " + list + ")");
+}
+
+ExrChannels read_exr_channels(const std::filesystem::path& path)
+{
+    return decode_exr_channels(path.string(), read_file(path));
+}
+
+ExrChannels decode_exr_channels(const std::string& name, std::span<const unsigned char> bytes)
+{
+    if (sniff_format(bytes) != FileFormat::exr) throw IoError(name + ": not an EXR file");
+    return detail::decode_exr_channels(name, bytes, 256);
+}
+
 void write_pfm(const std::filesystem::path& path, const ImageF& image)
 {
     require_pixels(path, image);
