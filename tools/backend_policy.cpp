@@ -15,36 +15,37 @@ namespace {
 // alternating runs (tools/measure_backend_policy.sh; a command pays the device and pipeline set-up
 // once, so it is the figure `auto` decides by), with a bench's steady-state figures beside some; every
 // pair reads CPU vs lavapipe. `auto` runs the GPU path on a CPU-type device only where the ratio is
-// below 0.9 (gpu_faster); today that is nowhere. Measured 2026-12-17 at commit c88e696 (diffuse and
-// render at 2351112, after the coarse kernels' compile-time fix), load average about 1.
+// below 0.9 (gpu_faster); today that is nowhere. Measured 2026-12-22 at commit ceb4243 (after the
+// allocator kept emptied blocks), on an idle 2-core AMD EPYC with lavapipe (LLVM 15.0.6).
 // Re-measure an entry, here and in the README's table, whenever the kernels or the CPU path of its
 // operation change.
 constexpr std::array measures{
-    CpuDeviceMeasure{"filter gaussian", 3.28,
-                     "celkit filter gaussian --sigma 2, 720x576 frame: 47 vs 154 ms; bench filters 720x576: "
-                     "CPU 1.2 ms, GPU wall 19.2 ms"},
-    CpuDeviceMeasure{"filter log", 3.34,
-                     "celkit filter log --sigma 2, 720x576 frame: 50 vs 167 ms; bench filters: 2.2 vs 25.5 ms"},
-    CpuDeviceMeasure{"filter log4x", 1.63,
-                     "celkit filter log4x --sigma 1, 720x576 frame: 414 vs 673 ms; bench filters: 14.7 vs 174 ms"},
+    CpuDeviceMeasure{"filter gaussian", 3.86,
+                     "celkit filter gaussian --sigma 2, 720x576 frame: 44 vs 170 ms; bench filters 720x576: "
+                     "CPU 1.2 ms, GPU wall 19.2 ms (2026-12-17)"},
+    CpuDeviceMeasure{"filter log", 3.73,
+                     "celkit filter log --sigma 2, 720x576 frame: 48 vs 179 ms; bench filters: 2.2 vs 25.5 ms"},
+    CpuDeviceMeasure{"filter log4x", 1.94,
+                     "celkit filter log4x --sigma 1, 720x576 frame: 261 vs 507 ms; bench filters: 14.7 vs 174 ms"},
     // The exact transform: jfa runs on the GPU only, chamfer on the CPU only.
-    CpuDeviceMeasure{"distance", 2.12,
-                     "celkit distance, 720x576 frame: 95 vs 201 ms; bench distance 720x576: 8.3 vs 16.1 ms"},
-    CpuDeviceMeasure{"diffuse", 12.6,
-                     "celkit diffuse, diffuse_holes.png 160x120: 61 vs 769 ms (pipeline compilation dominates); "
-                     "bench laplace --methods multigrid direct 720x576: direct 455 ms, multigrid cold 1035 ms"},
-    CpuDeviceMeasure{"paint", 1.52, "celkit paint, the bundled character scene 720x576: 215 vs 326 ms"},
-    CpuDeviceMeasure{"segment", 1.63, "celkit segment, the bundled cartoon 587x576: 629 vs 1023 ms"},
-    CpuDeviceMeasure{"extract", 2.60, "celkit extract, the bundled cartoon with beethoven/head.json: 841 vs 2183 ms"},
-    CpuDeviceMeasure{"compose", 1.92, "celkit compose, beethoven/composition.json: 3432 vs 6597 ms"},
-    CpuDeviceMeasure{"vectorize", 1.76, "celkit vectorize, the bundled cartoon: 720 vs 1267 ms"},
+    CpuDeviceMeasure{"distance", 2.28,
+                     "celkit distance, 720x576 frame: 81 vs 185 ms; bench distance 720x576: 8.3 vs 16.1 ms"},
+    CpuDeviceMeasure{"diffuse", 8.00,
+                     "celkit diffuse, diffuse_holes.png 160x120: 68 vs 544 ms (pipeline compilation dominates); "
+                     "bench laplace --methods multigrid direct 720x576: direct 394 ms, multigrid cold 282 ms"},
+    CpuDeviceMeasure{"paint", 1.89, "celkit paint, the bundled character scene 720x576: 159 vs 300 ms"},
+    CpuDeviceMeasure{"segment", 1.64, "celkit segment, the bundled cartoon 587x576: 723 vs 1185 ms"},
+    CpuDeviceMeasure{"extract", 1.32, "celkit extract, the bundled cartoon with beethoven/head.json: 1126 vs 1487 ms"},
+    CpuDeviceMeasure{"compose", 1.13, "celkit compose, beethoven/composition.json: 3859 vs 4344 ms"},
+    CpuDeviceMeasure{"vectorize", 1.56, "celkit vectorize, the bundled cartoon: 829 vs 1293 ms"},
     // The viewer renders on the device and asks only where its frames' solves run (celkit-viewer --solves).
-    CpuDeviceMeasure{"render solves", 3.38,
-                     "bench render 720x576 cold frame: normals + rounding solves 750 ms on the device (multigrid, "
-                     "problems built there) vs 222 ms on the host (Eigen direct)"},
-    CpuDeviceMeasure{"render", 3.51,
-                     "celkit render, the bundled character frame 1: 484 vs 1701 ms; bench render 720x576 cold "
-                     "frame: 261 vs 899 ms"},
+    CpuDeviceMeasure{"render solves", 0.98,
+                     "celkit-viewer --bench, not-yet-cached frame: 494 ms with the solves on the device vs 502 ms "
+                     "on the host (first frame 960 vs 717 ms: the solver's pipelines); bench render 720x576 cold "
+                     "frame: normals + rounding solves 159 ms of device timestamps vs 288 ms of Eigen direct"},
+    CpuDeviceMeasure{"render", 2.39,
+                     "celkit render, the bundled character frame 1: 536 vs 1281 ms; bench render 720x576 cold "
+                     "frame: 348 vs 285 ms (the command pays the pipelines' compilation)"},
 };
 
 const CpuDeviceMeasure& measure_of(std::string_view operation, std::span<const CpuDeviceMeasure> table)
