@@ -52,6 +52,6 @@ set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the executables' run-time libraries, from dpkg-shlibdeps
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libvulkan-dev, libpng-dev, libstb-dev, libtinyexr-dev, libeigen3-dev, nlohmann-json3-dev")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "mesa-vulkan-drivers")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "mesa-vulkan-drivers, python3-numpy")
 set(CPACK_GENERATOR DEB)
 include(CPack)

@@ -90,3 +90,10 @@ add_test(NAME install_and_consume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_consume PROPERTIES ENVIRONMENT "CELKIT_CONSUMER_FLAGS=${CELKIT_CONSUMER_FLAGS}")
 add_test(NAME deb_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR})
+
+# The Python module (python/, issue 23) against scipy and the command line.
+if(CELKIT_PYTHON_BUILT)
+  add_test(NAME python_module COMMAND ${CELKIT_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_celkit.py)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:celkit_python>;CELKIT_CLI=$<TARGET_FILE:celkit_cli>;CELKIT_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+endif()

@@ -26,4 +26,10 @@ export PKG_CONFIG_PATH=$(dirname "$pc")
 # shellcheck disable=SC2046,SC2086
 g++ -std=c++20 -O1 $flags "$source/tests/consumer/main.cpp" -o "$work/consumer_pc" $(pkg-config --cflags --libs celkit)
 "$work/consumer_pc"
+module_dir=$(find "$work/prefix" -name 'celkit.cpython-*.so' -printf '%h\n' | head -n 1)
+if [ -n "$module_dir" ]; then  # the Python module, importable from the prefix
+  module_version=$(PYTHONPATH=$module_dir /usr/bin/python3 -c 'import celkit; print(celkit.__version__)')
+  [ "$module_version" = "$expected" ] || { echo "installed Python module says '$module_version'"; exit 1; }
+  version="$version; python module $module_version"
+fi
 echo "install test: ok (find_package and pkg-config consumers, celkit --version = $version)"

@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <utility>
 
 #include "celkit/core/error.hpp"
 
@@ -97,6 +101,44 @@ BackendDecision decide_backend(std::string_view asked, std::string_view operatio
             computes == 1 ? "the only Vulkan device is a CPU implementation"
                           : "the chosen Vulkan device is a CPU implementation",
             ""};
+}
+
+gpu::ContextOptions backend_context_options()
+{
+    gpu::ContextOptions options;
+    const char* validation = std::getenv("CELKIT_VALIDATION");
+    options.validation = validation && std::strcmp(validation, "0") != 0;
+    return options;
+}
+
+BackendUse resolve_backend(std::string_view asked, std::string_view operation, std::unique_ptr<gpu::Context>& context)
+{
+    if (asked == "gpu") {  // no fallback: the context's own device choice, its errors the caller's
+        if (!context) context = std::make_unique<gpu::Context>(backend_context_options());
+        BackendDecision d = decide_backend(asked, operation, context->devices(), context->device_index());
+        return {ops::Exec::gpu(*context), std::move(d)};
+    }
+    // auto: the chosen device's type decides before a logical device is made (none for the CPU path).
+    std::vector<gpu::DeviceInfo> devices;
+    std::optional<std::uint32_t> chosen;
+    if (asked == "auto") {
+        try {
+            devices = gpu::enumerate_devices();
+            const char* spec = std::getenv("CELKIT_DEVICE");
+            chosen = gpu::choose_device_index(devices, spec ? spec : "");
+        } catch (const gpu::VulkanUnavailable& e) {
+            std::fprintf(stderr, "celkit: note: %s; using the CPU backend\n", e.what());
+        }
+    }
+    BackendDecision d = decide_backend(asked, operation, devices, chosen);
+    if (d.backend == ops::Backend::cpu) return {ops::Exec::cpu(), std::move(d)};
+    try {
+        if (!context) context = std::make_unique<gpu::Context>(backend_context_options());
+    } catch (const gpu::VulkanUnavailable& e) {
+        std::fprintf(stderr, "celkit: note: %s; using the CPU backend\n", e.what());
+        return {ops::Exec::cpu(), {ops::Backend::cpu, "no usable Vulkan device", ""}};
+    }
+    return {ops::Exec::gpu(*context), std::move(d)};
 }
 
 }  // namespace celkit::cli

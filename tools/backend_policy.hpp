@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -45,6 +46,21 @@ struct BackendDecision {
 BackendDecision decide_backend(std::string_view asked, std::string_view operation,
                                const std::vector<gpu::DeviceInfo>& devices, std::optional<std::uint32_t> chosen,
                                std::span<const CpuDeviceMeasure> table = cpu_device_measures());
+
+// What an operation runs on, with the context of the GPU path.
+struct BackendUse {
+    ops::Exec exec;
+    BackendDecision decision;
+};
+
+// `asked` ("auto", "cpu" or "gpu") resolved for `operation` on this machine's devices: "gpu" always
+// takes the GPU path (its errors are the caller's: no device throws VulkanUnavailable), "auto" follows
+// decide_backend, falling back to the CPU with a note on stderr when Vulkan is unavailable. A GPU path
+// runs on `context`, created here when empty (and then kept by the caller). CELKIT_VALIDATION=1 turns
+// the validation layer on, CELKIT_DEVICE picks the device.
+BackendUse resolve_backend(std::string_view asked, std::string_view operation, std::unique_ptr<gpu::Context>& context);
+// The options of the contexts resolve_backend creates (CELKIT_VALIDATION).
+gpu::ContextOptions backend_context_options();
 
 // "llvmpipe (LLVM 15.0.6, 256 bits), a CPU implementation", "NVIDIA H100 PCIe, discrete GPU".
 std::string describe_device(const gpu::DeviceInfo& device);

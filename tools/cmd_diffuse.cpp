@@ -23,27 +23,6 @@ struct DiffuseOptions {
     BackendChoice backend;
 };
 
-// Opaque pixels (alpha 1.0: 255 in 8-bit, 65535 in 16-bit files) are Dirichlet with their RGB (grey
-// replicated); the rest are free. Unit weights: the weights image stays empty.
-ops::LaplaceProblem membrane_problem(const ImageF& image, const std::string& path)
-{
-    const int w = image.width(), h = image.height();
-    const int alpha = image.channels() - 1;
-    ops::LaplaceProblem p;
-    p.kind = ImageU8(w, h, 1);
-    p.values = ImageF(w, h, 3);
-    bool any_known = false;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const bool known = image.at(x, y, alpha) >= 1.0f;
-            any_known = any_known || known;
-            p.kind.at(x, y) = static_cast<std::uint8_t>(known ? ops::PixelKind::dirichlet : ops::PixelKind::free);
-            for (int c = 0; c < 3; ++c) p.values.at(x, y, c) = known ? image.at(x, y, alpha == 1 ? 0 : c) : 0.0f;
-        }
-    if (!any_known) throw InvalidArgument(path + ": no known pixel (alpha 255) to fill from");
-    return p;
-}
-
 int run_diffuse(const DiffuseOptions& o)
 {
     const io::FileFormat out_format = io::format_from_path(o.output);  // refuse before any work
@@ -53,7 +32,12 @@ int run_diffuse(const DiffuseOptions& o)
     if (loaded.pixels.channels() != 2 && loaded.pixels.channels() != 4)
         throw InvalidArgument(o.input + " has no alpha channel (" + std::to_string(loaded.pixels.channels()) +
                               " channels): diffuse fills the pixels whose alpha is below 255");
-    const ops::LaplaceProblem problem = membrane_problem(loaded.pixels, o.input);
+    ops::LaplaceProblem problem;
+    try {
+        problem = ops::membrane_problem(loaded.pixels);
+    } catch (const InvalidArgument& e) {
+        throw InvalidArgument(o.input + ": " + e.what());
+    }
 
     std::unique_ptr<gpu::Context> context;
     std::vector<gpu::PassTime> times;

@@ -56,11 +56,6 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat);
 int run_bench_animation(int frames, int repeat);
 
 // What a command runs on and why; `decision.summary()` goes into its summary line.
-struct BackendUse {
-    ops::Exec exec;
-    BackendDecision decision;
-};
-
 // Backend choice shared by the subcommands: "auto", "cpu" or "gpu". CELKIT_VALIDATION=1 turns the
 // validation layer on.
 struct BackendChoice {

@@ -12,6 +12,8 @@ packages=(
   libpotrace-dev
   # clang and its libFuzzer runtime: the fuzz preset (tools/fuzz.sh), which CI smoke-runs
   clang libclang-rt-14-dev
+  # the Python module (python/) and its tests against scipy.ndimage (Debian's /usr/bin/python3)
+  pybind11-dev python3-dev python3-numpy python3-scipy
   # librsvg's rsvg-convert: the reference renderer of the SVG seam test (optional in CMake)
   librsvg2-bin
   # yardstick of `celkit bench distance` and `bench filters` (optional in CMake; 9 packages, ~35 MB, and

@@ -82,6 +82,28 @@ float quantize_weight(float w)
     return std::nearbyint(w / spacing) * spacing;  // round half to even (the default rounding mode)
 }
 
+LaplaceProblem membrane_problem(const ImageF& image)
+{
+    if (image.channels() != 2 && image.channels() != 4)
+        throw InvalidArgument("the image has no alpha channel (" + std::to_string(image.channels()) +
+                              " channels): diffuse fills the pixels whose alpha is below 1");
+    const int w = image.width(), h = image.height();
+    const int alpha = image.channels() - 1;
+    LaplaceProblem p;
+    p.kind = ImageU8(w, h, 1);
+    p.values = ImageF(w, h, 3);
+    bool any_known = false;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const bool known = image.at(x, y, alpha) >= 1.0f;
+            any_known = any_known || known;
+            p.kind.at(x, y) = static_cast<std::uint8_t>(known ? PixelKind::dirichlet : PixelKind::free);
+            for (int c = 0; c < 3; ++c) p.values.at(x, y, c) = known ? image.at(x, y, alpha == 1 ? 0 : c) : 0.0f;
+        }
+    if (!any_known) throw InvalidArgument("no known pixel (alpha 1, 255 in 8 bits) to fill from");
+    return p;
+}
+
 LaplaceProblem make_laplace_problem(int width, int height, int channels)
 {
     LaplaceProblem p;

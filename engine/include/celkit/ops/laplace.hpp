@@ -53,6 +53,11 @@ struct LaplaceProblem {
 // All pixels free, unit weights, zero values and no right-hand side.
 LaplaceProblem make_laplace_problem(int width, int height, int channels);
 
+// The membrane ("diffuse") fill of an image with alpha (2 or 4 channels): fully opaque pixels (alpha
+// 1.0) are Dirichlet with their colour (grey replicated to RGB), the rest free; 3 channels, unit
+// weights. InvalidArgument without an alpha channel or without any opaque pixel.
+LaplaceProblem membrane_problem(const ImageF& image);
+
 // InvalidArgument naming the field when shapes disagree, a kind is unknown, or a weight is negative,
 // not finite or above the fp16 range (65504) (values and rhs must be finite too).
 void validate(const LaplaceProblem& problem);
