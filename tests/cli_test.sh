@@ -29,6 +29,16 @@ expect_fail() {
 
 sample="$assets/clipart/crawfish1_bw_ganson.png"
 
+# Exit codes (README, "Command line"): 0 done, 1 bad input, 2 usage, 3 the Vulkan device.
+exit_code() { local want=$1; shift; "$celkit" "$@" >/dev/null 2>&1; test $? -eq "$want"; }
+check "exit 0: --version" exit_code 0 --version
+check "exit 2: an unknown option" exit_code 2 filter --bogus
+check "exit 2: a missing argument" exit_code 2 render -o
+check "exit 1: a missing scene" exit_code 1 render "$work/no_such_scene.json" -o "$work/none.png"
+without_driver() { env VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json "$celkit" "$@" >/dev/null 2>&1; test $? -eq 3; }
+check "exit 3: --backend gpu without a Vulkan driver" without_driver filter gaussian \
+    "$assets/samples/character/frame01.png" "$work/none.exr" --sigma 2 --backend gpu
+
 check "help" "$celkit" --help >/dev/null
 "$celkit" filter --help >"$work/help" 2>&1
 check "filter help lists --sigma" grep -q -- "--sigma" "$work/help"

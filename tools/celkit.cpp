@@ -1,5 +1,6 @@
 // `celkit`: the command line of the toolkit. Errors from the engine are caught here and printed as one
-// line on stderr with a non-zero exit.
+// line on stderr. Exit codes (README, "Command line"): 0 done, 1 bad input or a failed read/write,
+// 2 usage (an unknown option, a missing argument), 3 the Vulkan device failed or is missing.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "celkit/core/pixel_budget.hpp"
+#include "celkit/gpu/check.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv)
@@ -35,13 +37,20 @@ int main(int argc, char** argv)
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        const int printed = app.exit(e);  // --help and --version print and succeed
+        return printed == 0 ? 0 : 2;
     }
     try {
         if (!max_pixels.empty()) celkit::set_max_pixels(celkit::parse_pixel_count(max_pixels, "--max-pixels"));
         for (const auto& command : commands)
             if (command.app->parsed()) return command.run();
         return 2;
+    } catch (const celkit::gpu::VulkanUnavailable& e) {
+        std::fprintf(stderr, "celkit: error: %s\n", e.what());
+        return 3;
+    } catch (const celkit::gpu::VulkanError& e) {
+        std::fprintf(stderr, "celkit: error: %s\n", e.what());
+        return 3;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "celkit: error: %s\n", e.what());
         return 1;
