@@ -35,6 +35,11 @@ check "exit 0: --version" exit_code 0 --version
 check "exit 2: an unknown option" exit_code 2 filter --bogus
 check "exit 2: a missing argument" exit_code 2 render -o
 check "exit 1: a missing scene" exit_code 1 render "$work/no_such_scene.json" -o "$work/none.png"
+# Progress only on a terminal; --quiet: nothing on stdout (before or after the subcommand).
+"$celkit" segment "$sample" --labels "$work/q.png" --backend cpu >"$work/q.out" 2>"$work/q.err"
+check "segment: a summary line, no progress off a terminal" test "$(wc -l <"$work/q.out")" -eq 1 -a ! -s "$work/q.err"
+check "--quiet: nothing on stdout" test -z "$("$celkit" --quiet segment "$sample" --labels "$work/q.png" --backend cpu)"
+check "--quiet after the subcommand" test -z "$("$celkit" compose "$assets/samples/beethoven/composition.json" -o "$work/q.png" -q --backend cpu)"
 without_driver() { env VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json "$celkit" "$@" >/dev/null 2>&1; test $? -eq 3; }
 check "exit 3: --backend gpu without a Vulkan driver" without_driver filter gaussian \
     "$assets/samples/character/frame01.png" "$work/none.exr" --sigma 2 --backend gpu

@@ -3,7 +3,7 @@ add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_d
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
   bench_animation.cpp cmd_segment.cpp bench_segment.cpp
   segment_choice.cpp cmd_extract.cpp cmd_compose.cpp
-  cmd_vectorize.cpp bench_vectorize.cpp bench_model.cpp)
+  cmd_vectorize.cpp bench_vectorize.cpp bench_model.cpp progress.cpp)
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 target_link_libraries(celkit_cli PRIVATE celkit celkit_shaders CLI11::CLI11)
 # `celkit render` without a scene renders the bundled sample of this source tree.

@@ -11,6 +11,7 @@
 #include "celkit/core/pixel_budget.hpp"
 #include "celkit/gpu/check.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 int main(int argc, char** argv)
 {
@@ -22,6 +23,9 @@ int main(int argc, char** argv)
     app.add_option("--max-pixels", max_pixels,
                    "most pixels of any one image a command allocates (inputs, the 4x grid, canvases), e.g. 64M; "
                    "default CELKIT_MAX_PIXELS or 64M");
+    bool quiet = false;
+    app.add_flag("-q,--quiet", quiet,
+                 "no progress line and nothing on stdout (errors still on stderr); progress shows only on a terminal");
     app.fallthrough();
     // One line per error, as for engine errors below.
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
@@ -42,6 +46,10 @@ int main(int argc, char** argv)
     }
     try {
         if (!max_pixels.empty()) celkit::set_max_pixels(celkit::parse_pixel_count(max_pixels, "--max-pixels"));
+        if (quiet) {
+            celkit::cli::ProgressLine::set_quiet(true);
+            if (!std::freopen("/dev/null", "w", stdout)) throw celkit::IoError("--quiet: cannot redirect stdout");
+        }
         for (const auto& command : commands)
             if (command.app->parsed()) return command.run();
         return 2;

@@ -10,6 +10,7 @@
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/output_group.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -37,8 +38,9 @@ int run_compose(const ComposeOptions& o)
     compose::ComposeParams params = o.params;
     params.svg = !o.svg.empty();
     compose::ComposeResult r;
+    ProgressLine progress("celkit compose");
     try {
-        r = compose::render_composition(c, o.segmentation.params(), params, exec);
+        r = compose::render_composition(c, o.segmentation.params(), params, exec, std::ref(progress));
     } catch (const InvalidArgument& e) {  // a value only the sources can judge: name the file too
         throw InvalidArgument(o.composition + ": " + e.what());
     }
@@ -46,6 +48,7 @@ int run_compose(const ComposeOptions& o)
     io::write_png(output, r.image, 8);
     if (!o.svg.empty()) io::write_file_atomic(svg, std::as_bytes(std::span(r.svg.data(), r.svg.size())));
     outputs.commit();
+    progress.clear();
     std::printf("%s: %zu fragments from %zu sources on a %dx%d canvas, composed on %s in %.1f ms\n",
                 o.composition.c_str(), r.fragments.size(), r.sources.size(), c.width, c.height,
                 use.decision.summary().c_str(), ms);

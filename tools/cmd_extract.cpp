@@ -14,6 +14,7 @@
 #include "celkit/segment/extract.hpp"
 #include "celkit/segment/select.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -40,7 +41,10 @@ int run_extract(const ExtractOptions& o)
     const BackendUse use = o.backend.resolve("extract", context);
     const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
-    const segment::Segmentation s = segment::apply_cuts(o.segmentation.run(in.pixels, o.input, exec), selection.cuts);
+    ProgressLine progress("celkit extract");
+    const segment::Segmentation s =
+        segment::apply_cuts(o.segmentation.run(in.pixels, o.input, exec, std::ref(progress)), selection.cuts);
+    progress("extracting");
     std::vector<int> ids;
     try {
         ids = segment::select_regions(s, selection);
@@ -70,6 +74,7 @@ int run_extract(const ExtractOptions& o)
 
     std::string list;
     for (int id : f.regions) list += (list.empty() ? "" : ",") + std::to_string(id);
+    progress.clear();
     std::printf(
         "%s: %zu of %zu regions selected (%s), outline %.2f px thick, fragment %dx%d at (%d, %d), "
         "extracted on %s in %.1f ms\n",

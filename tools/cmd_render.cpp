@@ -1,7 +1,6 @@
 // `celkit render [SCENE.json] [-o OUT]`: one frame of a scene painted (LazyBrush) and rendered with
 // depth layers, Lumo shading, texture rounding, ambient occlusion and textures (render/frame.hpp);
 // --passes writes every intermediate pass for compositing elsewhere.
-#include <unistd.h>
 
 #include <cctype>
 #include <chrono>
@@ -20,6 +19,7 @@
 #include "celkit/track/sequence.hpp"
 #include "bundled.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -188,7 +188,7 @@ int run_render(RenderOptions o)
     const ops::Exec& exec = use.exec;
     track::SequenceParams sp;
     sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
-    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    const bool tty = ProgressLine::enabled();  // a terminal, and no --quiet
     const std::string device = use.decision.summary();
     const auto start = Clock::now();
     int frame_now = 1, rendered = 0;

@@ -11,6 +11,7 @@
 #include "celkit/core/output_group.hpp"
 #include "celkit/segment/segment.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -38,7 +39,8 @@ int run_segment(const SegmentOptions& o)
     const BackendUse use = o.backend.resolve("segment", context);
     const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
-    const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec);
+    ProgressLine progress("celkit segment");
+    const segment::Segmentation s = o.segmentation.run(in.pixels, o.input, exec, std::ref(progress));
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     const int w = s.labels.width(), h = s.labels.height();
@@ -59,6 +61,7 @@ int run_segment(const SegmentOptions& o)
 
     int fg = 0;
     for (const auto& r : s.regions) fg += r.region_class == segment::RegionClass::foreground;
+    progress.clear();
     std::printf("%s: %dx%d, sigma %.2f, %zu regions (%d foreground, %zu colours), segmented on %s in %.1f ms\n",
                 o.input.c_str(), w, h, s.sigma, s.regions.size(), fg, s.palette.size(), use.decision.summary().c_str(),
                 ms);

@@ -14,6 +14,7 @@
 #include "celkit/vector/quality.hpp"
 #include "celkit/vector/svg.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -43,7 +44,9 @@ int run_vectorize(const VectorizeOptions& o)
     const BackendUse use = o.backend.resolve("vectorize", context);
     const ops::Exec& exec = use.exec;
     const auto start = std::chrono::steady_clock::now();
-    const segment::Segmentation s = segment::apply_cuts(o.segmentation.run(in.pixels, o.input, exec), selection.cuts);
+    ProgressLine progress("celkit vectorize");
+    const segment::Segmentation s =
+        segment::apply_cuts(o.segmentation.run(in.pixels, o.input, exec, std::ref(progress)), selection.cuts);
     const double segment_ms = ms_since(start);
 
     vector::VectorParams params;
@@ -59,6 +62,7 @@ int run_vectorize(const VectorizeOptions& o)
         fragment = segment::extract_fragment(s, params.regions, exec);
         params.fragment_mask = &fragment.dense_mask;
     }
+    progress("vectorizing");
     const auto vector_start = std::chrono::steady_clock::now();
     const vector::VectorImage v = vector::vectorize(s, params);
     const std::string svg = vector::to_svg(v);
@@ -66,6 +70,7 @@ int run_vectorize(const VectorizeOptions& o)
     io::write_file_atomic(o.output, std::as_bytes(std::span(svg.data(), svg.size())));
 
     const vector::VectorCounts n = vector::count(v);
+    progress.clear();
     std::printf(
         "%s: %dx%d, %ld paths, %ld Bezier segments, tolerance %.4g px; segmented on %s in %.1f ms, "
         "vectorized in %.1f ms\n",

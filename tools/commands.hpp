@@ -80,7 +80,8 @@ struct SegmentChoice {
     void add_options(CLI::App& command, bool offer_supersample);
     segment::SegmentParams params() const;
     // Segments `image`; engine argument errors are prefixed with `input` (the file name).
-    segment::Segmentation run(const ImageF& image, const std::string& input, const ops::Exec& exec) const;
+    segment::Segmentation run(const ImageF& image, const std::string& input, const ops::Exec& exec,
+                              const segment::Progress& progress = {}) const;
 };
 
 // Refuses an output path whose extension is not `ext` (".png"), naming the option.

@@ -41,10 +41,11 @@ segment::SegmentParams SegmentChoice::params() const
     return p;
 }
 
-segment::Segmentation SegmentChoice::run(const ImageF& image, const std::string& input, const ops::Exec& exec) const
+segment::Segmentation SegmentChoice::run(const ImageF& image, const std::string& input, const ops::Exec& exec,
+                                         const segment::Progress& progress) const
 {
     try {
-        return segment::segment(image, params(), exec);
+        return segment::segment(image, params(), exec, progress);
     } catch (const InvalidArgument& e) {
         throw InvalidArgument(input + ": " + e.what());
     }

@@ -232,8 +232,11 @@ void warp_vectors(vector::VectorImage& v, const ops::InverseWarp& warp, const op
 }  // namespace
 
 ComposeResult render_composition(const Composition& c, const segment::SegmentParams& segment_params,
-                                 const ComposeParams& params, const ops::Exec& exec)
+                                 const ComposeParams& params, const ops::Exec& exec, const segment::Progress& progress)
 {
+    const auto starting = [&](const std::string& stage) {
+        if (progress) progress(stage);
+    };
     if (c.width < 1 || c.height < 1) throw InvalidArgument("composition: empty canvas");
     check_pixel_budget("canvas.size", c.width, c.height);
     ComposeResult result;
@@ -266,7 +269,10 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
                        src.image.height(), "source image");
         if (added) {
             try {
-                src.seg = segment::segment(src.image, segment_params, exec);
+                const std::string name = spec.source.filename().string();
+                src.seg = segment::segment(src.image, segment_params, exec, [&](std::string_view stage) {
+                    starting(name + ": " + std::string(stage));
+                });
             } catch (const InvalidArgument& e) {
                 throw InvalidArgument(spec.source.string() + ": " + e.what());
             }
@@ -283,6 +289,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
         } catch (const InvalidArgument& e) {
             throw InvalidArgument(key_path(path, "select") + ": " + e.what());
         }
+        starting(path + ": extracting");
         const segment::Fragment f = segment::extract_fragment(seg, placed.regions, exec);
         const int ss = seg.supersample;
         int bx0 = src.image.width(), by0 = src.image.height(), bx1 = 0, by1 = 0;
@@ -301,6 +308,7 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
                      std::to_string(c.width) + "x" + std::to_string(c.height) + ")");
         // The warp and its use: internal refusals (a singular map from a degenerate transform or
         // scribble) name the fragment.
+        starting(path + ": warping");
         try {
             placed.warp = fragment_warp(spec, placed.bounds, params);
             // The crop's origin: source coordinates relative to it.

@@ -31,8 +31,12 @@ private:
 
 }  // namespace
 
-Segmentation segment(const ImageF& image, const SegmentParams& params, const ops::Exec& exec)
+Segmentation segment(const ImageF& image, const SegmentParams& params, const ops::Exec& exec,
+                     const Progress& progress)
 {
+    const auto starting = [&](std::string_view stage) {
+        if (progress) progress(stage);
+    };
     if (params.supersample != 1 && params.supersample != 4)
         throw InvalidArgument("segmentation supersample must be 1 or 4 (got " + std::to_string(params.supersample) +
                               ")");
@@ -49,16 +53,20 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     Segmentation out;
     out.supersample = params.supersample;
     Stopwatch clock(out.times);
+    starting("sigma fit");
     const ImageF luminance = io::to_luminance(image);
     out.sigma = params.sigma > 0.0f ? params.sigma : fit_sigma(luminance, params.sigma_fit, exec);
     clock.lap("sigma fit");
+    starting("log4x, mask, sharpen");
     const OutlineInputs inputs =
         outline_inputs(luminance, {out.sigma, params.supersample, params.negative_threshold}, exec);
     clock.lap("log4x, mask, sharpen");
+    starting("outline detection");
     Outlines outlines = detect_outlines(inputs, params.outline);
     clock.lap("outline detection");
     if (params.outline.authenticate) authenticate_outlines(inputs, outlines);
     clock.lap("authentication");
+    starting("labelling, trimming");
     const int s2 = params.supersample * params.supersample;
     DenseRegions dense = label_regions(outlines.mask, params.min_region_area > 0 ? params.min_region_area : s2);
     // Ink level: the lower quartile of the outline's intensity (its cores; the median of the seeds let
@@ -80,12 +88,14 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     }
     Regions regions = downsample_regions(std::move(dense), params.supersample);
     clock.lap("labelling, trimming");
+    starting("colour splitting");
     const ImageF lab = to_lab(image);
     split_colour_regions(regions, lab, params.supersample, params.colour_split);
     if (regions.count > 65535)
         throw InvalidArgument("segmentation found " + std::to_string(regions.count) +
                               " regions, more than a 16-bit label map holds");
     clock.lap("colour splitting");
+    starting("colour clustering");
     const std::vector<RegionStats> stats =
         region_stats(regions.labels, regions.count, lab, params.classify.homogeneity);
     std::vector<Lab> points(stats.size());
@@ -96,6 +106,7 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     }
     const Clusters clusters = mean_shift(points, weights, params.colour);
     clock.lap("colour clustering");
+    starting("classification");
     // Paper by colour needs the clusters; the area and texture rules do not.
     const std::vector<RegionClass> classes =
         classify_regions(stats, static_cast<long long>(image.width()) * image.height(), params.classify,

@@ -98,8 +98,11 @@ struct ComposeResult {
 
 // Loads, segments (segment/segment.hpp with `segment_params`, once per distinct source), selects and
 // extracts each fragment and draws them in order; GPU: one submit for all morph passes.
+// progress: each source's segmentation stages ("NAME: outline detection") and each fragment's
+// extraction and warp ("fragments[i]: extracting", "fragments[i]: warping") as they start.
 ComposeResult render_composition(const Composition& c, const segment::SegmentParams& segment_params,
-                                 const ComposeParams& params, const ops::Exec& exec);
+                                 const ComposeParams& params, const ops::Exec& exec,
+                                 const segment::Progress& progress = {});
 
 // The canvas -> source map of a fragment (bounds: its source bounding box).
 ops::InverseWarp fragment_warp(const FragmentSpec& f, const std::array<float, 4>& bounds, const ComposeParams& params);

@@ -5,6 +5,9 @@
 // inputs); fills, labelling, statistics and mean shift run on the CPU (see each header).
 #pragma once
 
+#include <functional>
+#include <string_view>
+
 #include <string>
 #include <vector>
 
@@ -56,8 +59,13 @@ struct Segmentation {
     std::vector<StageTime> times;
 };
 
+// Called with the name of each stage as it starts ("sigma fit", "outline detection", ...), for a
+// progress display.
+using Progress = std::function<void(std::string_view stage)>;
+
 // image: 1-4 channels in [0,1] (grey, grey+alpha, RGB, RGBA; alpha over white paper).
-Segmentation segment(const ImageF& image, const SegmentParams& params, const ops::Exec& exec);
+Segmentation segment(const ImageF& image, const SegmentParams& params, const ops::Exec& exec,
+                     const Progress& progress = {});
 
 // Output products (celkit segment): flat colours with black outlines (input resolution, RGB), and the
 // palette as JSON text: {"width", "height", "sigma", "supersample", "regions": [{"id", "color" [r,g,b]
