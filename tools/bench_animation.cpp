@@ -22,6 +22,7 @@
 #include "celkit/track/chain.hpp"
 #include "bundled.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -162,6 +163,7 @@ int run_bench_animation(int frames, int repeat)
     }
     BackendSamples cpu, gpu;
     for (int r = 0; r < repeat; ++r) {
+        const BenchStage stage("animation, frames 1-" + std::to_string(frames), r + 1, repeat);
         run_once(in, frames, ops::Exec::cpu(), cpu);
         run_thin_plate(in, frames, cpu);
         if (have_gpu) run_once(in, frames, gpu_exec, gpu);

@@ -23,6 +23,7 @@
 #include "celkit/gpu/context.hpp"
 #include "celkit/ops/distance.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -130,6 +131,7 @@ int run_bench_distance(const std::vector<std::pair<int, int>>& sizes, int repeat
             try {
                 if (gpu) f(nullptr);  // pipeline creation, first allocations
                 for (int r = 0; r < repeat; ++r) {
+                    const BenchStage stage(std::string(name), r + 1, repeat);
                     std::vector<gpu::PassTime> times;
                     const auto t0 = std::chrono::steady_clock::now();
                     last = f(&times);

@@ -29,6 +29,7 @@
 #include "celkit/ops/gaussian_blur.hpp"
 #include "celkit/ops/log_filter.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -231,6 +232,7 @@ int run_bench_filters(const std::vector<std::pair<int, int>>& sizes, int repeat,
             opencv_op.run();  // warm-up: the output matrices
 #endif
             for (int r = 0; r < repeat; ++r) {
+                const BenchStage stage(std::string(op.name), r + 1, repeat);
                 cpu.push_back(wall_ms([&] { cpu_out = op.run(img, ops::Exec::cpu()); }));
 #ifdef CELKIT_HAVE_OPENCV
                 cv_ms.push_back(wall_ms([&] { opencv_op.run(); }));

@@ -20,6 +20,7 @@
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/laplace.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -116,6 +117,7 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
             ops::LaplaceResult last;
             gpu::TrafficSnapshot traffic;
             for (int r = 0; r < repeat; ++r) {
+                const BenchStage stage(std::to_string(w) + "x" + std::to_string(h) + " " + name, r + 1, repeat);
                 const gpu::TrafficSnapshot before = context.traffic().snapshot();
                 const auto t0 = std::chrono::steady_clock::now();
                 last = solve();

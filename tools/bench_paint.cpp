@@ -11,6 +11,7 @@
 #include "celkit/ops/log_filter.hpp"
 #include "celkit/paint/lazybrush.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -56,6 +57,7 @@ int run_bench_paint(const std::vector<std::pair<int, int>>& sizes, int repeat)
         std::vector<double> paint_ms, filter_ms, move_ms, add_ms;
         int cuts = 0, move_cuts = 0, add_cuts = 0;
         for (int rep = 0; rep < repeat; ++rep) {
+            const BenchStage stage(std::to_string(w) + "x" + std::to_string(h), rep + 1, repeat);
             auto t0 = std::chrono::steady_clock::now();
             (void)ops::log_filter(art, {1.0f, 1}, exec);
             filter_ms.push_back(ms_since(t0));

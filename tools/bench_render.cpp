@@ -25,6 +25,7 @@
 #include "celkit/render/frame.hpp"
 #include "bundled.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace celkit::cli {
 
@@ -143,6 +144,8 @@ std::array<PhaseSamples, 3> measure(const Scene& scene, const render::SceneAsset
     settings[2].rounding.strength = settings[1].rounding.strength + 0.25f;
     std::array<PhaseSamples, 3> phases;
     for (int r = 0; r < repeat; ++r) {
+        const BenchStage stage(std::string(exec.backend == ops::Backend::gpu ? "GPU" : "CPU") + " frames", r + 1,
+                               repeat);
         render::FrameRenderer renderer(scene.labels, assets, exec);
         for (std::size_t p = 0; p < phases.size(); ++p) {
             render::FrameStats st;

@@ -8,6 +8,7 @@
 #include "celkit/segment/segment.hpp"
 #include "bench_stages.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "segment_cartoon.hpp"
 
 namespace celkit::cli {
@@ -40,6 +41,7 @@ int run_bench_segment(const std::vector<std::pair<int, int>>& sizes, int repeat)
             run(gpu_exec, warm);  // pipeline compilation, first allocations
         }
         for (int r = 0; r < repeat; ++r) {
+            const BenchStage stage(std::to_string(w) + "x" + std::to_string(h), r + 1, repeat);
             run(ops::Exec::cpu(), cpu);
             if (have_gpu) run(gpu_exec, gpu);
         }

@@ -15,6 +15,7 @@
 #include "celkit/vector/svg.hpp"
 #include "bench_stages.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "segment_cartoon.hpp"
 
 #ifdef CELKIT_HAVE_POTRACE
@@ -162,6 +163,7 @@ void bench_one(const std::string& title, const ImageF& image, const ops::Exec& e
     std::map<std::string, std::vector<double>> ms;
     vector::VectorImage v;
     for (int r = 0; r < repeat; ++r) {
+        const BenchStage stage(title, r + 1, repeat);
         v = vector::vectorize(s, params);
         const double total = add_stage_times(v.times, names, ms);
         const auto t0 = std::chrono::steady_clock::now();

@@ -48,4 +48,21 @@ void ProgressLine::clear()
     shown_ = false;
 }
 
+namespace {
+
+ProgressLine& bench_line()
+{
+    static ProgressLine line("celkit bench");
+    return line;
+}
+
+}  // namespace
+
+BenchStage::BenchStage(const std::string& stage, int run, int runs)
+{
+    bench_line()(stage + ", run " + std::to_string(run) + " of " + std::to_string(runs));
+}
+
+BenchStage::~BenchStage() { bench_line().clear(); }
+
 }  // namespace celkit::cli

@@ -29,4 +29,15 @@ private:
     bool shown_ = false;
 };
 
+// One run of a bench's measurement: "celkit bench: 720x576 eigen direct (LDLT), run 2 of 5" on the
+// progress line while it lives, cleared when it ends, so the tables a bench prints between its
+// measurements stand alone. Created before a run's timer starts (the line costs microseconds).
+class BenchStage {
+public:
+    BenchStage(const std::string& stage, int run, int runs);
+    ~BenchStage();
+    BenchStage(const BenchStage&) = delete;
+    BenchStage& operator=(const BenchStage&) = delete;
+};
+
 }  // namespace celkit::cli
