@@ -66,8 +66,7 @@ py::list devices()
     std::uint32_t chosen = 0;
     try {
         list = gpu::enumerate_devices();
-        const char* spec = std::getenv("CELKIT_DEVICE");
-        chosen = gpu::choose_device_index(list, spec ? spec : "");
+        chosen = gpu::choose_device_index(list, gpu::device_override_from_env());
     } catch (const gpu::VulkanUnavailable&) {
         return out;  // no Vulkan: no devices (the CPU path still runs)
     }

@@ -124,8 +124,7 @@ BackendUse resolve_backend(std::string_view asked, std::string_view operation, s
     if (asked == "auto") {
         try {
             devices = gpu::enumerate_devices();
-            const char* spec = std::getenv("CELKIT_DEVICE");
-            chosen = gpu::choose_device_index(devices, spec ? spec : "");
+            chosen = gpu::choose_device_index(devices, gpu::device_override_from_env());
         } catch (const gpu::VulkanUnavailable& e) {
             std::fprintf(stderr, "celkit: note: %s; using the CPU backend\n", e.what());
         }

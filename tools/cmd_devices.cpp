@@ -15,15 +15,15 @@ Command add_devices_command(CLI::App& app)
                 "environment variable CELKIT_DEVICE=<index or name substring>.");
     return {cmd, [] {
                 const std::vector<gpu::DeviceInfo> devices = gpu::enumerate_devices();
-                const char* env = std::getenv("CELKIT_DEVICE");
-                const std::uint32_t chosen = gpu::choose_device_index(devices, env ? env : "");
+                const std::string spec = gpu::device_override_from_env();
+                const std::uint32_t chosen = gpu::choose_device_index(devices, spec);
                 for (const gpu::DeviceInfo& d : devices)
                     std::printf("%c %u  %-40s %-15s%s\n", d.index == chosen ? '*' : ' ', d.index, d.name.c_str(),
                                 gpu::device_type_name(d.type), d.has_compute ? "" : "  (no compute queue)");
                 gpu::Context context;
                 const gpu::DeviceCaps& c = context.caps();
                 std::printf("\nchosen: %u %s%s\n", chosen, c.name.c_str(),
-                            env ? (std::string(" (CELKIT_DEVICE=") + env + ")").c_str() : "");
+                            spec.empty() ? "" : (" (CELKIT_DEVICE=" + spec + ")").c_str());
                 std::printf("  Vulkan %u.%u.%u, subgroup size %u, shared memory %u KiB, max workgroup %u (%u x %u x %u)\n",
                             VK_API_VERSION_MAJOR(c.api_version), VK_API_VERSION_MINOR(c.api_version),
                             VK_API_VERSION_PATCH(c.api_version), c.subgroup_size, c.max_shared_memory / 1024,

@@ -192,10 +192,7 @@ Context::Context(const ContextOptions& options) : validation_(options.validation
             surface_ = options.create_surface(instance_);
             if (!surface_) throw VulkanUnavailable("the window's Vulkan surface could not be created");
         }
-        std::string spec = options.device_override;
-        if (spec.empty())
-            if (const char* env = std::getenv("CELKIT_DEVICE")) spec = env;
-        choose_device(spec);
+        choose_device(options.device_override.empty() ? device_override_from_env() : options.device_override);
         read_caps();
         create_device();
         allocator_ = std::make_unique<Allocator>(*this);
@@ -398,6 +395,12 @@ void Context::submit(VkCommandBuffer cmd, VkFence fence, bool wait) const
     std::lock_guard lock(queue_mutex_);
     CELKIT_VK_CHECK(vkQueueSubmit(queue_, 1, &info, fence));
     if (wait) CELKIT_VK_CHECK(vkQueueWaitIdle(queue_));
+}
+
+std::string device_override_from_env()
+{
+    const char* env = std::getenv("CELKIT_DEVICE");
+    return env ? env : "";
 }
 
 void Context::wait_idle() const

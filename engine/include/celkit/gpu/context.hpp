@@ -162,5 +162,7 @@ std::vector<DeviceInfo> enumerate_devices();
 // else the first of discrete > integrated > virtual > CPU with a compute queue. InvalidArgument when
 // the override matches nothing; VulkanUnavailable when no device can compute.
 std::uint32_t choose_device_index(const std::vector<DeviceInfo>& devices, const std::string& override_spec);
+// The override of the environment: CELKIT_DEVICE's value, empty when unset.
+std::string device_override_from_env();
 
 }  // namespace celkit::gpu
