@@ -7,6 +7,7 @@
 
 add_library(celkit_core STATIC
   src/core/image_io.cpp
+  src/core/color_space.cpp
   src/core/png_io.cpp
   src/core/exr_io.cpp
   src/core/pfm_io.cpp

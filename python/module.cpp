@@ -11,6 +11,7 @@
 
 #include "arrays.hpp"
 #include "backend_policy.hpp"
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/scene.hpp"
@@ -154,7 +155,7 @@ py::dict render(const std::string& scene_path, int frame, const std::string& bac
             state = &chain.state(k, &grey);
             chain.release_before(k);
             if (k == frame)
-                return renderer.render(k, render::lineart_of(image.pixels), state->labels, state->depth,
+                return renderer.render(k, render::lineart_of(image), state->labels, state->depth,
                                        render::RenderSettings::of(scene), nullptr, {}, &state->coords);
         }
         throw Error("render: unreachable");
@@ -162,7 +163,8 @@ py::dict render(const std::string& scene_path, int frame, const std::string& bac
     ImageF color(p.color.width(), p.color.height(), 4, 1.0f);
     std::copy(p.color.data().begin(), p.color.data().end(), color.data().begin());
     py::dict out;
-    out["color"] = to_array(color);
+    out["color"] = to_array(linear_to_srgb(color));  // sRGB-encoded: the PNG's values before quantisation
+    out["color_linear"] = to_array(color);
     out["labels"] = to_array(p.labels);
     out["depth"] = to_array(p.depth);
     out["normals"] = to_array(p.normals);
@@ -247,7 +249,8 @@ PYBIND11_MODULE(celkit, m)
           "Harmonic fill of the pixels whose alpha is below 1 from the opaque ones (celkit diffuse): H x W x 3.");
     m.def("render", &render, py::arg("scene"), py::arg("frame") = 1, py::arg("backend") = "auto",
           "Renders frame `frame` of a scene file (the animation chain carries frame 1's painting to it): a dict "
-          "of passes (color H x W x 4 in [0, 1], labels, depth, normals, uv, base, shading, ao).");
+          "of passes (color H x W x 4 in [0, 1], sRGB-encoded like the PNG; color_linear the same in scene-linear "
+          "light; labels, depth, normals, uv, base (linear), shading, ao).");
     m.def("segment", &segment_image, py::arg("image"), py::arg("sigma") = 0.0f, py::arg("supersample") = 4,
           py::arg("backend") = "auto",
           "Unsupervised segmentation of a cartoon (celkit segment): labels (0 outline, regions 1..n), classes "

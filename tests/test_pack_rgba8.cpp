@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <random>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/gpu/memory.hpp"
 #include "celkit/gpu/recorder.hpp"
@@ -58,7 +59,33 @@ TEST_F(PackRgba8, GpuMatchesTheCpuReference)
             const std::vector<std::uint8_t> cpu = ops::pack_rgba8_cpu(im, p);
             EXPECT_EQ(pack_gpu(context(), im, p), cpu);
         }
+        // A linear colour pass encoded to sRGB: the shader's pow may differ from std::pow by an ulp, so a
+        // byte may be 1 off where the encoded value lies at a rounding tie.
+        const ops::PackParams srgb{1.0f, 0.0f, true};
+        const std::vector<std::uint8_t> cpu = ops::pack_rgba8_cpu(im, srgb), gpu = pack_gpu(context(), im, srgb);
+        ASSERT_EQ(gpu.size(), cpu.size());
+        std::size_t off = 0;
+        for (std::size_t i = 0; i < cpu.size(); ++i) {
+            EXPECT_LE(std::abs(int(gpu[i]) - int(cpu[i])), 1) << "byte " << i;
+            off += gpu[i] != cpu[i];
+        }
+        EXPECT_LE(off, cpu.size() / 100);
+        EXPECT_EQ(cpu[4 * 3 + 0], 255);  // 1.0 encodes to 1.0
     }
+}
+
+TEST(PackRgba8Cpu, SrgbEncodingIsThePngOfTheEncodedPass)
+{
+    // Linear values whose encodings are exact bytes: 0, 0.5 (188 of 255: 0.7354), 0.2140 (128), 1.
+    ImageF im(4, 1, 3);
+    const float linear[4] = {0.0f, 0.5f, srgb_to_linear(128.0f / 255.0f), 1.0f};
+    for (int x = 0; x < 4; ++x)
+        for (int c = 0; c < 3; ++c) im.at(x, 0, c) = linear[x];
+    const std::vector<std::uint8_t> b = ops::pack_rgba8_cpu(im, {1.0f, 0.0f, true});
+    EXPECT_EQ(b[0], 0);
+    EXPECT_EQ(b[4], 188);
+    EXPECT_EQ(b[8], 128);
+    EXPECT_EQ(b[12], 255);
 }
 
 TEST_F(PackRgba8, LabelColoursMatchTheCpuReference)

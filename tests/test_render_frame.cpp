@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/frame.hpp"
@@ -340,7 +341,8 @@ TEST_F(RenderFrame, ColourGradientsInterpolateTheirStops)
             EXPECT_NEAR(base.at(x, 40, 0) + base.at(x, 40, 2), 1.0f, 1e-4f) << x;  // stops sum to 1
         }
         EXPECT_NEAR(base.at(67, 40, 0), 0.5f, 0.02f);  // symmetric about the middle
-        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(base.at(90, 75, c), s.labels[2].color[c]);  // no stop: flat
+        // No stop: flat, the label's colour in linear light.
+        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(base.at(90, 75, c), srgb_to_linear(s.labels[2].color[c]));
         bases[k++] = base;
     }
     float gradient_diff = 0.0f;  // on the gradient's label (the textured body differs by bilinear rounding)

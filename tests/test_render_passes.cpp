@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "cli_test_util.hpp"
@@ -112,11 +114,35 @@ TEST(RenderPasses, OneLayeredExrHoldsTheLooseFilesPasses)
         const std::string rgb(1, "RGB"[c]);
         const auto b = l.plane("base." + rgb), f = l.plane("color." + rgb);
         for (std::size_t i = 0; i < b.size(); ++i) {
-            ASSERT_NEAR(b[i], base.plane(c)[i], 0.5f / 255.0f + 1e-6f);
-            ASSERT_NEAR(f[i], frame.plane(c)[i], 0.5f / 255.0f + 1e-6f);
+            // The layers are scene-linear, the PNGs the same colours sRGB-encoded and rounded to bytes.
+            ASSERT_NEAR(linear_to_srgb(b[i]), base.plane(c)[i], 0.5f / 255.0f + 1e-6f);
+            ASSERT_NEAR(linear_to_srgb(f[i]), frame.plane(c)[i], 0.5f / 255.0f + 1e-6f);
         }
     }
     for (float a : l.plane("color.A")) ASSERT_EQ(a, 1.0f);
+    EXPECT_EQ(l.chromaticities, std::optional(io::kRec709Chromaticities));
+    // Shading and occlusion multiply the linear base colour: color = base x shading x ao x line art, so
+    // away from the lines (line art 1) the product of the layers is the colour layer, to the bit.
+    std::size_t products = 0, shaded = 0;
+    for (std::size_t i = 0; i < l.plane("ao.Y").size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const std::string rgb(1, "RGB"[c]);
+            const float product = l.plane("base." + rgb)[i] * l.plane("shading." + rgb)[i] * l.plane("ao.Y")[i];
+            products += product == l.plane("color." + rgb)[i];
+            shaded += l.plane("shading." + rgb)[i] < 0.99f;
+        }
+    EXPECT_GT(products, l.plane("ao.Y").size() * 3 * 9 / 10);
+    EXPECT_GT(shaded, l.plane("ao.Y").size() / 10);  // the sample is shaded, so the check is not trivial
+    // A frame written as EXR is the colour layer: linear, with the chromaticities stated.
+    ASSERT_EQ(render("-o " + (dir / "f.exr").string(), dir / "f.txt"), 0) << read_text(dir / "f.txt");
+    const io::ExrChannels f = io::read_exr_channels(dir / "f.exr");
+    EXPECT_EQ(f.chromaticities, std::optional(io::kRec709Chromaticities));
+    for (int c = 0; c < 3; ++c) {
+        const std::string rgb(1, "RGB"[c]);
+        const auto got = f.plane(rgb), want = l.plane("color." + rgb);
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], want[i]) << rgb << " at " << i;
+    }
     // Several frames need a pattern; a directory-less name in one is refused before any work.
     EXPECT_NE(render("--frames 1-2 -o " + (dir / "f_%03d.png").string() + " --passes " + (dir / "p.exr").string(),
                      dir / "c.txt"),

@@ -3,8 +3,8 @@
 // 1 and 3 of the bundled sample against `celkit render --backend gpu` of the same frame. Both render
 // through the same FrameRenderer and chain on the GPU (the viewer's solves on the host for frame 1,
 // --solves auto on lavapipe, and on the device for frame 3), and the viewer shows the frame at zoom 1 in
-// the window's top-left corner: the image area must match within 1/255 per channel (the UI panel
-// below it excluded).
+// the window's top-left corner: the image area must match (the UI panel below it excluded) within
+// kScreenTolerance per channel, and all but 0.1% of the values within one byte.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,6 +26,41 @@ namespace {
 namespace fs = std::filesystem;
 
 int run(const std::string& command) { return std::system(command.c_str()); }
+
+// Both are sRGB encodings of the same linear frame, each rounded to a byte: one byte apart at most where
+// the linear values agree. The solves of the two renders (host direct vs device multigrid, both to a 1e-5
+// relative residual, and the GPU's float arithmetic) leave up to 1e-3 in linear light, which sRGB's
+// steepest slope (12.92, at black) makes up to 3.3 bytes at the darkest pixels.
+constexpr double kScreenTolerance = 1.0 / 255 + 12.92 * 1e-3 + 1e-6;
+
+struct ScreenDiff {
+    double worst = 0.0, mean = 0.0, over_one_byte = 0.0;  // the share of values more than a byte apart
+};
+
+// The image area of `shot` (at least `ref`'s size) against `ref`, channels 0-2.
+ScreenDiff compare_screen(const ImageF& shot, const ImageF& ref)
+{
+    ScreenDiff r;
+    double sum = 0.0, over = 0.0;
+    for (int y = 0; y < ref.height(); ++y)
+        for (int x = 0; x < ref.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double d = std::abs(double(shot.at(x, y, c)) - double(ref.at(x, y, c)));
+                r.worst = std::max(r.worst, d), sum += d, over += d > 1.0 / 255 + 1e-6;
+            }
+    const double n = 3.0 * static_cast<double>(ref.plane_size());
+    r.mean = sum / n, r.over_one_byte = over / n;
+    return r;
+}
+
+void expect_screen_matches(const ImageF& shot, const ImageF& ref, const char* what)
+{
+    const ScreenDiff d = compare_screen(shot, ref);
+    std::printf("%s: viewer vs celkit render max %.4f, mean %.2e, %.4f%% more than a byte apart\n", what, d.worst, d.mean,
+                100.0 * d.over_one_byte);
+    EXPECT_LE(d.worst, kScreenTolerance) << what;
+    EXPECT_LE(d.over_one_byte, 1e-3) << what;
+}
 
 // xvfb-run with the validation layer on; the display search starts at a number of this process's own,
 // so test processes that ctest runs side by side do not race for the same display. Under the ASan
@@ -69,15 +104,7 @@ TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
         const ImageF a = io::read_image(shot).pixels, b = io::read_image(ref).pixels;
         ASSERT_GE(a.width(), b.width());
         ASSERT_GT(a.height(), b.height());  // the timeline panel below the frame
-        double worst = 0.0, sum = 0.0;
-        for (int y = 0; y < b.height(); ++y)
-            for (int x = 0; x < b.width(); ++x)
-                for (int c = 0; c < 3; ++c) {
-                    const double d = std::abs(double(a.at(x, y, c)) - double(b.at(x, y, c)));
-                    worst = std::max(worst, d), sum += d;
-                }
-        std::printf("frame %d: viewer vs celkit render max %.4f, mean %.2e\n", frame, worst, sum / (3.0 * b.plane_size()));
-        EXPECT_LE(worst, 1.0 / 255 + 1e-6);
+        expect_screen_matches(a, b, frame == 1 ? "frame 1" : "frame 3");
         // The panel is drawn: its rows are not the white paper of the frame.
         double panel = 0.0;
         for (int x = 0; x < a.width(); ++x) panel += a.at(x, a.height() - 5, 0);
@@ -114,16 +141,15 @@ TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
     EXPECT_EQ(shot.width(), 1100);  // after the resize (the swapchain recreated)
     EXPECT_EQ(shot.height(), 760);
     const std::vector<std::uint8_t> expected = ops::pack_rgba8_cpu(normals, {0.5f, 0.5f});
-    double lit_worst = 0.0, normals_worst = 0.0;
+    expect_screen_matches(lit, ref, "relit");
+    double normals_worst = 0.0;
     for (int y = 0; y < ref.height(); ++y)
         for (int x = 0; x < ref.width(); ++x)
             for (int c = 0; c < 3; ++c) {
-                lit_worst = std::max(lit_worst, std::abs(double(lit.at(x, y, c)) - double(ref.at(x, y, c))));
                 const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(ref.width()) + static_cast<std::size_t>(x);
                 normals_worst = std::max(normals_worst, std::abs(double(shot.at(x, y, c)) - expected[i * 4 + static_cast<std::size_t>(c)] / 255.0));
             }
-    std::printf("relit: max %.4f; normals view: max %.4f\n", lit_worst, normals_worst);
-    EXPECT_LE(lit_worst, 1.0 / 255 + 1e-6);
+    std::printf("normals view: max %.4f\n", normals_worst);
     EXPECT_LE(normals_worst, 1.0 / 255 + 1e-6);
 
     std::ofstream(dir_ / "bad.txt") << "frame 1\nlayer sparkle on\n";
@@ -167,12 +193,7 @@ TEST_F(Viewer, ScriptedScribbleRepaintsAndSaves)
         const std::string render = std::string(CELKIT_CLI_PATH) + " render " + edited.string() + " --backend gpu -o " +
                                    ref.string() + log("render.txt");
         ASSERT_EQ(run(render), 0) << render;
-        const ImageF r = io::read_image(ref).pixels;
-        double worst = 0.0;
-        for (int y = 0; y < r.height(); ++y)
-            for (int x = 0; x < r.width(); ++x)
-                for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(shot.at(x, y, c)) - double(r.at(x, y, c))));
-        EXPECT_LE(worst, 1.0 / 255 + 1e-6);
+        expect_screen_matches(shot, io::read_image(ref).pixels, "edited");
     }
     const std::string original = std::string(CELKIT_CLI_PATH) + " render " + scene.string() + " --backend gpu -o " +
                                  (dir_ / "original.png").string() + log("render.txt");

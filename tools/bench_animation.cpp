@@ -137,8 +137,7 @@ int run_bench_animation(int frames, int repeat)
     for (int k = 0; k < frames; ++k) {
         const io::LoadedImage image = io::read_image(in.scene.frames[static_cast<std::size_t>(k)]);
         in.grey.push_back(io::to_luminance(image.pixels));
-        in.lineart.push_back(image.pixels.channels() == 2 || image.pixels.channels() == 4 ? in.grey.back()
-                                                                                          : image.pixels);
+        in.lineart.push_back(render::lineart_of(image));
     }
     const int w = in.grey.front().width(), h = in.grey.front().height();
 

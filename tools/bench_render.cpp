@@ -208,7 +208,7 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
         Scene sc = scaled_scene(scene, src_w, src_h, w, h);
         const ImageF pixels = resize_bilinear(frame.pixels, w, h);
         const ImageF grey = io::to_luminance(pixels);
-        const ImageF lineart = render::lineart_of(pixels);
+        const ImageF lineart = render::lineart_of(resize_bilinear(io::linear_pixels(frame), w, h));
         auto t0 = Clock::now();
         const ImageI32 labels = paint::lazybrush(grey, sc.scribbles, static_cast<int>(sc.labels.size()),
                                                  paint::LazyBrushParams{}, ops::Exec::cpu());

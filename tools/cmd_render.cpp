@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/output_group.hpp"
 #include "celkit/core/scene.hpp"
@@ -125,7 +126,7 @@ void write_passes(io::OutputGroup& outputs, const fs::path& dir, const render::F
     io::write_exr(at("uv.exr"), p.uv);
     io::write_exr(at("shading.exr"), p.shading);
     io::write_exr(at("ao.exr"), p.ao);
-    io::write_png(at("color.png"), channels_of(p.base, 3));
+    io::write_png(at("color.png"), linear_to_srgb(channels_of(p.base, 3)));
 }
 
 int run_render(RenderOptions o)
@@ -228,7 +229,7 @@ int run_render(RenderOptions o)
         const bool cached = chain.times(k).cached;
         chain_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         if (k < first) continue;
-        const ImageF lineart = render::lineart_of(image.pixels);
+        const ImageF lineart = render::lineart_of(image);
         render::FramePasses p;
         try {
             p = renderer.render(k, lineart, state.labels, state.depth, settings, &stats, progress, &state.coords);
@@ -249,8 +250,8 @@ int run_render(RenderOptions o)
             std::snprintf(sub, sizeof sub, "%03d", k);
             write_passes(outputs, sequence ? fs::path(o.passes) / sub : fs::path(o.passes), p);
         }
-        if (out_format == io::FileFormat::png) io::write_png(frame_out, with_alpha(p.color));
-        else io::write_exr(frame_out, with_alpha(p.color));
+        if (out_format == io::FileFormat::png) io::write_png(frame_out, linear_to_srgb(with_alpha(p.color)));  // EXR: linear
+        else io::write_exr(frame_out, with_alpha(p.color), true);
         outputs.commit();
         ++rendered;
         const double frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -214,7 +214,7 @@ void FrameWorker::compute(int index)
         }
     }
     const track::FrameState& state = chain_.state(index);
-    const ImageF lineart = render::lineart_of(io::read_image(scene.frames[static_cast<std::size_t>(index - 1)]).pixels);
+    const ImageF lineart = render::lineart_of(io::read_image(scene.frames[static_cast<std::size_t>(index - 1)]));
     auto frame = std::make_shared<Frame>();
     frame->index = index;
     frame->chain_ms = chain_ms;
@@ -236,7 +236,7 @@ void FrameWorker::compute(int index)
     const render::GpuFramePasses g = renderer.gpu_passes();
     gpu::Recorder rec(context_);
     switch (look.pass) {
-        case Pass::frame: ops::pack_rgba8_gpu(rec, *g.color, frame->image); break;
+        case Pass::frame: ops::pack_rgba8_gpu(rec, *g.color, frame->image, {1.0f, 0.0f, true}); break;
         case Pass::labels: ops::pack_labels_rgba8_gpu(rec, *g.labels, width_, height_, frame->image); break;
         case Pass::depth: {
             const float top = *std::max_element(passes.depth.data().begin(), passes.depth.data().end());
@@ -249,7 +249,7 @@ void FrameWorker::compute(int index)
             break;
         case Pass::shading: ops::pack_rgba8_gpu(rec, *g.shading, frame->image); break;
         case Pass::ao: ops::pack_rgba8_gpu(rec, *g.ao, frame->image); break;
-        case Pass::flat: ops::pack_rgba8_gpu(rec, *g.base, frame->image); break;
+        case Pass::flat: ops::pack_rgba8_gpu(rec, *g.base, frame->image, {1.0f, 0.0f, true}); break;
     }
     rec.submit();
     if (edited()) return;

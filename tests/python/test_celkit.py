@@ -158,6 +158,11 @@ class Render(unittest.TestCase):
             cli = read_png8(png).astype(np.float32) / 255.0
         self.assertEqual(cli.shape, color.shape)
         self.assertLessEqual(np.abs(cli - np.clip(color, 0, 1)).max(), 0.5 / 255 + 1e-6)
+        # color_linear is the same frame in scene-linear light: color is its sRGB encoding (IEC 61966-2-1).
+        lin = passes["color_linear"]
+        encoded = np.where(lin <= 0.0031308, 12.92 * lin, 1.055 * np.power(np.maximum(lin, 0), 1 / 2.4) - 0.055)
+        self.assertLessEqual(np.abs(encoded[..., :3] - color[..., :3]).max(), 1e-5)
+        self.assertTrue(np.array_equal(lin[..., 3], color[..., 3]))
 
     def test_later_frames_go_through_the_chain(self):
         p2 = celkit.render(SCENE, frame=2, backend="cpu")

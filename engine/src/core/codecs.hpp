@@ -32,7 +32,8 @@ LoadedImage decode_pfm(const std::string& name, std::span<const unsigned char> b
 // Encoders take a non-empty image whose channel count and bit depth the caller has validated.
 std::vector<unsigned char> encode_png8(const std::string& name, const ImageF& image);
 std::vector<unsigned char> encode_png16(const std::string& name, const ImageF& image);
-std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& image);
+// colour: state the Rec.709 chromaticities (a scene-linear colour image).
+std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& image, bool colour);
 // FLOAT channels of one size, named (written sorted by name), with an optional chromaticities attribute.
 std::vector<unsigned char> encode_exr_channels(const std::string& name, int width, int height,
                                                const std::vector<const float*>& planes,

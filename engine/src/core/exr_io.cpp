@@ -296,12 +296,13 @@ std::vector<unsigned char> encode_exr_channels(const std::string& name, int widt
     return {memory, memory + size};
 }
 
-std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& image)
+std::vector<unsigned char> encode_exr(const std::string& name, const ImageF& image, bool colour)
 {
     static const std::vector<std::string> layouts[] = {{"Y"}, {"R", "G"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
     std::vector<const float*> planes;
     for (int c = 0; c < image.channels(); ++c) planes.push_back(image.plane(c).data());
-    return encode_exr_channels(name, image.width(), image.height(), planes, layouts[image.channels() - 1], {});
+    return encode_exr_channels(name, image.width(), image.height(), planes, layouts[image.channels() - 1],
+                               colour ? std::optional(kRec709Chromaticities) : std::nullopt);
 }
 
 }  // namespace celkit::io::detail

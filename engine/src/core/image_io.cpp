@@ -17,6 +17,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/pixel_budget.hpp"
 #include "codecs.hpp"
 
@@ -236,10 +237,10 @@ void write_png(const std::filesystem::path& path, const ImageF& image, int bit_d
     write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
 
-void write_exr(const std::filesystem::path& path, const ImageF& image)
+void write_exr(const std::filesystem::path& path, const ImageF& image, bool colour)
 {
     require_pixels(path, image);
-    const auto bytes = detail::encode_exr(path.string(), image);
+    const auto bytes = detail::encode_exr(path.string(), image, colour);
     write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
 
@@ -357,6 +358,12 @@ void write_file_atomic(const std::filesystem::path& path, std::span<const std::b
     if (::rename(temp.path().c_str(), path.c_str()) != 0)
         fail(name, "cannot rename the temporary file into place", errno);
     temp.commit();
+}
+
+ImageF linear_pixels(const LoadedImage& image)
+{
+    const bool encoded = image.format == FileFormat::png || image.format == FileFormat::jpeg;
+    return encoded ? srgb_to_linear(image.pixels) : image.pixels;
 }
 
 ImageF to_luminance(const ImageF& image)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/error.hpp"
 
 namespace celkit::ops {
@@ -33,6 +34,7 @@ std::vector<std::uint8_t> pack_rgba8_cpu(const ImageF& image, const PackParams& 
         for (int c = 0; c < 3; ++c) {
             const int src = image.channels() == 1 ? 0 : c;
             v[c] = image.channels() == 2 && c == 2 ? 0.0f : image.plane(src)[i] * params.scale + params.offset;
+            if (params.srgb) v[c] = linear_to_srgb(v[c]);
         }
         for (int c = 0; c < 3; ++c) out[i * 4 + static_cast<std::size_t>(c)] = quantise(v[c]);
         out[i * 4 + 3] = 255;

@@ -14,7 +14,7 @@ namespace k {
 
 // Display packing (ops/pack_rgba8.hpp, shaders/pack_rgba8.comp).
 struct PackPush {
-    std::int32_t width, height, channels, pad;
+    std::int32_t width, height, channels, srgb;
     float scale, offset, pad1, pad2;
 };
 static_assert(sizeof(PackPush) == 32);
@@ -38,7 +38,7 @@ void pack_rgba8_gpu(gpu::Recorder& rec, const gpu::GpuImage& src, gpu::Image2D& 
         static_cast<int>(dst.height()) != src.height())
         throw InvalidArgument("pack_rgba8: the target must be an R8G8B8A8_UNORM image of the source's size");
     rec.dispatch(k::pack_rgba8, {gpu::Binding::buffer(src.buffer(), gpu::Access::read), gpu::Binding::storage_image(dst, gpu::Access::write)},
-                 k::PackPush{src.width(), src.height(), src.channels(), 0, params.scale, params.offset, 0.0f, 0.0f},
+                 k::PackPush{src.width(), src.height(), src.channels(), params.srgb ? 1 : 0, params.scale, params.offset, 0.0f, 0.0f},
                  gpu::groups_for(k::pack_rgba8, static_cast<std::uint32_t>(src.width()), static_cast<std::uint32_t>(src.height())),
                  "pack_rgba8");
 }

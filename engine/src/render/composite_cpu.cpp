@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "celkit/core/color_space.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/ops/filter_kernels.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
@@ -15,7 +16,7 @@ std::vector<LabelStyle> label_styles(const std::vector<Label>& scene_labels)
     for (const Label& l : scene_labels) {
         LabelStyle s;
         s.mode = l.kind == LabelKind::transparent ? 0 : l.kind == LabelKind::color && l.gradient.empty() ? 1 : 2;
-        if (l.kind == LabelKind::color) s.color = l.color;
+        if (l.kind == LabelKind::color) s.color = srgb_to_linear(l.color);
         styles.push_back(s);
     }
     return styles;

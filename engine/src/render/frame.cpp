@@ -16,7 +16,7 @@ namespace {
 ops::MipChain read_chain(const std::filesystem::path& file, const std::string& json_path)
 {
     try {
-        return ops::build_mip_chain(io::read_image(file).pixels);
+        return ops::build_mip_chain(io::linear_pixels(io::read_image(file)));  // mips filtered in linear light
     } catch (const IoError& e) {
         throw IoError(json_path + ": " + e.what());
     } catch (const InvalidArgument& e) {
@@ -67,6 +67,11 @@ ImageF lineart_of(const ImageF& pixels)
 {
     if (pixels.channels() == 1 || pixels.channels() == 3) return pixels;
     return io::to_luminance(pixels);
+}
+
+ImageF lineart_of(const io::LoadedImage& file)
+{
+    return lineart_of(io::linear_pixels(file));
 }
 
 SceneAssets load_scene_assets(const Scene& scene)

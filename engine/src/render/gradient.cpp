@@ -1,8 +1,11 @@
 // Colour gradients (render/gradient.hpp).
 #include "celkit/render/gradient.hpp"
 
+#include <array>
 #include <cmath>
 #include <string>
+
+#include "celkit/core/color_space.hpp"
 
 namespace celkit::render {
 
@@ -36,7 +39,8 @@ ops::LaplaceProblem gradient_problem(const DepthLayers& layers, const std::vecto
                                       "\", not on \"" + scene_labels[li].name + "\"");
             in_domain[static_cast<std::size_t>(region)] = 1;
             p.kind.at(x, y) = static_cast<std::uint8_t>(ops::PixelKind::dirichlet);
-            for (int c = 0; c < 3; ++c) p.values.at(x, y, c) = g.color[static_cast<std::size_t>(c)];
+            const std::array<float, 3> linear = srgb_to_linear(g.color);  // interpolated in linear light
+            for (int c = 0; c < 3; ++c) p.values.at(x, y, c) = linear[static_cast<std::size_t>(c)];
         }
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -61,7 +65,8 @@ ImageF gradient_base(const DepthLayers& layers, const std::vector<Label>& scene_
             const Label& l = scene_labels[static_cast<std::size_t>(layers.label[static_cast<std::size_t>(layers.region.at(x, y))])];
             if (l.gradient.empty()) continue;
             const bool solved = problem.width() == w && problem.kind.at(x, y) != static_cast<std::uint8_t>(ops::PixelKind::outside);
-            for (int c = 0; c < 3; ++c) base.at(x, y, c) = solved ? solution.at(x, y, c) : l.color[static_cast<std::size_t>(c)];
+            const std::array<float, 3> own = srgb_to_linear(l.color);
+            for (int c = 0; c < 3; ++c) base.at(x, y, c) = solved ? solution.at(x, y, c) : own[static_cast<std::size_t>(c)];
             base.at(x, y, 3) = 1.0f;
         }
     return base;

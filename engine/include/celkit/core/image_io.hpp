@@ -30,11 +30,15 @@ struct LoadedImage {
 LoadedImage read_image(const std::filesystem::path& path);
 // The same from bytes in memory that must hold `format` (`name` for messages): read_image's decoder.
 LoadedImage decode_image(const std::string& name, std::span<const unsigned char> bytes, FileFormat format);
+// The pixels in linear light (core/color_space.hpp): PNG/JPEG colour channels decoded from sRGB, alpha
+// and EXR/PFM values as stored.
+ImageF linear_pixels(const LoadedImage& image);
 
 // PNG from [0,1] floats (clamped, rounded to nearest), 1-4 channels, bit_depth 8 or 16.
 void write_png(const std::filesystem::path& path, const ImageF& image, int bit_depth = 8);
-// OpenEXR, 32-bit float channels: 1 channel "Y", 2 "R,G", 3 "R,G,B", 4 "R,G,B,A".
-void write_exr(const std::filesystem::path& path, const ImageF& image);
+// OpenEXR, 32-bit float channels: 1 channel "Y", 2 "R,G", 3 "R,G,B", 4 "R,G,B,A". colour: a scene-linear
+// colour image, with the Rec.709 chromaticities attribute (kRec709Chromaticities) stated.
+void write_exr(const std::filesystem::path& path, const ImageF& image, bool colour = false);
 // Multi-layer OpenEXR (one part; channels named "layer.channel" as compositing tools expect:
 // color.R, normals.X, ...). Each layer is an image with one name per channel; all of one size.
 struct ExrLayer {

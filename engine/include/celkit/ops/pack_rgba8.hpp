@@ -1,4 +1,5 @@
-// A planar float image as 8-bit RGBA for display (the viewer): v * scale + offset per channel, clamped
+// A planar float image as 8-bit RGBA for display (the viewer): v * scale + offset per channel (then
+// sRGB-encoded for a colour pass), clamped
 // to [0, 1] and rounded to 1/255 like the PNG writer; 1 channel as grey, 2 as (r, g, 0), 3 or 4 as rgb
 // (a 4th channel ignored); alpha 255.
 #pragma once
@@ -16,6 +17,7 @@ namespace celkit::ops {
 
 struct PackParams {
     float scale = 1.0f, offset = 0.0f;
+    bool srgb = false;  // a linear colour pass: sRGB-encoded after scale and offset (core/color_space.hpp)
 };
 
 // CPU reference: per pixel (row-major) the bytes r, g, b, a.

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "celkit/core/image.hpp"
+#include "celkit/core/image_io.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/gpu/gpu_image.hpp"
 #include "celkit/ops/backend.hpp"
@@ -62,8 +63,9 @@ struct FramePasses {
     ImageF depth;     // 1 channel: depth level, larger = nearer, paper 0
     ImageF normals;   // 3 channels: unit normals in shaded regions, 0 elsewhere
     ImageF uv;        // 2 channels: texture coordinates in pixels (rounded in textured regions; identity elsewhere)
+    // Colours are scene-linear (Rec.709 primaries; core/color_space.hpp): encode for a PNG.
     ImageF base;      // 4 channels: flat colours / sampled textures, paper white
-    ImageF shading;   // 3 channels: shade factor
+    ImageF shading;   // 3 channels: shade factor (linear)
     ImageF ao;        // 1 channel in [0, 1], 1 = unoccluded
     ImageF color;     // 3 channels: the frame
 };
@@ -82,6 +84,8 @@ struct FrameStats {
 
 // The line art a frame composites: grey or RGB as given; grey+alpha or RGBA as luminance on white paper.
 ImageF lineart_of(const ImageF& pixels);
+// The same of an image file, in linear light (a PNG/JPEG scan decoded from sRGB: io::linear_pixels).
+ImageF lineart_of(const io::LoadedImage& file);
 
 // The last GPU render's resident passes (FrameRenderer::gpu_passes), valid until the next render.
 struct GpuFramePasses {
@@ -101,8 +105,8 @@ public:
     ~FrameRenderer();
     FrameRenderer(FrameRenderer&&) noexcept;
 
-    // frame_key identifies the frame for warm starts (e.g. its index). lineart: 1-4 channels in [0, 1]
-    // (RGBA composited on white by the caller); labels: the label pass, lineart's size; depth: the
+    // frame_key identifies the frame for warm starts (e.g. its index). lineart: 1-4 channels in [0, 1],
+    // linear light (RGBA composited on white by the caller: lineart_of(LoadedImage)); labels: the label pass, lineart's size; depth: the
     // frame's depth constraints (InvalidArgument on contradictions). progress (optional) is told each
     // stage's name before it runs. coords (optional, 2 channels): per pixel of a textured region the
     // frame-1 pixel coordinates its texture comes from (the animation's carried coordinates); the
