@@ -131,9 +131,13 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
         std::map<std::string, std::vector<PassSum>> passes;  // per pass name, one entry per cold run
         ops::LaplaceResult cold;
         if (wants("multigrid")) {
-            measure("gpu multigrid (cold)", true, [&] {
+            // The table's cold row runs without timestamps (they cost lavapipe 3-7%); the per-pass
+            // breakdown comes from as many timestamped cold solves after it.
+            measure("gpu multigrid (cold)", true, [&] { return cold = ops::solve_laplace_gpu(frame0, {}, context); });
+            for (int r = 0; r < repeat && caps.timestamps; ++r) {
+                const BenchStage stage(std::to_string(w) + "x" + std::to_string(h) + " multigrid by pass", r + 1, repeat);
                 std::vector<gpu::PassTime> times;
-                cold = ops::solve_laplace_gpu(frame0, {}, context, &times);
+                (void)ops::solve_laplace_gpu(frame0, {}, context, &times);
                 std::map<std::string, PassSum> sum;
                 for (const auto& t : times) {
                     PassSum& s = sum[t.name];
@@ -142,8 +146,7 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
                     ++s.count;
                 }
                 for (const auto& [n, v] : sum) passes[n].push_back(v);
-                return cold;
-            });
+            }
             ops::LaplaceGpuCache cache;
             (void)ops::solve_laplace_gpu(frame0, {}, context, nullptr, &cache);
             ops::LaplaceProblem relit = frame0;  // same operator, new Dirichlet values
@@ -185,7 +188,7 @@ int run_bench_laplace(const std::vector<std::pair<int, int>>& sizes, int repeat,
         for (const Row& r : rows)
             if (r.gpu) print_traffic_row(r.name, r.traffic, r.ms, device.model);
         if (!passes.empty() && caps.timestamps) {
-            std::printf("multigrid GPU time by pass (cold, medians per solve)\n%-20s %10s %8s %10s %10s %8s\n", "pass",
+            std::printf("multigrid GPU time by pass (cold, timestamped solves, medians per solve)\n%-20s %10s %8s %10s %10s %8s\n", "pass",
                         "ms", "count", "MB", "GB/s", "of copy");
             for (const auto& [name, runs] : passes) {
                 std::vector<double> ms, mb;
