@@ -92,6 +92,12 @@ add_test(NAME install_and_consume
 set_tests_properties(install_and_consume PROPERTIES ENVIRONMENT "CELKIT_CONSUMER_FLAGS=${CELKIT_CONSUMER_FLAGS}")
 add_test(NAME deb_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR})
 
+# The farm stages on a single-node Slurm cluster started by the test (issue 25). Registered whether or
+# not Slurm is installed: without it the test fails, saying so, rather than passing silently.
+add_test(NAME farm_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm_slurm_test.sh $<TARGET_FILE:celkit_cli>
+                                 ${PROJECT_SOURCE_DIR}/assets ${PROJECT_SOURCE_DIR})
+set_tests_properties(farm_slurm PROPERTIES TIMEOUT 900)
+
 # The Python module (python/, issue 23) against scipy and the command line.
 if(CELKIT_PYTHON_BUILT)
   add_test(NAME python_module COMMAND ${CELKIT_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_celkit.py)

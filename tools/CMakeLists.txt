@@ -3,9 +3,11 @@ add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_d
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
   bench_animation.cpp cmd_segment.cpp bench_segment.cpp
   segment_choice.cpp cmd_extract.cpp cmd_compose.cpp
-  cmd_vectorize.cpp bench_vectorize.cpp bench_model.cpp progress.cpp)
+  cmd_vectorize.cpp bench_vectorize.cpp bench_model.cpp progress.cpp
+  frame_range.cpp frame_records.cpp cmd_chain.cpp cmd_farm.cpp farm_slurm.cpp)
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
-target_link_libraries(celkit_cli PRIVATE celkit celkit_shaders CLI11::CLI11)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the farm manifest
+target_link_libraries(celkit_cli PRIVATE celkit celkit_shaders CLI11::CLI11 OpenSSL::Crypto)
 # `celkit render` without a scene renders the bundled sample of this source tree.
 target_compile_definitions(celkit_cli PRIVATE CELKIT_VERSION_TEXT="${PROJECT_VERSION}" CELKIT_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/assets/samples/character/scene.json"
   CELKIT_SAMPLE_CARTOON="${PROJECT_SOURCE_DIR}/assets/clipart/beethoveo_ganson.png")

@@ -34,7 +34,8 @@ int main(int argc, char** argv)
     const std::vector<celkit::cli::Command> commands{
         celkit::cli::add_devices_command(app), celkit::cli::add_filter_command(app),
         celkit::cli::add_diffuse_command(app), celkit::cli::add_distance_command(app), celkit::cli::add_paint_command(app),
-        celkit::cli::add_render_command(app), celkit::cli::add_segment_command(app), celkit::cli::add_extract_command(app),
+        celkit::cli::add_render_command(app), celkit::cli::add_chain_command(app),
+        celkit::cli::add_farm_command(app), celkit::cli::add_segment_command(app), celkit::cli::add_extract_command(app),
         celkit::cli::add_compose_command(app),
         celkit::cli::add_vectorize_command(app),
         celkit::cli::add_bench_command(app)};

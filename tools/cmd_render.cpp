@@ -20,6 +20,8 @@
 #include "celkit/track/sequence.hpp"
 #include "bundled.hpp"
 #include "commands.hpp"
+#include "frame_range.hpp"
+#include "frame_records.hpp"
 #include "progress.hpp"
 
 namespace celkit::cli {
@@ -29,9 +31,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-    std::string scene, output = "celkit-render.png", passes, cache, frames, extrapolation = "harmonic";
+    std::string scene, output = "celkit-render.png", passes, cache, frames, extrapolation = "harmonic", record;
     int frame = 0;
-    bool stats = false;
+    bool stats = false, from_cache = false;
     BackendChoice backend;
 };
 
@@ -54,49 +56,6 @@ ImageF channels_of(const ImageF& image, int count)
     ImageF out(image.width(), image.height(), count);
     std::copy_n(image.data().begin(), out.data().size(), out.data().begin());
     return out;
-}
-
-// "A-B" or "K" within 1..n.
-std::pair<int, int> parse_range(const std::string& option, const std::string& text, int n)
-{
-    int a = 0, b = 0;
-    if (text.empty() || text.find_first_not_of("0123456789-") != std::string::npos)
-        throw InvalidArgument(option + " '" + text + "': expected A-B or K (frame numbers from 1, no spaces)");
-    char dash = 0, extra = 0;
-    const int got = std::sscanf(text.c_str(), "%d%c%d%c", &a, &dash, &b, &extra);
-    if (got == 1) b = a;
-    else if (got != 3 || dash != '-') throw InvalidArgument(option + " " + text + ": expected A-B or K (frame numbers from 1)");
-    if (a < 1 || b < a || b > n) throw InvalidArgument(option + " " + text + ": the scene has frames 1-" + std::to_string(n));
-    return {a, b};
-}
-
-// out/frame_%03d.png -> out/frame_007.png; a name without a pattern is used as it is.
-std::string frame_name(const std::string& pattern, int frame)
-{
-    if (pattern.find('%') == std::string::npos) return pattern;
-    char buf[4096];
-    std::snprintf(buf, sizeof buf, pattern.c_str(), frame);
-    return buf;
-}
-
-// The number of frame-number conversions in -o (0 or 1; %% is a literal %).
-std::size_t check_pattern(const std::string& pattern)
-{
-    // One integer conversion (%d, %03d, ...) and nothing else that printf would read.
-    std::size_t conversions = 0;
-    for (std::size_t i = 0; i < pattern.size(); ++i) {
-        if (pattern[i] != '%') continue;
-        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
-            ++i;
-            continue;
-        }
-        std::size_t j = i + 1;
-        while (j < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[j])) || pattern[j] == '0')) ++j;
-        if (j >= pattern.size() || pattern[j] != 'd') throw InvalidArgument(pattern + ": only %d-style frame numbers (e.g. %03d) are allowed");
-        ++conversions;
-    }
-    if (conversions > 1) throw InvalidArgument(pattern + ": one frame number (%03d) at most");
-    return conversions;
 }
 
 // --passes F.exr: every pass as a layer of one EXR (layer.channel names; labels as exact integer ids).
@@ -153,6 +112,9 @@ int run_render(RenderOptions o)
     const fs::path out_dir = fs::absolute(frame_name(o.output, 1)).parent_path();
     if (fs::exists(out_dir) && !fs::is_directory(out_dir)) throw IoError(o.output + ": " + out_dir.string() + " is not a directory");
     if (!o.frames.empty() && o.frame != 0) throw InvalidArgument("--frame and --frames: give one of them");
+    if (o.from_cache && o.cache.empty()) throw InvalidArgument("--from-cache: give the chain's --cache DIR");
+    if (o.from_cache && !fs::is_directory(o.cache))
+        throw IoError(o.cache + ": no such cache directory (run `celkit chain` with --cache " + o.cache + " first)");
 
     const Scene scene = load_scene(o.scene);
     const int n = static_cast<int>(scene.frames.size());
@@ -211,16 +173,34 @@ int run_render(RenderOptions o)
         chain.use_cache(o.cache, o.scene, "extrapolation=" + o.extrapolation, last, [&](const std::string& warning) {
             std::fprintf(stderr, "%scelkit render: warning: %s\n", tty ? "\r" : "", warning.c_str());
         });
+    if (o.from_cache) {  // the farm's render stage: every state must be there before any work
+        std::vector<int> missing;
+        for (int k = first; k <= last; ++k)
+            if (!chain.in_cache(k)) missing.push_back(k);
+        if (!missing.empty())
+            throw IoError(o.cache + ": no chain state of this scene and options for frame" + (missing.size() > 1 ? "s " : " ") +
+                          frame_list(missing) + " (run `celkit chain " + o.scene + " --frames 1-" + std::to_string(last) +
+                          " --cache " + o.cache + "` first)");
+    }
+    FrameRecords records(o.record);
     double chain_ms = 0.0;
     render::FrameStats stats;
-    for (int k = 1; k <= last; ++k) {
+    for (int k = o.from_cache ? first : 1; k <= last; ++k) {
         frame_now = k;
         const auto t0 = Clock::now();
         const io::LoadedImage image = k == 1 ? frame1 : io::read_image(scene.frames[static_cast<std::size_t>(k - 1)]);
         const ImageF grey = io::to_luminance(image.pixels);
         const track::FrameState* computed = nullptr;
         try {
-            computed = &chain.state(k, &grey, progress);
+            if (o.from_cache) {
+                std::string problem;
+                computed = chain.cached(k, grey, &problem);
+                if (!computed)
+                    throw IoError(o.cache + ": frame " + std::to_string(k) + ": the cached chain state cannot be used" +
+                                  (problem.empty() ? std::string(" (it changed since the check)") : " (" + problem + ")"));
+            } else {
+                computed = &chain.state(k, &grey, progress);
+            }
         } catch (const InvalidArgument& e) {
             throw InvalidArgument(o.scene + ": " + e.what());
         }
@@ -255,6 +235,7 @@ int run_render(RenderOptions o)
         outputs.commit();
         ++rendered;
         const double frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        records.add(k, fs::absolute(out).string(), frame_ms / 1000.0, device);
         if (tty) std::fprintf(stderr, "\r%*s\r", 60, "");
         std::printf("%s: frame %d of %s (%dx%d, %zu labels) rendered on %s in %.0f ms (%s %.0f ms)%s%s%s\n", out.c_str(), k,
                     sample ? "the bundled sample" : o.scene.c_str(), w, h, scene.labels.size(), device.c_str(), frame_ms,
@@ -305,6 +286,12 @@ Command add_render_command(CLI::App& app)
                     "also write the passes: DIR gets labels.png, depth.exr, normals.exr, uv.exr, shading.exr, ao.exr, "
                     "color.png; a name ending in .exr (with %03d for several frames) gets them all as the layers of "
                     "one EXR (color, base, shading, ao, normals, depth, uv, labels)");
+    cmd->add_flag("--from-cache", o->from_cache,
+                  "render only: take every frame's chain state from --cache (written by `celkit chain`), refusing "
+                  "when one is missing; for a farm's render tasks");
+    cmd->add_option("--record", o->record,
+                    "write FILE, a table of the frames rendered (frame, output, node, seconds, device), rewritten "
+                    "after each frame; `celkit farm manifest` reads it");
     cmd->add_flag("--stats", o->stats, "print per-stage times and solver reports");
     o->backend.add_option(*cmd);
     cmd->footer(

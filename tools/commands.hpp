@@ -28,6 +28,8 @@ Command add_filter_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_paint_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_chain_command(CLI::App& app);
+Command add_farm_command(CLI::App& app);
 Command add_segment_command(CLI::App& app);
 Command add_extract_command(CLI::App& app);
 Command add_compose_command(CLI::App& app);

@@ -19,6 +19,8 @@ packages=(
   # yardstick of `celkit bench distance` and `bench filters` (optional in CMake; 9 packages, ~35 MB, and
   # CI then builds the OpenCV code paths of the benches)
   libopencv-imgproc-dev
+  # SHA-256 of the farm manifest (OpenSSL's libcrypto); a single-node Slurm for the farm test (issue 25)
+  libssl-dev slurm-wlm munge
 )
 
 sudo=""

@@ -110,6 +110,18 @@ void save_state(const std::filesystem::path& dir, const FrameState& s, std::uint
     io::write_file_atomic(dir / numbered("state", s.frame, "json"), std::as_bytes(std::span(text.data(), text.size())));
 }
 
+bool has_state(const std::filesystem::path& dir, int frame, std::uint64_t key)
+{
+    std::ifstream in(dir / numbered("state", frame, "json"), std::ios::binary);
+    if (!in) return false;
+    try {
+        const json j = json::parse(std::string(std::istreambuf_iterator<char>(in), {}));
+        return j.at("key").get<std::string>() == std::to_string(key) && j.at("frame").get<int>() == frame;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 std::optional<FrameState> load_state(const std::filesystem::path& dir, int frame, std::uint64_t key, int label_count,
                                      std::string* problem)
 {

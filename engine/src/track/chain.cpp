@@ -44,6 +44,32 @@ const FrameState& Chain::state(int k, const ImageF* grey, const Progress& progre
     return *states_[static_cast<std::size_t>(k - 1)];
 }
 
+bool Chain::in_cache(int k) const
+{
+    const auto f = static_cast<std::size_t>(k - 1);
+    return k >= 1 && !cache_dir_.empty() && f < keys_.size() && has_state(cache_dir_, k, keys_[f]);
+}
+
+const FrameState* Chain::cached(int k, const ImageF& grey, std::string* problem)
+{
+    if (k < 1 || k > frame_count())
+        throw InvalidArgument("frame " + std::to_string(k) + " is not one of the scene's frames 1-" +
+                              std::to_string(frame_count()));
+    const auto f = static_cast<std::size_t>(k - 1);
+    if (states_[f]) return &*states_[f];
+    if (cache_dir_.empty() || f >= keys_.size()) return nullptr;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<FrameState> state = load_state(cache_dir_, k, keys_[f], static_cast<int>(scene_.labels.size()), problem);
+    if (!state || state->labels.width() != grey.width() || state->labels.height() != grey.height()) return nullptr;
+    state->grey = grey;
+    states_[f] = std::move(state);
+    ChainTimes t;
+    t.cached = true;
+    t.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    times_[f] = t;
+    return &*states_[f];
+}
+
 void Chain::compute(int k, const ImageF* grey, const Progress& progress)
 {
     using Clock = std::chrono::steady_clock;

@@ -34,6 +34,9 @@ std::vector<std::uint64_t> chain_keys(const std::filesystem::path& scene_file, c
                                       int last_frame, std::string_view options);
 
 void save_state(const std::filesystem::path& dir, const FrameState& state, std::uint64_t key);
+// Whether `dir` holds an entry of this key for `frame` (its manifest only: the images are checked when
+// the state is loaded).
+bool has_state(const std::filesystem::path& dir, int frame, std::uint64_t key);
 // The cached state of `frame` (grey left empty) when present, of this key and valid; else nullopt, and
 // where an entry of this key was there but invalid, `problem` (if given) says which file and why.
 std::optional<FrameState> load_state(const std::filesystem::path& dir, int frame, std::uint64_t key, int label_count,

@@ -49,6 +49,12 @@ public:
     // luminance when the caller has decoded it (else the chain reads the frame); `progress` is told
     // each stage it starts ("paint" for frame 1, "registration" for later frames).
     const FrameState& state(int k, const ImageF* grey = nullptr, const Progress& progress = {});
+    // Frame k's state from the cache alone (use_cache first), computing nothing: the farm's render stage,
+    // which must not redo the chain. `grey`: frame k's luminance. Null when the cache holds no valid
+    // entry of this key for k; `problem` (if given) then says why when an entry was there but invalid.
+    const FrameState* cached(int k, const ImageF& grey, std::string* problem = nullptr);
+    // Whether the cache has an entry of this key for frame k (its manifest; nothing is loaded).
+    bool in_cache(int k) const;
     // Of the last computation of frame k (zeros before the first).
     const ChainTimes& times(int k) const { return times_.at(static_cast<std::size_t>(k - 1)); }
 
