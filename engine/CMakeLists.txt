@@ -8,6 +8,7 @@
 add_library(celkit_core STATIC
   src/core/image_io.cpp
   src/core/color_space.cpp
+  src/core/hash.cpp
   src/core/png_io.cpp
   src/core/exr_io.cpp
   src/core/pfm_io.cpp
@@ -83,6 +84,7 @@ add_library(celkit_segment STATIC
   src/segment/select.cpp
   src/segment/cut.cpp
   src/segment/extract.cpp
+  src/segment/cache.cpp
 )
 add_library(celkit_vector STATIC
   src/vector/faces.cpp
@@ -129,7 +131,7 @@ target_link_libraries(celkit_compose PUBLIC celkit_vector PRIVATE nlohmann_json:
 target_link_libraries(celkit_track PUBLIC celkit_paint celkit_render PRIVATE ${CELKIT_SPIRV} Eigen3::Eigen
                       nlohmann_json::nlohmann_json)
 # The animation cache's key covers the version (track/cache.cpp).
-set_source_files_properties(src/track/cache.cpp PROPERTIES COMPILE_DEFINITIONS "CELKIT_VERSION_TEXT=\"${PROJECT_VERSION}\"")
+set_source_files_properties(src/track/cache.cpp src/segment/cache.cpp PROPERTIES COMPILE_DEFINITIONS "CELKIT_VERSION_TEXT=\"${PROJECT_VERSION}\"")
 
 add_library(celkit INTERFACE)
 target_link_libraries(celkit INTERFACE celkit_compose celkit_track)

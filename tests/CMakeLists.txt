@@ -5,6 +5,7 @@ add_executable(celkit_tests
   test_main.cpp
   test_image_io.cpp
   test_color_space.cpp
+  test_segment_cache.cpp
   test_image_io_errors.cpp
   test_scene.cpp
   test_scene_limits.cpp

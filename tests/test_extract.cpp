@@ -404,6 +404,16 @@ TEST(ExtractCli, WritesTheFragmentAndItsRegionMap)
     for (std::size_t p = 0; p < map.plane_size(); ++p)
         ASSERT_EQ(std::lround(regions.pixels.data()[p] * 65535.0f), map.data()[p]);
     EXPECT_NE(read_text(dir / "log.txt").find("1 of"), std::string::npos);
+    // With --cache, twice: the same bytes, the second from the cache (it says so).
+    for (const char* run : {"first", "second"}) {
+        const std::string cached = std::string(CELKIT_CLI_PATH) + " extract --backend cpu " + (dir / "in.png").string() +
+                                   " --select " + (dir / "sel.json").string() + " -o " + (dir / run).string() +
+                                   ".png --cache " + (dir / "cache").string() + " > " + (dir / "log.txt").string() + " 2>&1";
+        ASSERT_EQ(std::system(cached.c_str()), 0) << read_text(dir / "log.txt");
+        EXPECT_EQ(read_text(dir / "log.txt").find("from the cache") != std::string::npos, std::string(run) == "second")
+            << run << ": " << read_text(dir / "log.txt");
+        EXPECT_EQ(read_text(dir / (std::string(run) + ".png")), read_text(dir / "ball.png")) << run;
+    }
     fs::remove_all(dir);
 }
 

@@ -37,6 +37,7 @@ int run_compose(const ComposeOptions& o)
     const auto start = std::chrono::steady_clock::now();
     compose::ComposeParams params = o.params;
     params.svg = !o.svg.empty();
+    params.segment_cache = o.segmentation.cache;
     compose::ComposeResult r;
     ProgressLine progress("celkit compose");
     try {
@@ -45,12 +46,16 @@ int run_compose(const ComposeOptions& o)
         throw InvalidArgument(o.composition + ": " + e.what());
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    progress.clear();
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "celkit compose: warning: %s\n", w.c_str());
     io::write_png(output, r.image, 8);
     if (!o.svg.empty()) io::write_file_atomic(svg, std::as_bytes(std::span(r.svg.data(), r.svg.size())));
     outputs.commit();
     progress.clear();
-    std::printf("%s: %zu fragments from %zu sources on a %dx%d canvas, composed on %s in %.1f ms\n",
-                o.composition.c_str(), r.fragments.size(), r.sources.size(), c.width, c.height,
+    const std::string cached =
+        o.segmentation.cache.empty() ? "" : ", " + std::to_string(r.sources_cached) + " segmentation(s) from the cache";
+    std::printf("%s: %zu fragments from %zu sources on a %dx%d canvas%s, composed on %s in %.1f ms\n",
+                o.composition.c_str(), r.fragments.size(), r.sources.size(), c.width, c.height, cached.c_str(),
                 use.decision.summary().c_str(), ms);
     return 0;
 }

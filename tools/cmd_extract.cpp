@@ -77,9 +77,10 @@ int run_extract(const ExtractOptions& o)
     progress.clear();
     std::printf(
         "%s: %zu of %zu regions selected (%s), outline %.2f px thick, fragment %dx%d at (%d, %d), "
-        "extracted on %s in %.1f ms\n",
+        "extracted on %s in %.1f ms%s\n",
         o.input.c_str(), f.regions.size(), s.regions.size(), list.c_str(), f.outline_thickness, x1 - x0 + 1,
-        y1 - y0 + 1, x0, y0, use.decision.summary().c_str(), ms);
+        y1 - y0 + 1, x0, y0, use.decision.summary().c_str(), ms,
+        o.segmentation.from_cache ? " (segmentation from the cache)" : "");
     return 0;
 }
 

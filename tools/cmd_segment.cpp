@@ -62,8 +62,9 @@ int run_segment(const SegmentOptions& o)
     int fg = 0;
     for (const auto& r : s.regions) fg += r.region_class == segment::RegionClass::foreground;
     progress.clear();
-    std::printf("%s: %dx%d, sigma %.2f, %zu regions (%d foreground, %zu colours), segmented on %s in %.1f ms\n",
-                o.input.c_str(), w, h, s.sigma, s.regions.size(), fg, s.palette.size(), use.decision.summary().c_str(),
+    std::printf("%s: %dx%d, sigma %.2f, %zu regions (%d foreground, %zu colours), %s %s in %.1f ms\n",
+                o.input.c_str(), w, h, s.sigma, s.regions.size(), fg, s.palette.size(),
+                o.segmentation.from_cache ? "from the segmentation cache, on" : "segmented on", use.decision.summary().c_str(),
                 ms);
     return 0;
 }

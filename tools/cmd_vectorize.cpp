@@ -72,9 +72,10 @@ int run_vectorize(const VectorizeOptions& o)
     const vector::VectorCounts n = vector::count(v);
     progress.clear();
     std::printf(
-        "%s: %dx%d, %ld paths, %ld Bezier segments, tolerance %.4g px; segmented on %s in %.1f ms, "
+        "%s: %dx%d, %ld paths, %ld Bezier segments, tolerance %.4g px; %s %s in %.1f ms, "
         "vectorized in %.1f ms\n",
-        o.output.c_str(), v.width, v.height, n.paths, n.segments, o.tolerance, use.decision.summary().c_str(),
+        o.output.c_str(), v.width, v.height, n.paths, n.segments, o.tolerance,
+        o.segmentation.from_cache ? "segmentation from the cache, on" : "segmented on", use.decision.summary().c_str(),
         segment_ms, vector_ms);
     if (o.stats) {
         long layers[3] = {0, 0, 0};

@@ -79,9 +79,12 @@ struct SegmentChoice {
     float bandwidth = 8.0f;
     float background_area = 0.25f;
     std::vector<int> foreground, background;
+    std::string cache;               // --cache DIR: segment/cache.hpp
+    mutable bool from_cache = false;  // the last run() took its segmentation from the cache
     void add_options(CLI::App& command, bool offer_supersample);
     segment::SegmentParams params() const;
-    // Segments `image`; engine argument errors are prefixed with `input` (the file name).
+    // Segments `image` (read from `input`), or takes it from --cache; engine argument errors are
+    // prefixed with `input` (the file name).
     segment::Segmentation run(const ImageF& image, const std::string& input, const ops::Exec& exec,
                               const segment::Progress& progress = {}) const;
 };

@@ -1,9 +1,11 @@
 // Segmentation options shared by the subcommands (see commands.hpp).
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "celkit/core/error.hpp"
+#include "celkit/segment/cache.hpp"
 #include "commands.hpp"
 
 namespace celkit::cli {
@@ -24,6 +26,9 @@ void SegmentChoice::add_options(CLI::App& command, bool offer_supersample)
         ->capture_default_str();
     command.add_option("--foreground", foreground, "region ids forced to foreground")->delimiter(',');
     command.add_option("--background", background, "region ids forced to background")->delimiter(',');
+    command.add_option("--cache", cache,
+                       "keep segmentations in DIR, keyed by the image's bytes and these options: the next command on "
+                       "the same image skips segmenting (safe to share between processes, to delete any time)");
 }
 
 segment::SegmentParams SegmentChoice::params() const
@@ -45,7 +50,9 @@ segment::Segmentation SegmentChoice::run(const ImageF& image, const std::string&
                                          const segment::Progress& progress) const
 {
     try {
-        return segment::segment(image, params(), exec, progress);
+        if (cache.empty()) return segment::segment(image, params(), exec, progress);
+        return segment::cached_segment(cache, input, image, params(), exec, progress, &from_cache,
+                                       [](const std::string& warning) { std::fprintf(stderr, "celkit: warning: %s\n", warning.c_str()); });
     } catch (const InvalidArgument& e) {
         throw InvalidArgument(input + ": " + e.what());
     }

@@ -13,6 +13,7 @@
 #include "celkit/core/pixel_budget.hpp"
 #include "celkit/gpu/gpu_image.hpp"
 #include "celkit/gpu/recorder.hpp"
+#include "celkit/segment/cache.hpp"
 #include "celkit/segment/cut.hpp"
 #include "celkit/segment/extract.hpp"
 #include "celkit/vector/svg.hpp"
@@ -187,21 +188,6 @@ struct Source {
     std::array<float, 3> outline_colour{};  // with ComposeParams::svg: once per source, not per fragment
 };
 
-// The fragment's dense image cropped to its bounds (input-pixel aligned), premultiplied.
-ImageF premultiplied_crop(const ImageF& dense, int ss, const std::array<float, 4>& b)
-{
-    const int x0 = static_cast<int>(b[0]) * ss, y0 = static_cast<int>(b[1]) * ss;
-    const int w = (static_cast<int>(b[2]) - static_cast<int>(b[0])) * ss, h = (static_cast<int>(b[3]) - static_cast<int>(b[1])) * ss;
-    ImageF out(w, h, 4);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float a = dense.at(x0 + x, y0 + y, 3);
-            for (int c = 0; c < 3; ++c) out.at(x, y, c) = dense.at(x0 + x, y0 + y, c) * a;
-            out.at(x, y, 3) = a;
-        }
-    return out;
-}
-
 // A fragment's curves on the canvas: every control point through the forward map; pieces are halved
 // first under a non-affine warp so the cubic follows the bend.
 void warp_vectors(vector::VectorImage& v, const ops::InverseWarp& warp, const ops::MorphParams& params, int width,
@@ -270,9 +256,16 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
         if (added) {
             try {
                 const std::string name = spec.source.filename().string();
-                src.seg = segment::segment(src.image, segment_params, exec, [&](std::string_view stage) {
-                    starting(name + ": " + std::string(stage));
-                });
+                const segment::Progress stages = [&](std::string_view stage) { starting(name + ": " + std::string(stage)); };
+                if (params.segment_cache.empty()) {
+                    src.seg = segment::segment(src.image, segment_params, exec, stages);
+                } else {
+                    bool hit = false;
+                    src.seg = segment::cached_segment(params.segment_cache, spec.source, src.image, segment_params, exec,
+                                                      stages, &hit,
+                                                      [&](const std::string& w) { result.warnings.push_back(w); });
+                    result.sources_cached += hit;
+                }
             } catch (const InvalidArgument& e) {
                 throw InvalidArgument(spec.source.string() + ": " + e.what());
             }
@@ -321,7 +314,9 @@ ComposeResult render_composition(const Composition& c, const segment::SegmentPar
             } else {
                 local.affine[2] -= placed.bounds[0], local.affine[5] -= placed.bounds[1];
             }
-            const ImageF crop = premultiplied_crop(segment::fragment_image(src.image, seg, f, ss), ss, placed.bounds);
+            const auto& b = placed.bounds;
+            const ImageF crop = segment::dense_fragment_crop(src.image, seg, f, static_cast<int>(b[0]), static_cast<int>(b[1]),
+                                                             static_cast<int>(b[2]), static_cast<int>(b[3]));
             if (rec) {
                 auto& image = rec->transient<gpu::GpuImage>(*exec.context, crop.width(), crop.height(), 4);
                 gpu::upload(*rec, image, crop);

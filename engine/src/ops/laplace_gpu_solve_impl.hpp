@@ -12,6 +12,7 @@
 #include <cstring>
 #include <string>
 
+#include "celkit/core/hash.hpp"
 #include "celkit/gpu/context.hpp"
 #include "laplace_kernels.hpp"
 
@@ -29,19 +30,6 @@ class GpuSolve::Impl {
     static constexpr double kInnerMargin = 0.9;  // inner target below the requested tolerance: the true
                                                  // residual is a little above the recursively updated one
 
-    // 64-bit hash of the bytes of an operator (kinds and weights), to find a cached hierarchy.
-    static std::uint64_t hash_bytes(std::uint64_t h, std::span<const std::byte> bytes)
-    {
-        std::size_t i = 0;
-        for (; i + 8 <= bytes.size(); i += 8) {
-            std::uint64_t v;
-            std::memcpy(&v, bytes.data() + i, 8);
-            h = (h ^ v) * 0x100000001b3ull;
-            h ^= h >> 29;
-        }
-        for (; i < bytes.size(); ++i) h = (h ^ std::to_integer<std::uint64_t>(bytes[i])) * 0x100000001b3ull;
-        return h;
-    }
 
 public:
     Impl(gpu::Recorder& rec, const Level0Source& source, const LaplaceParams& params, Box box,
@@ -133,7 +121,7 @@ private:
     // The cache's level 0 for this problem: the same operator reuses the packed words and the hierarchy.
     void prepare()
     {
-        std::uint64_t key = 0xcbf29ce484222325ull;
+        std::uint64_t key = kFnvOffset;
         const std::int32_t shape[8] = {box_.x0,
                                        box_.y0,
                                        box_.width,
@@ -142,12 +130,12 @@ private:
                                        in_.width,
                                        static_cast<std::int32_t>(params_.method),
                                        0};
-        key = hash_bytes(key, std::as_bytes(std::span<const std::int32_t>(shape)));
-        if (in_.host) key = hash_bytes(key, std::as_bytes(in_.host->kind.data()));
+        key = hash_words(std::as_bytes(std::span<const std::int32_t>(shape)), key);
+        if (in_.host) key = hash_words(std::as_bytes(in_.host->kind.data()), key);
         if (in_.weights || !in_.host)
-            key = in_.key ? hash_bytes(key, std::as_bytes(std::span<const std::uint64_t>(&in_.key, 1))) : 0;
+            key = in_.key ? hash_words(std::as_bytes(std::span<const std::uint64_t>(&in_.key, 1)), key) : 0;
         else
-            key = hash_bytes(key, std::as_bytes(in_.host->weights.data()));
+            key = hash_words(std::as_bytes(in_.host->weights.data()), key);
         const bool layout_ok = c_.grid.width == grid_.width && c_.grid.height == grid_.height &&
                                c_.channels == channels_ && c_.method == params_.method && (!mixed_ || c_.mixed);
         if (!layout_ok) {

@@ -121,10 +121,11 @@ ImageF fragment_image(const ImageF& image, const Segmentation& s, const Fragment
         throw InvalidArgument("fragment image: the image is " + std::to_string(image.width()) + "x" +
                               std::to_string(image.height()) + ", the segmentation " + std::to_string(s.labels.width()) +
                               "x" + std::to_string(s.labels.height()));
-    const ImageF rgb = rgb_over_white(image);
     const int ss = s.supersample;
     const int w = image.width(), h = image.height();
-    if (scale == 1) {
+    if (scale != 1) return dense_fragment_crop(image, s, f, 0, 0, w, h);
+    const ImageF rgb = rgb_over_white(image);
+    {
         ImageF out(w, h, 4);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
@@ -137,15 +138,25 @@ ImageF fragment_image(const ImageF& image, const Segmentation& s, const Fragment
             }
         return out;
     }
+}
+
+ImageF dense_fragment_crop(const ImageF& image, const Segmentation& s, const Fragment& f, int bx0, int by0, int bx1, int by1)
+{
+    check_scale(s, f, s.supersample);
+    const int w = image.width(), h = image.height();
+    if (w != s.labels.width() || h != s.labels.height() || bx0 < 0 || by0 < 0 || bx1 > w || by1 > h || bx0 >= bx1 || by0 >= by1)
+        throw InvalidArgument("dense_fragment_crop: the box or the image does not fit the segmentation");
+    const ImageF rgb = rgb_over_white(image);
+    const int ss = s.supersample;
     // Bilinear: dense pixel centre (X + 0.5) / ss - 0.5 in input pixel-centre coordinates, clamped at the
     // border (as the 4x LoG's upsampling).
-    const int dw = w * ss, dh = h * ss;
-    ImageF out(dw, dh, 4);
-    for (int y = 0; y < dh; ++y) {
+    const int ox = bx0 * ss, oy = by0 * ss;
+    ImageF out((bx1 - bx0) * ss, (by1 - by0) * ss, 4);
+    for (int y = oy; y < by1 * ss; ++y) {
         const float fy = std::clamp((static_cast<float>(y) + 0.5f) / float(ss) - 0.5f, 0.0f, float(h - 1));
         const int y0 = std::min(static_cast<int>(fy), h - 1), y1 = std::min(y0 + 1, h - 1);
         const float ty = fy - static_cast<float>(y0);
-        for (int x = 0; x < dw; ++x) {
+        for (int x = ox; x < bx1 * ss; ++x) {
             if (!f.dense_mask.at(x, y)) continue;
             const float fx = std::clamp((static_cast<float>(x) + 0.5f) / float(ss) - 0.5f, 0.0f, float(w - 1));
             const int x0 = std::min(static_cast<int>(fx), w - 1), x1 = std::min(x0 + 1, w - 1);
@@ -153,9 +164,9 @@ ImageF fragment_image(const ImageF& image, const Segmentation& s, const Fragment
             for (int k = 0; k < 3; ++k) {
                 const float top = rgb.at(x0, y0, k) * (1 - tx) + rgb.at(x1, y0, k) * tx;
                 const float bottom = rgb.at(x0, y1, k) * (1 - tx) + rgb.at(x1, y1, k) * tx;
-                out.at(x, y, k) = top * (1 - ty) + bottom * ty;
+                out.at(x - ox, y - oy, k) = top * (1 - ty) + bottom * ty;
             }
-            out.at(x, y, 3) = 1.0f;
+            out.at(x - ox, y - oy, 3) = 1.0f;
         }
     }
     return out;

@@ -9,6 +9,7 @@
 #include <iterator>
 #include <limits>
 
+#include "celkit/core/hash.hpp"
 #include "celkit/core/image_io.hpp"
 
 namespace celkit::track {
@@ -17,7 +18,7 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr std::uint64_t kFileSeed = 1469598103934665603ull;  // FNV-1a offset basis
+constexpr std::uint64_t kFileSeed = kFnvOffset;
 
 std::string numbered(const char* stem, int frame, const char* ext)
 {
@@ -35,36 +36,11 @@ ScenePoint point(const json& j)
 
 }  // namespace
 
-std::uint64_t hash_file(const std::filesystem::path& file, std::uint64_t seed)
-{
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw IoError(file.string() + ": cannot be read");
-    std::uint64_t h = seed;
-    char buffer[1 << 16];
-    while (in) {
-        in.read(buffer, sizeof buffer);
-        for (std::streamsize i = 0; i < in.gcount(); ++i) {
-            h ^= static_cast<unsigned char>(buffer[i]);
-            h *= 1099511628211ull;
-        }
-    }
-    return h;
-}
-
-std::uint64_t hash_bytes(std::string_view bytes, std::uint64_t h)
-{
-    for (const char c : bytes) {
-        h ^= static_cast<unsigned char>(c);
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
 std::vector<std::uint64_t> chain_keys(const std::filesystem::path& scene_file, const std::vector<std::filesystem::path>& frames,
                                       int last_frame, std::string_view options)
 {
     // The format and celkit's version, then the options, the scene's bytes and each frame's bytes.
-    std::uint64_t h = hash_bytes("celkit-cache-2 " CELKIT_VERSION_TEXT, 1469598103934665603ull);
+    std::uint64_t h = hash_bytes("celkit-cache-2 " CELKIT_VERSION_TEXT);
     h = hash_bytes(options, hash_bytes("\n", h));
     h = hash_file(scene_file, hash_bytes("\n", h));
     std::vector<std::uint64_t> keys;

@@ -78,6 +78,8 @@ struct ComposeParams {
     // forward map (ops/morph.hpp; curves split in halves first where the warp is not affine).
     bool svg = false;
     vector::FitParams fit;
+    // Non-empty: the sources' segmentations are kept in this directory (segment/cache.hpp).
+    std::filesystem::path segment_cache;
 };
 
 // What became of each fragment.
@@ -93,6 +95,8 @@ struct ComposeResult {
     ImageF alpha;  // 1 channel: coverage by the fragments (0 where only the background shows)
     std::vector<PlacedFragment> fragments;
     std::vector<std::filesystem::path> sources;  // distinct sources, in first use
+    int sources_cached = 0;                      // of them, segmentations taken from segment_cache
+    std::vector<std::string> warnings;           // segment_cache entries found invalid (and redone)
     std::string svg;                             // with ComposeParams::svg: SVG 1.1 of the drawing
 };
 

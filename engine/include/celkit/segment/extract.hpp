@@ -41,6 +41,10 @@ Fragment extract_fragment(const Segmentation& s, const std::vector<int>& regions
 // dense sub-pixels in the fragment (anti-aliased edges). scale = s.supersample: the dense grid, colours
 // bilinearly upsampled, alpha 0 or 1. `image` is the segmented image (1-4 channels).
 ImageF fragment_image(const ImageF& image, const Segmentation& s, const Fragment& f, int scale);
+// The dense form (scale = s.supersample) of the input-pixel box [x0, x1) x [y0, y1) only: equal to that
+// crop of fragment_image(..., s.supersample) (premultiplied too, its alpha being 0 or 1), without the
+// whole dense image (compose draws a fragment from its bounds).
+ImageF dense_fragment_crop(const ImageF& image, const Segmentation& s, const Fragment& f, int x0, int y0, int x1, int y1);
 
 // The fragment's region map at scale 1 or s.supersample: the region id of each fragment pixel,
 // fragment_outline_id on its outline pixels, 0 outside (at scale 1 a pixel is in the fragment when at

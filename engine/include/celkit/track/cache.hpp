@@ -22,12 +22,6 @@
 
 namespace celkit::track {
 
-// FNV-1a 64 over a file's bytes, continuing from `seed` (IoError if it cannot be read).
-std::uint64_t hash_file(const std::filesystem::path& file, std::uint64_t seed);
-
-// FNV-1a 64 over bytes, continuing from `h`.
-std::uint64_t hash_bytes(std::string_view bytes, std::uint64_t h);
-
 // Key of frame k (keys[k - 1]): chain of the format and version, `options` (every option that changes
 // the chain's result, as text), the scene file and frames 1..k.
 std::vector<std::uint64_t> chain_keys(const std::filesystem::path& scene_file, const std::vector<std::filesystem::path>& frames,
