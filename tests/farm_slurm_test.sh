@@ -3,7 +3,8 @@
 # (tools/slurm_local.sh: munged, slurmctld and slurmd on localhost), the 12-frame sample rendered by
 # `celkit farm slurm --chunk 4 --submit` (one chain job, an array of 3 render tasks after it, the
 # manifest job after them), every frame byte-equal to `celkit render --frames 1-12` in one go, the
-# manifest's checksums equal to sha256sum's, one log per task, the job names in squeue, and one chunk
+# manifest's checksums equal to sha256sum's, one log per task, the job names in squeue and in the
+# cluster's job-completion log, and one chunk
 # run again alone. A daemon that cannot start fails the test, saying why; the daemons stop at the end.
 # Usage: farm_slurm_test.sh CELKIT ASSETS_DIR SOURCE_DIR
 set -uo pipefail
@@ -47,6 +48,14 @@ check "squeue names the stages" grep -q "^celkit-chain-character$" names.txt
 check "squeue names the render array" grep -q "^celkit-render-character$" names.txt
 check "squeue names the manifest job" grep -q "^celkit-manifest-character$" names.txt
 check "the jobs finish" wait_for_queue 600
+# The cluster's record of finished jobs (jobcomp/filetxt: what sacct reads from a database elsewhere).
+jobcomp_names() {
+  local name
+  for name in celkit-chain-character celkit-render-character celkit-manifest-character; do
+    grep -q " Name=$name JobState=COMPLETED" "$work/cluster/jobcomp.log" || { echo "no completed $name in jobcomp.log"; return 1; }
+  done
+}
+check "the job-completion log names the finished stages" jobcomp_names
 frames_equal() {
   local k
   for k in $(seq -f %03g 1 12); do
