@@ -11,10 +11,12 @@
 #include "celkit/core/pixel_budget.hpp"
 #include "celkit/gpu/check.hpp"
 #include "commands.hpp"
+#include "heap_tuning.hpp"
 #include "progress.hpp"
 
 int main(int argc, char** argv)
 {
+    celkit::cli::tune_heap_for_images();
     CLI::App app{"celkit - texturing, shading and re-composition of hand-drawn cartoons (Vulkan compute)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "celkit " CELKIT_VERSION_TEXT);

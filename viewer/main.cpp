@@ -10,10 +10,12 @@
 
 #include "app.hpp"
 #include "bundled.hpp"
+#include "heap_tuning.hpp"
 #include "celkit/core/error.hpp"
 
 int main(int argc, char** argv)
 {
+    celkit::cli::tune_heap_for_images();
     namespace fs = std::filesystem;
     using celkit::viewer::AppOptions;
     CLI::App app{"celkit-viewer - live preview and editing of a celkit scene's shaded, textured animation\n"
