@@ -4,7 +4,7 @@ add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_d
   bench_animation.cpp cmd_segment.cpp bench_segment.cpp
   segment_choice.cpp cmd_extract.cpp cmd_compose.cpp
   cmd_vectorize.cpp bench_vectorize.cpp bench_model.cpp progress.cpp
-  frame_range.cpp frame_records.cpp cmd_chain.cpp cmd_farm.cpp farm_slurm.cpp)
+  chain_choice.cpp frame_range.cpp frame_records.cpp cmd_chain.cpp cmd_farm.cpp farm_slurm.cpp)
 set_target_properties(celkit_cli PROPERTIES OUTPUT_NAME celkit)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the farm manifest
 target_link_libraries(celkit_cli PRIVATE celkit celkit_shaders CLI11::CLI11 OpenSSL::Crypto)

@@ -25,7 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ChainOptions {
-    std::string scene, cache, frames, extrapolation = "harmonic";
+    std::string scene, cache, frames;
+    ChainChoice chain;
     BackendChoice backend;
 };
 
@@ -45,12 +46,9 @@ int run_chain(ChainOptions o)
     }
     std::unique_ptr<gpu::Context> context;
     const BackendUse use = o.backend.resolve("render", context);
-    track::SequenceParams sp;
-    sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
-    track::Chain chain(scene, sp, use.exec);
+    track::Chain chain(scene, o.chain.params(), use.exec);
     fs::create_directories(o.cache);
-    // The same options text as `celkit render --cache`, so either command's entries serve the other.
-    chain.use_cache(o.cache, o.scene, "extrapolation=" + o.extrapolation, last);
+    chain.use_cache(o.cache, o.scene, o.chain.cache_options(), last);
     ProgressLine line("celkit chain");
     const auto start = Clock::now();
     int loaded = 0, computed = 0;
@@ -97,9 +95,7 @@ Command add_chain_command(CLI::App& app)
     cmd->add_option("scene", o->scene, "scene file (.json); default: the bundled sample");
     cmd->add_option("--frames", o->frames, "frames A-B (or K): the chain runs from frame 1 to B; default all");
     cmd->add_option("--cache", o->cache, "the cache directory the render stage reads (created if missing)")->required();
-    cmd->add_option("--extrapolation", o->extrapolation, "texture coordinates where nothing was carried: harmonic or thin-plate")
-        ->check(CLI::IsMember({"harmonic", "thin-plate"}))
-        ->capture_default_str();
+    o->chain.add_option(*cmd);
     o->backend.add_option(*cmd);
     cmd->footer(
         "Registers every frame to the one before as rigidly as possible, carries the scribbles, depth arrows\n"

@@ -35,7 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SlurmOptions {
-    std::string scene, frames, output, cache, dir = "celkit-farm", partition, backend = "auto", extrapolation = "harmonic", name;
+    std::string scene, frames, output, cache, dir = "celkit-farm", partition, backend = "auto", name;
+    ChainChoice chain;
     int chunk = 10, gpus_per_task = 0, max_parallel = 0;
     bool submit = false;
 };
@@ -85,7 +86,7 @@ int run_slurm(const SlurmOptions& o)
         throw InvalidArgument("--name '" + p.name + "': the job names' suffix needs a word without spaces or quotes");
     p.first = first, p.last = last, p.chunk = o.chunk;
     p.partition = o.partition, p.gpus_per_task = o.gpus_per_task, p.max_parallel = o.max_parallel;
-    p.backend = o.backend, p.extrapolation = o.extrapolation;
+    p.backend = o.backend, p.extrapolation = o.chain.extrapolation;
     if (fs::exists(p.job_dir) && !fs::is_directory(p.job_dir)) throw IoError(o.dir + ": --dir needs a directory");
     fs::create_directories(fs::path(p.job_dir) / "logs");
     fs::create_directories(fs::path(p.job_dir) / "records");
@@ -198,9 +199,7 @@ Command add_farm_command(CLI::App& app)
     slurm->add_option("--backend", s->backend, "the stages' --backend: auto, cpu or gpu")
         ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
         ->capture_default_str();
-    slurm->add_option("--extrapolation", s->extrapolation, "the chain's texture-coordinate extrapolation: harmonic or thin-plate")
-        ->check(CLI::IsMember({"harmonic", "thin-plate"}))
-        ->capture_default_str();
+    s->chain.add_option(*slurm);
     slurm->add_flag("--submit", s->submit, "submit the jobs now (sbatch must be on PATH)");
     slurm->footer(
         "Writes chain.sbatch (celkit chain: the animation chain into --cache), render.sbatch (a job array:\n"

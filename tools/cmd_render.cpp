@@ -31,7 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-    std::string scene, output = "celkit-render.png", passes, cache, frames, extrapolation = "harmonic", record;
+    std::string scene, output = "celkit-render.png", passes, cache, frames, record;
+    ChainChoice chain;
     int frame = 0;
     bool stats = false, from_cache = false;
     BackendChoice backend;
@@ -149,8 +150,6 @@ int run_render(RenderOptions o)
     std::unique_ptr<gpu::Context> context;
     const BackendUse use = o.backend.resolve("render", context);
     const ops::Exec& exec = use.exec;
-    track::SequenceParams sp;
-    sp.extrapolation = o.extrapolation == "thin-plate" ? track::Extrapolation::thin_plate : track::Extrapolation::harmonic;
     const bool tty = ProgressLine::enabled();  // a terminal, and no --quiet
     const std::string device = use.decision.summary();
     const auto start = Clock::now();
@@ -168,9 +167,9 @@ int run_render(RenderOptions o)
 
     render::FrameRenderer renderer(scene.labels, std::move(assets), exec);
     const render::RenderSettings settings = render::RenderSettings::of(scene);
-    track::Chain chain(scene, sp, exec);
+    track::Chain chain(scene, o.chain.params(), exec);
     if (!o.cache.empty())
-        chain.use_cache(o.cache, o.scene, "extrapolation=" + o.extrapolation, last, [&](const std::string& warning) {
+        chain.use_cache(o.cache, o.scene, o.chain.cache_options(), last, [&](const std::string& warning) {
             std::fprintf(stderr, "%scelkit render: warning: %s\n", tty ? "\r" : "", warning.c_str());
         });
     if (o.from_cache) {  // the farm's render stage: every state must be there before any work
@@ -279,9 +278,7 @@ Command add_render_command(CLI::App& app)
     cmd->add_option("--frame", o->frame, "one frame, from 1 (default 1)")->check(CLI::Range(1, 1000000000));
     cmd->add_option("--frames", o->frames, "frames A-B (or K); with a %03d pattern in -o the default is all");
     cmd->add_option("--cache", o->cache, "keep the animation chain (registration, carried scribbles and coordinates) here");
-    cmd->add_option("--extrapolation", o->extrapolation, "texture coordinates where nothing was carried: harmonic or thin-plate")
-        ->check(CLI::IsMember({"harmonic", "thin-plate"}))
-        ->capture_default_str();
+    o->chain.add_option(*cmd);
     cmd->add_option("--passes", o->passes,
                     "also write the passes: DIR gets labels.png, depth.exr, normals.exr, uv.exr, shading.exr, ao.exr, "
                     "color.png; a name ending in .exr (with %03d for several frames) gets them all as the layers of "

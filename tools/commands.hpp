@@ -13,6 +13,7 @@
 #include "celkit/gpu/context.hpp"
 #include "celkit/ops/backend.hpp"
 #include "celkit/segment/segment.hpp"
+#include "celkit/track/sequence.hpp"
 
 #include "backend_policy.hpp"
 
@@ -87,6 +88,16 @@ struct SegmentChoice {
     // prefixed with `input` (the file name).
     segment::Segmentation run(const ImageF& image, const std::string& input, const ops::Exec& exec,
                               const segment::Progress& progress = {}) const;
+};
+
+// The animation chain's options shared by render, chain and farm slurm (chain_choice.cpp): --extrapolation.
+struct ChainChoice {
+    std::string extrapolation = "harmonic";
+    void add_option(CLI::App& command);
+    track::SequenceParams params() const;
+    // The options text that keys the chain cache (track::Chain::use_cache): one spelling, so the entries
+    // `celkit chain` writes serve `celkit render` and the other way round.
+    std::string cache_options() const { return "extrapolation=" + extrapolation; }
 };
 
 // Refuses an output path whose extension is not `ext` (".png"), naming the option.
