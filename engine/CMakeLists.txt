@@ -13,6 +13,7 @@ add_library(celkit_core STATIC
   src/core/exr_io.cpp
   src/core/pfm_io.cpp
   src/core/json_read.cpp
+  src/core/json_write.cpp
   src/core/scene.cpp
   src/core/scene_write.cpp
   src/core/output_group.cpp
@@ -98,6 +99,8 @@ add_library(celkit_vector STATIC
 add_library(celkit_compose STATIC
   src/compose/scribbles.cpp
   src/compose/composition.cpp
+  src/compose/composition_write.cpp
+  src/compose/composer.cpp
 )
 add_library(celkit_track STATIC
   src/track/lattice.cpp

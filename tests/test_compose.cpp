@@ -14,6 +14,7 @@
 #include <numbers>
 #include <string>
 
+#include "celkit/compose/composer.hpp"
 #include "celkit/compose/composition.hpp"
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
@@ -351,6 +352,92 @@ TEST(CompositionFile, ParsesTheDocumentedExample)
     EXPECT_EQ(c.fragments[1].mode, Mode::rigid);
     EXPECT_EQ(c.fragments[1].transform.rotate, 15.0f);
     EXPECT_TRUE(c.fragments[1].transform.mirror);
+}
+
+// Every field of the specs the parser fills, for the writer's round trip.
+void expect_same_specs(const Composition& a, const Composition& b)
+{
+    EXPECT_EQ(a.width, b.width);
+    EXPECT_EQ(a.height, b.height);
+    EXPECT_EQ(a.background, b.background);
+    ASSERT_EQ(a.fragments.size(), b.fragments.size());
+    for (std::size_t i = 0; i < a.fragments.size(); ++i) {
+        SCOPED_TRACE("fragment " + std::to_string(i));
+        const FragmentSpec &f = a.fragments[i], &g = b.fragments[i];
+        EXPECT_EQ(f.source_name, g.source_name);
+        EXPECT_EQ(f.source, g.source);
+        EXPECT_EQ(f.select.points, g.select.points);
+        EXPECT_EQ(f.select.scribbles, g.select.scribbles);
+        EXPECT_EQ(f.select.curve, g.select.curve);
+        EXPECT_EQ(f.select.closed, g.select.closed);
+        EXPECT_EQ(f.select.force, g.select.force);
+        EXPECT_EQ(f.select.cuts, g.select.cuts);
+        EXPECT_EQ(f.mode, g.mode);
+        if (f.mode != Mode::rigid) {  // a mode's file holds its own placement only
+            EXPECT_EQ(f.scribble_source, g.scribble_source);
+            EXPECT_EQ(f.scribble_target, g.scribble_target);
+            continue;
+        }
+        EXPECT_EQ(f.transform.translate, g.transform.translate);
+        EXPECT_EQ(f.transform.rotate, g.transform.rotate);
+        EXPECT_EQ(f.transform.scale, g.transform.scale);
+        EXPECT_EQ(f.transform.flip, g.transform.flip);
+        EXPECT_EQ(f.transform.mirror, g.transform.mirror);
+    }
+}
+
+TEST(CompositionFile, WrittenFilesReadBackAsTheSameComposition)
+{
+    Composition c = bent_and_turned(321, 243, 0.7f, true);
+    c.background = {1.0f, 248.0f / 255.0f, 232.0f / 255.0f};
+    c.fragments[0].select.scribbles = {{{10.25f, 20.5f}, {30.1f, 40.0f}}};
+    c.fragments[0].select.cuts = {{{1.0f, 2.0f}, {3.3f, 4.4f}}};
+    c.fragments[0].select.force = true;
+    c.fragments[1].select.curve = {{1, 1}, {90.7f, 3}, {50, 70}};
+    c.fragments[1].select.closed = true;
+    c.fragments[1].transform.translate = {-12.5f, 0.1f};
+    c.fragments[1].transform.flip = true;
+    FragmentSpec warp = shirt(Mode::warp);
+    warp.scribble_target = {{0.3f, 1e-3f}, {300.0f, 200.0f}};
+    c.fragments.push_back(warp);
+    const std::string text = compose::composition_to_json(c);
+    const Composition back = compose::parse_composition(text, source_file().parent_path());
+    expect_same_specs(c, back);
+    EXPECT_EQ(compose::composition_to_json(back), text);  // canonical: a fixed point
+    // Through the file, atomically.
+    const fs::path file = source_file().parent_path() / "written.json";
+    compose::save_composition(c, file);
+    expect_same_specs(c, compose::load_composition(file));
+}
+
+TEST(Composer, HeldSourcesAndFragmentsDrawWhatAFreshRenderDraws)
+{
+    // One Composer for a session of edits (the viewer's): after the first render, a moved target
+    // scribble reuses the source's segmentation and the fragment's extraction; every picture must be
+    // the one a fresh render_composition draws.
+    compose::Composer composer({}, {}, ops::Exec::cpu());
+    Composition c = bent_and_turned(320, 240, 1.0f, false);
+    for (int step = 0; step < 3; ++step) {
+        SCOPED_TRACE("step " + std::to_string(step));
+        c.fragments[0].scribble_target[1][1] += 7.0f * static_cast<float>(step);
+        c.fragments[1].transform.rotate += 10.0f * static_cast<float>(step);
+        const compose::ComposeResult held = composer.render(c, false);
+        const compose::ComposeResult fresh = compose::render_composition(c, {}, {}, ops::Exec::cpu());
+        ASSERT_EQ(held.image.plane_size(), fresh.image.plane_size());
+        EXPECT_TRUE(std::equal(held.image.data().begin(), held.image.data().end(), fresh.image.data().begin()));
+        EXPECT_TRUE(std::equal(held.alpha.data().begin(), held.alpha.data().end(), fresh.alpha.data().begin()));
+    }
+    EXPECT_TRUE(composer.has_source(source_file()));
+    // The same selection is one extraction, whoever asks.
+    EXPECT_EQ(composer.extract(c.fragments[0]).get(), composer.extract(c.fragments[0]).get());
+    try {
+        FragmentSpec miss = c.fragments[0];
+        miss.select.points = {{5000.0f, 5.0f}};
+        composer.extract(miss);
+        ADD_FAILURE() << "a point outside the source was accepted";
+    } catch (const InvalidArgument& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("select: points[0]", 0), 0u) << e.what();
+    }
 }
 
 TEST(CompositionFile, RejectsBadCompositionsNamingThePath)

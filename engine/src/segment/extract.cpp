@@ -4,11 +4,117 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "celkit/core/error.hpp"
 #include "celkit/ops/distance.hpp"
 
 namespace celkit::segment {
+
+namespace {
+
+// The distance fields are computed on a window around the selection: kWindowMargin input pixels beyond
+// its bounding box on each side (clipped to the grid), and on the whole grid when the window cannot
+// decide every pixel as the whole grid would (window_decides).
+constexpr int kWindowMargin = 40;
+constexpr float kSlack = 2.0f;  // dense pixels, for the discrete grid
+
+struct Window {
+    int x0, y0, x1, y1;  // in the dense grid
+    int w, h;            // of the grid
+    bool whole() const { return x0 == 0 && y0 == 0 && x1 == w && y1 == h; }
+    // From window pixel (x, y) (window coordinates) to the nearest grid pixel outside the window (a
+    // side on the grid's border has none beyond it).
+    float inset(int x, int y) const
+    {
+        float e = INFINITY;
+        if (x0 > 0) e = std::min(e, static_cast<float>(x + 1));
+        if (x1 < w) e = std::min(e, static_cast<float>(x1 - x0 - x));
+        if (y0 > 0) e = std::min(e, static_cast<float>(y + 1));
+        if (y1 < h) e = std::min(e, static_cast<float>(y1 - y0 - y));
+        return e;
+    }
+};
+
+// Steps 1-3 of segment/extract.hpp on `win`; nullopt where the window does not decide as the whole grid
+// would. In the window D_sel is exact (every selected pixel lies inside it); D_rest is exact wherever it
+// is below the distance to the window's edge. Only outline pixels with D_sel <= D_rest + 1 use D_rest
+// (closer to the selection, or medial), so the window decides when each of them has D_rest + slack
+// within its distance to the edge: then their values are exact, their medial disks stay inside, and no
+// pixel outside is closer to the selection than to the rest (the straight path from such a pixel to
+// the selection would cross the edge at an outline pixel with D_rest beyond its distance to the edge).
+// The median thickness step reaches D_sel <= median, inside the window when median + slack <= the margin.
+std::optional<Fragment> extract_in(const Segmentation& s, const std::vector<std::uint8_t>& selected, const Window& win,
+                                   int margin, const ops::Exec& exec)
+{
+    const ImageI32& labels = s.dense_labels;
+    const int ww = win.x1 - win.x0, wh = win.y1 - win.y0;
+    auto label_at = [&](int x, int y) { return labels.at(x + win.x0, y + win.y0); };
+    ImageU8 sel(ww, wh, 1), rest(ww, wh, 1);
+    for (int y = 0; y < wh; ++y)
+        for (int x = 0; x < ww; ++x) {
+            const std::int32_t l = label_at(x, y);
+            sel.at(x, y) = l > 0 && selected[l];
+            rest.at(x, y) = l > 0 && !selected[l];
+        }
+    ops::DistanceParams dp;
+    dp.nearest = false;
+    dp.allow_empty = true;  // every region selected: no "rest"
+    const ImageF d_sel = ops::distance_transform(sel, dp, exec).distance;
+    const ImageF d_rest = ops::distance_transform(rest, dp, exec).distance;
+
+    // Steps 1 and 2: the closer outline pixels, and the medial axis.
+    ImageU8 mask(ww, wh, 1);
+    std::vector<int> medial;
+    std::vector<float> thickness;
+    for (int y = 0; y < wh; ++y)
+        for (int x = 0; x < ww; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * ww + x;
+            if (label_at(x, y) != 0) {
+                mask.data()[p] = sel.data()[p];
+                continue;
+            }
+            const float a = d_sel.data()[p], b = d_rest.data()[p];
+            if (!win.whole() && a <= b + 1.0f && !(b + kSlack <= win.inset(x, y))) return std::nullopt;
+            if (a < b) mask.data()[p] = 1;
+            if (std::isfinite(b) && std::abs(a - b) <= 1.0f) {
+                medial.push_back(static_cast<int>(p));
+                thickness.push_back(a + b);
+            }
+        }
+    // Step 3: the whole outline across its local thickness. A medial pixel at distance b from the rest
+    // lies mid-line; the disk of radius b around it holds no other region's pixel and reaches both
+    // edges of the line there, however thick the line is at that point.
+    for (const int m : medial) {
+        const float r = d_rest.data()[static_cast<std::size_t>(m)];
+        const int ri = static_cast<int>(r), mx = m % ww, my = m / ww;
+        for (int y = std::max(my - ri, 0); y <= std::min(my + ri, wh - 1); ++y) {
+            const float dy = static_cast<float>(y - my);
+            const int span = static_cast<int>(std::sqrt(std::max(r * r - dy * dy, 0.0f)));
+            for (int x = std::max(mx - span, 0); x <= std::min(mx + span, ww - 1); ++x)
+                if (label_at(x, y) == 0) mask.at(x, y) = 1;
+        }
+    }
+    Fragment f;
+    // And, where no medial pixel reaches (a junction's blob of ink, a line whose far side is outline
+    // again), the outline within the median thickness of the selection.
+    if (!thickness.empty()) {
+        const auto mid = thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2);
+        std::nth_element(thickness.begin(), mid, thickness.end());
+        if (!win.whole() && !(*mid + kSlack <= static_cast<float>(margin))) return std::nullopt;
+        f.outline_thickness = *mid / static_cast<float>(s.supersample);
+        f.medial_pixels = static_cast<int>(medial.size());
+        for (int y = 0; y < wh; ++y)
+            for (int x = 0; x < ww; ++x)
+                if (label_at(x, y) == 0 && d_sel.at(x, y) <= *mid) mask.at(x, y) = 1;
+    }
+    f.dense_mask = ImageU8(win.w, win.h, 1);
+    for (int y = 0; y < wh; ++y)
+        for (int x = 0; x < ww; ++x) f.dense_mask.at(x + win.x0, y + win.y0) = mask.at(x, y);
+    return f;
+}
+
+}  // namespace
 
 Fragment extract_fragment(const Segmentation& s, const std::vector<int>& regions, const ops::Exec& exec)
 {
@@ -22,66 +128,24 @@ Fragment extract_fragment(const Segmentation& s, const std::vector<int>& regions
                                   std::to_string(count));
         selected[id] = 1;
     }
-    Fragment f;
+    std::vector<int> ids;
     for (int id = 1; id <= count; ++id)
-        if (selected[id]) f.regions.push_back(id);
-    if (f.regions.empty()) throw InvalidArgument("extract_fragment: no region selected");
+        if (selected[id]) ids.push_back(id);
+    if (ids.empty()) throw InvalidArgument("extract_fragment: no region selected");
 
     const int w = labels.width(), h = labels.height();
-    ImageU8 sel(w, h, 1), rest(w, h, 1);
-    for (std::size_t p = 0; p < labels.plane_size(); ++p) {
-        const std::int32_t l = labels.data()[p];
-        sel.data()[p] = l > 0 && selected[l];
-        rest.data()[p] = l > 0 && !selected[l];
-    }
-    ops::DistanceParams dp;
-    dp.nearest = false;
-    dp.allow_empty = true;  // every region selected: no "rest"
-    const ImageF d_sel = ops::distance_transform(sel, dp, exec).distance;
-    const ImageF d_rest = ops::distance_transform(rest, dp, exec).distance;
-
-    // Steps 1 and 2: the closer outline pixels, and the medial axis.
-    f.dense_mask = ImageU8(w, h, 1);
-    std::vector<int> medial;
-    std::vector<float> thickness;
-    for (std::size_t p = 0; p < labels.plane_size(); ++p) {
-        if (labels.data()[p] != 0) {
-            f.dense_mask.data()[p] = sel.data()[p];
-            continue;
-        }
-        const float a = d_sel.data()[p], b = d_rest.data()[p];
-        if (a < b) f.dense_mask.data()[p] = 1;
-        if (std::isfinite(b) && std::abs(a - b) <= 1.0f) {
-            medial.push_back(static_cast<int>(p));
-            thickness.push_back(a + b);
-        }
-    }
-    // Step 3: the whole outline across its local thickness. A medial pixel at distance b from the rest
-    // lies mid-line; the disk of radius b around it holds no other region's pixel and reaches both
-    // edges of the line there, however thick the line is at that point.
-    for (const int m : medial) {
-        const float r = d_rest.data()[static_cast<std::size_t>(m)];
-        const int ri = static_cast<int>(r), mx = m % w, my = m / w;
-        for (int y = std::max(my - ri, 0); y <= std::min(my + ri, h - 1); ++y) {
-            const float dy = static_cast<float>(y - my);
-            const int span = static_cast<int>(std::sqrt(std::max(r * r - dy * dy, 0.0f)));
-            for (int x = std::max(mx - span, 0); x <= std::min(mx + span, w - 1); ++x) {
-                const std::size_t q = static_cast<std::size_t>(y) * w + x;
-                if (labels.data()[q] == 0) f.dense_mask.data()[q] = 1;
-            }
-        }
-    }
-    // And, where no medial pixel reaches (a junction's blob of ink, a line whose far side is outline
-    // again), the outline within the median thickness of the selection.
-    if (!thickness.empty()) {
-        const auto mid = thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2);
-        std::nth_element(thickness.begin(), mid, thickness.end());
-        f.outline_thickness = *mid / static_cast<float>(s.supersample);
-        f.medial_pixels = static_cast<int>(medial.size());
-        for (std::size_t p = 0; p < labels.plane_size(); ++p)
-            if (labels.data()[p] == 0 && d_sel.data()[p] <= *mid) f.dense_mask.data()[p] = 1;
-    }
-    return f;
+    int bx0 = w, by0 = h, bx1 = 0, by1 = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (const std::int32_t l = labels.at(x, y); l > 0 && selected[l])
+                bx0 = std::min(bx0, x), by0 = std::min(by0, y), bx1 = std::max(bx1, x + 1), by1 = std::max(by1, y + 1);
+    const int margin = kWindowMargin * s.supersample;
+    const Window window{std::max(bx0 - margin, 0), std::max(by0 - margin, 0), std::min(bx1 + margin, w),
+                        std::min(by1 + margin, h), w, h};
+    std::optional<Fragment> f = extract_in(s, selected, window, margin, exec);
+    if (!f) f = extract_in(s, selected, Window{0, 0, w, h, w, h}, margin, exec);
+    f->regions = std::move(ids);
+    return std::move(*f);
 }
 
 namespace {

@@ -40,6 +40,31 @@ Selection selection_from_json(const json& j, const std::string& path)
     return sel;
 }
 
+json_write::ordered selection_to_json(const Selection& s)
+{
+    using json_write::ordered, json_write::tidy;
+    auto points = [](const std::vector<SelectionPoint>& pts) {
+        ordered a = ordered::array();
+        for (const SelectionPoint& p : pts) a.push_back(ordered::array({tidy(p[0]), tidy(p[1])}));
+        return a;
+    };
+    auto strokes = [&](const std::vector<std::vector<SelectionPoint>>& list) {
+        ordered a = ordered::array();
+        for (const auto& stroke : list) a.push_back(points(stroke));
+        return a;
+    };
+    ordered j = ordered::object();
+    if (!s.points.empty()) j["points"] = points(s.points);
+    if (!s.scribbles.empty()) j["scribbles"] = strokes(s.scribbles);
+    if (!s.curve.empty()) {
+        j["curve"] = points(s.curve);
+        if (s.closed) j["closed"] = true;
+    }
+    if (s.force) j["force"] = true;
+    if (!s.cuts.empty()) j["cuts"] = strokes(s.cuts);
+    return j;
+}
+
 Selection parse_selection(std::string_view json_text)
 {
     return selection_from_json(parse_text(json_text), "");

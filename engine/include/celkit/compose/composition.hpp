@@ -70,6 +70,12 @@ struct Composition {
 Composition parse_composition(std::string_view json_text, const std::filesystem::path& base_dir);
 Composition load_composition(const std::filesystem::path& file);
 
+// The file parse_composition reads back as `c` (celkit's canonical JSON writer, as for scenes: every
+// fragment's mode written, keys of the other modes left out, sources as written in source_name).
+std::string composition_to_json(const Composition& c);
+// composition_to_json written through io::write_file_atomic.
+void save_composition(const Composition& c, const std::filesystem::path& file);
+
 struct ComposeParams {
     ops::MorphParams morph;
     CorrespondParams correspond;
