@@ -56,7 +56,7 @@ target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gte
 # End-to-end tests run the command line (and the viewer, when it is built).
 add_dependencies(celkit_tests celkit_cli celkit_make_sample)
 if(TARGET celkit_viewer)
-  target_sources(celkit_tests PRIVATE test_viewer.cpp)
+  target_sources(celkit_tests PRIVATE test_viewer.cpp test_viewer_compose.cpp)
   add_dependencies(celkit_tests celkit_viewer)
   target_compile_definitions(celkit_tests PRIVATE CELKIT_VIEWER_PATH="$<TARGET_FILE:celkit_viewer>")
 endif()

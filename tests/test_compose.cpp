@@ -413,14 +413,15 @@ TEST(CompositionFile, WrittenFilesReadBackAsTheSameComposition)
 TEST(Composer, HeldSourcesAndFragmentsDrawWhatAFreshRenderDraws)
 {
     // One Composer for a session of edits (the viewer's): after the first render, a moved target
-    // scribble reuses the source's segmentation and the fragment's extraction; every picture must be
-    // the one a fresh render_composition draws.
+    // scribble reuses the source's segmentation and the fragment's extraction, and a changed top
+    // fragment the canvas under it; every picture must be the one a fresh render_composition draws.
     compose::Composer composer({}, {}, ops::Exec::cpu());
     Composition c = bent_and_turned(320, 240, 1.0f, false);
-    for (int step = 0; step < 3; ++step) {
+    for (int step = 0; step < 5; ++step) {
         SCOPED_TRACE("step " + std::to_string(step));
-        c.fragments[0].scribble_target[1][1] += 7.0f * static_cast<float>(step);
-        c.fragments[1].transform.rotate += 10.0f * static_cast<float>(step);
+        if (step == 1 || step == 3) c.fragments[1].transform.rotate += 10.0f;            // the top one alone
+        if (step == 2) c.fragments[0].scribble_target[1][1] += 7.0f;                      // the one under it
+        if (step == 4) c.fragments.push_back(c.fragments[0]), c.fragments[2].mode = Mode::warp;  // a new top one
         const compose::ComposeResult held = composer.render(c, false);
         const compose::ComposeResult fresh = compose::render_composition(c, {}, {}, ops::Exec::cpu());
         ASSERT_EQ(held.image.plane_size(), fresh.image.plane_size());

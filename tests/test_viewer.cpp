@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "viewer_test_util.hpp"
+
 #include "celkit/core/image_io.hpp"
 #include "celkit/ops/pack_rgba8.hpp"
 
@@ -25,7 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int run(const std::string& command) { return std::system(command.c_str()); }
 
 // Both are sRGB encodings of the same linear frame, each rounded to a byte: one byte apart at most where
 // the linear values agree. The solves of the two renders (host direct vs device multigrid, both to a 1e-5
@@ -61,30 +62,6 @@ void expect_screen_matches(const ImageF& shot, const ImageF& ref, const char* wh
     EXPECT_LE(d.worst, kScreenTolerance) << what;
     EXPECT_LE(d.over_one_byte, 1e-3) << what;
 }
-
-// xvfb-run with the validation layer on; the display search starts at a number of this process's own,
-// so test processes that ctest runs side by side do not race for the same display. Under the ASan
-// preset, LeakSanitizer reports 112 bytes that the window-system path of the Vulkan driver allocates
-// in a library unloaded before exit (an "unknown module" no suppression can name): leak checking is
-// off for the viewer process only; address and UB checks stay on, and every other test checks leaks.
-std::string xvfb()
-{
-    return "CELKIT_VALIDATION=1 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 xvfb-run -a -n " +
-           std::to_string(100 + ::getpid() % 800) + " -s '-screen 0 1280x1024x24' ";
-}
-
-class Viewer : public ::testing::Test {
-protected:
-    void SetUp() override
-    {
-        dir_ = fs::path(::testing::TempDir()) / ("celkit_viewer_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    std::string log(const char* name) const { return " > " + (dir_ / name).string() + " 2>&1"; }
-    fs::path dir_;
-};
 
 TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
 {

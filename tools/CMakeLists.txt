@@ -1,7 +1,7 @@
 # The `celkit` command line.
 add_executable(celkit_cli celkit.cpp backend_choice.cpp backend_policy.cpp cmd_devices.cpp cmd_filter.cpp cmd_diffuse.cpp cmd_bench.cpp bench_filters.cpp
   bench_laplace.cpp cmd_distance.cpp cmd_paint.cpp cmd_render.cpp bench_paint.cpp bench_distance.cpp bench_render.cpp
-  bench_animation.cpp cmd_segment.cpp bench_segment.cpp
+  bench_animation.cpp cmd_segment.cpp bench_segment.cpp bench_compose.cpp
   segment_choice.cpp cmd_extract.cpp cmd_compose.cpp
   cmd_vectorize.cpp bench_vectorize.cpp bench_model.cpp progress.cpp
   chain_choice.cpp frame_range.cpp frame_records.cpp cmd_chain.cpp cmd_farm.cpp farm_slurm.cpp)

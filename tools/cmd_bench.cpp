@@ -30,6 +30,8 @@ struct BenchOptions {
     std::vector<std::string> methods{"multigrid", "jacobi", "direct", "cg"};
     int frames = 0;                                          // animation: frames 1..N of the sample; 0 = all
     std::vector<std::string> images{sample_cartoon().string()};  // vectorize: before the generated sizes
+    // compose: the bundled composition (beside the bundled cartoon, in the source tree or installed)
+    std::string composition = (sample_cartoon().parent_path().parent_path() / "samples" / "beethoven" / "composition.json").string();
     BackendChoice backend;
 };
 
@@ -59,6 +61,7 @@ int run_bench(const BenchOptions& o)
 int run_bench_what(const BenchOptions& o)
 {
     if (o.what == "animation") return run_bench_animation(o.frames, o.repeat);
+    if (o.what == "compose") return run_bench_compose(o.composition, o.repeat);
     if (o.what != "filters") {
         std::vector<std::pair<int, int>> sizes;
         for (const std::string& s : o.sizes) sizes.push_back(parse_size(s));
@@ -94,10 +97,10 @@ Command add_bench_command(CLI::App& app)
 {
     auto o = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "Benchmarks: CPU reference vs GPU, medians");
-    cmd->add_option("what", o->what, "filters | laplace | distance | paint | render | animation | segment | vectorize")
+    cmd->add_option("what", o->what, "filters | laplace | distance | paint | render | animation | segment | vectorize | compose")
         ->required()
         ->check(
-            CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation", "segment", "vectorize"}));
+            CLI::IsMember({"filters", "laplace", "distance", "paint", "render", "animation", "segment", "vectorize", "compose"}));
     cmd->add_option("--sizes", o->sizes, "image sizes WIDTHxHEIGHT")->delimiter(',')->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "runs per measurement (median reported)")
         ->check(CLI::Range(1, 1000))
@@ -112,6 +115,8 @@ Command add_bench_command(CLI::App& app)
     cmd->add_option("--images", o->images,
                     "vectorize: cartoon images benched before the generated sizes (none: no image)")
         ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--composition", o->composition, "compose: the composition file (default: the bundled one)")
         ->capture_default_str();
     o->backend.name = "gpu";
     return {cmd, [o] { return run_bench(*o); }};

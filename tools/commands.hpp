@@ -50,6 +50,7 @@ int run_bench_distance(const std::vector<std::pair<int, int>>& sizes, int repeat
 int run_bench_paint(const std::vector<std::pair<int, int>>& sizes, int repeat);
 // `celkit bench segment` (bench_segment.cpp).
 int run_bench_segment(const std::vector<std::pair<int, int>>& sizes, int repeat);
+int run_bench_compose(const std::filesystem::path& composition, int repeat);
 // `celkit bench vectorize` (bench_vectorize.cpp).
 int run_bench_vectorize(const std::vector<std::string>& images, const std::vector<std::pair<int, int>>& sizes,
                         int repeat);

@@ -25,24 +25,30 @@ void handle_keys(Session& s)
     }
 }
 
+void zoom_and_pan(View& view, bool& fitted)
+{
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.MouseWheel != 0.0f) {
+        const float z = std::clamp(view.zoom * std::pow(1.15f, io.MouseWheel), 0.05f, 64.0f);
+        const float k = z / view.zoom;
+        view.offset_x = io.MousePos.x - k * (io.MousePos.x - view.offset_x);
+        view.offset_y = io.MousePos.y - k * (io.MousePos.y - view.offset_y);
+        view.zoom = z;
+        fitted = false;
+    }
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
+        view.offset_x += io.MouseDelta.x;
+        view.offset_y += io.MouseDelta.y;
+        fitted = false;
+    }
+}
+
 void handle_mouse(Session& s)
 {
     const ImGuiIO& io = ImGui::GetIO();
     // Wheel: zoom about the cursor; right or middle drag: pan; left drag: the light.
     if (!io.WantCaptureMouse && !s.scripted) {
-        if (io.MouseWheel != 0.0f) {
-            const float z = std::clamp(s.view.zoom * std::pow(1.15f, io.MouseWheel), 0.05f, 64.0f);
-            const float k = z / s.view.zoom;
-            s.view.offset_x = io.MousePos.x - k * (io.MousePos.x - s.view.offset_x);
-            s.view.offset_y = io.MousePos.y - k * (io.MousePos.y - s.view.offset_y);
-            s.view.zoom = z;
-            s.fitted = false;
-        }
-        if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
-            s.view.offset_x += io.MouseDelta.x;
-            s.view.offset_y += io.MouseDelta.y;
-            s.fitted = false;
-        }
+        zoom_and_pan(s.view, s.fitted);
         // The cursor in image coordinates (pixel (x, y) covers [x, x + 1) x [y, y + 1)).
         const ScenePoint p{(io.MousePos.x - s.view.offset_x) / s.view.zoom, (io.MousePos.y - s.view.offset_y) / s.view.zoom};
         const bool inside = p.x >= 0.0f && p.y >= 0.0f && p.x < static_cast<float>(s.width) && p.y < static_cast<float>(s.height);

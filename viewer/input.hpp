@@ -8,6 +8,9 @@
 namespace celkit::viewer {
 
 void handle_keys(Session& s);
+// The wheel zooms `view` about the cursor, a right or middle drag pans it (both modes of the viewer);
+// either leaves the fitted view.
+void zoom_and_pan(View& view, bool& fitted);
 void handle_mouse(Session& s);
 // Playback at the scene's rate; a frame not rendered yet holds the playhead (shown as computing).
 void advance_playback(Session& s);

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app.hpp"
+#include "compose_app.hpp"
 #include "bundled.hpp"
 #include "heap_tuning.hpp"
 #include "celkit/core/error.hpp"
@@ -26,7 +27,8 @@ int main(int argc, char** argv)
         return std::string("celkit-viewer: error: ") + e.what() + " (see --help)\n";
     });
     AppOptions o;
-    std::string scene, screenshot, chain = "cpu";
+    celkit::viewer::ComposeAppOptions co;
+    std::string scene, screenshot, chain = "cpu", composition, canvas;
     app.add_option("scene", scene, "scene JSON (default: the bundled sample)");
     app.add_option("--frame", o.frame, "frame shown first (1-based)")->capture_default_str();
     app.add_option("--screenshot", screenshot,
@@ -44,12 +46,46 @@ int main(int argc, char** argv)
                    "implementation of Vulkan, where the benches measured the host faster)")
         ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
         ->capture_default_str();
+    app.add_option("--composition", composition,
+                   "composition mode: edit this composition file (celkit compose's format; it may not exist yet)");
+    app.add_option("--canvas", canvas, "composition mode: the size of a new composition's canvas, WxH (default 720x576)");
+    app.add_option("--source", co.source, "composition mode: the source cartoon shown first (default: the last fragment's)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--backend", co.backend,
+                   "composition mode: where segmentation, distance fields and warps run (auto: the policy of celkit "
+                   "compose --backend auto)")
+        ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
+        ->capture_default_str();
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
     try {
+        if (!composition.empty()) {
+            if (!scene.empty()) throw celkit::InvalidArgument("give a scene or --composition, not both");
+            co.composition = composition;
+            if (!canvas.empty()) {
+                int w = 0, h = 0;
+                char x = 0, extra = 0;
+                if (std::sscanf(canvas.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 1 ||
+                    h < 1 || w > 16384 || h > 16384)
+                    throw celkit::InvalidArgument("--canvas " + canvas + ": expected WxH, each 1-16384 (e.g. 720x576)");
+                co.canvas_width = w, co.canvas_height = h;
+            }
+            co.script = o.script;
+            co.bench = o.bench;
+            co.timeout_s = o.timeout_s;
+            if (!screenshot.empty()) {
+                co.screenshot = screenshot;
+                if (co.screenshot.extension() != ".png") throw celkit::IoError(screenshot + ": the screenshot is written as .png");
+            }
+            const char* validation = std::getenv("CELKIT_VALIDATION");
+            co.validation = validation && std::strcmp(validation, "0") != 0;
+            return celkit::viewer::run_compose_app(co);
+        }
+        if (!canvas.empty() || !co.source.empty())
+            throw celkit::InvalidArgument("--canvas and --source are options of the composition mode (--composition)");
         o.sample = scene.empty();
         o.scene = o.sample ? celkit::cli::sample_scene() : fs::path(scene);
         if (!fs::exists(o.scene))

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <set>
 
+#include "celkit/compose/composition.hpp"
+
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/pixel_budget.hpp"
@@ -55,6 +57,16 @@ void warp_vectors(vector::VectorImage& v, const ops::InverseWarp& warp, const op
 std::string extraction_key(const FragmentSpec& spec)
 {
     return spec.source.string() + '\n' + segment::selection_to_json(spec.select).dump();
+}
+
+// What a fragment draws on a canvas of a given size: its extraction and its placement.
+std::string fragment_key(const FragmentSpec& f, int width, int height)
+{
+    Composition one;
+    one.width = width, one.height = height;
+    one.fragments = {f};
+    one.fragments[0].source_name = f.source.string();
+    return composition_to_json(one);
 }
 
 }  // namespace
@@ -144,6 +156,13 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
     ComposeResult result;
     std::set<std::filesystem::path> counted;
     std::set<std::string> used;
+    // The bottom fragments the last render drew the same: their canvas is kept (CPU only).
+    std::vector<std::string> keys;
+    for (const FragmentSpec& f : c.fragments) keys.push_back(fragment_key(f, c.width, c.height));
+    std::size_t reuse = 0;
+    if (exec_.backend == ops::Backend::cpu && !under_keys_.empty() && under_keys_.size() < keys.size() &&
+        std::equal(under_keys_.begin(), under_keys_.end(), keys.begin()))
+        reuse = under_keys_.size();
     // Fragments over a transparent canvas, which goes over the background at the end ("over" is
     // associative): the same picture, and the fragments' coverage as alpha.
     ImageF canvas(c.width, c.height, 4);
@@ -204,12 +223,18 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
                 local.affine[2] -= b[0], local.affine[5] -= b[1];
             }
             const float ss = static_cast<float>(e->segmentation().supersample);
-            if (rec) {
+            if (i < reuse) {
+                if (i + 1 == reuse) canvas = under_canvas_;  // fragments 0..i as the last render drew them
+            } else if (rec) {
                 auto& image = rec->transient<gpu::GpuImage>(*exec_.context, e->crop.width(), e->crop.height(), 4);
                 gpu::upload(*rec, image, e->crop);
                 ops::morph_over_gpu(*rec, image, ss, local, params_.morph, *gpu_canvas);
             } else {
                 ops::morph_over_cpu(e->crop, ss, local, params_.morph, canvas);
+            }
+            if (!rec && i + 2 == c.fragments.size()) {
+                under_canvas_ = canvas;
+                under_keys_.assign(keys.begin(), keys.end() - 1);
             }
             if (svg) {
                 auto [it, added] = outline_colours.try_emplace(src.get());

@@ -191,13 +191,15 @@ void morph_over_cpu(const ImageF& source, float source_scale, const InverseWarp&
     auto texel = [&](int x, int y, int c) {
         return x >= 0 && y >= 0 && x < sw && y < sh ? source.at(x, y, c) : 0.0f;
     };
+    const float* plane[4];
+    for (int c = 0; c < 4; ++c) plane[c] = &source.at(0, 0, c);
     // Where a sample reads anything (tx in (-1, sw), ty in (-1, sh) below), in source units.
     const std::array<float, 4> source_box{-0.5f / source_scale, -0.5f / source_scale,
                                           (static_cast<float>(sw) + 0.5f) / source_scale,
                                           (static_cast<float>(sh) + 0.5f) / source_scale};
     // Tiles no sample of which can reach the source are left as they are: their samples would all be
     // transparent, and canvas = 0 + (1 - 0) canvas leaves the canvas's bits unchanged.
-    constexpr int kTile = 16;
+    constexpr int kTile = 8;
     for (int ty0 = 0; ty0 < canvas.height(); ty0 += kTile)
         for (int tx0 = 0; tx0 < canvas.width(); tx0 += kTile) {
             const int tx1 = std::min(tx0 + kTile, canvas.width()), ty1 = std::min(ty0 + kTile, canvas.height());
@@ -219,6 +221,17 @@ void morph_over_cpu(const ImageF& source, float source_scale, const InverseWarp&
                             const float fx = std::floor(tx), fy = std::floor(ty);
                             const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
                             const float ax = tx - fx, ay = ty - fy;
+                            if (x0 >= 0 && y0 >= 0 && x0 + 1 < sw && y0 + 1 < sh) {  // all four texels inside
+                                const std::size_t o = static_cast<std::size_t>(y0) * static_cast<std::size_t>(sw) +
+                                                      static_cast<std::size_t>(x0);
+                                for (int c = 0; c < 4; ++c) {
+                                    const float* t = plane[c] + o;
+                                    const float top = t[0] * (1.0f - ax) + t[1] * ax;
+                                    const float bottom = t[sw] * (1.0f - ax) + t[sw + 1] * ax;
+                                    acc[c] += top * (1.0f - ay) + bottom * ay;
+                                }
+                                continue;
+                            }
                             for (int c = 0; c < 4; ++c) {
                                 const float top = texel(x0, y0, c) * (1.0f - ax) + texel(x0 + 1, y0, c) * ax;
                                 const float bottom = texel(x0, y0 + 1, c) * (1.0f - ax) + texel(x0 + 1, y0 + 1, c) * ax;

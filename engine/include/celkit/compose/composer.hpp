@@ -4,6 +4,9 @@
 // the viewer's composition mode keeps one for the whole session, so an edited target scribble or
 // transform costs the warps alone, and both give the same pixels.
 //
+// A CPU render also keeps the canvas under its top fragment: the next render with the same fragments
+// under a changed top one draws the top one alone.
+//
 // Not thread-safe: one thread at a time (the viewer's composition worker). What it hands out
 // (shared_ptr<const ...>) stays valid and unchanged after it is forgotten.
 #pragma once
@@ -66,9 +69,14 @@ private:
     std::map<std::filesystem::path, std::shared_ptr<const Source>> sources_;
     // Extractions by their key (source path and selection); the ones a render did not use are
     // forgotten once there are more than kKeep.
-    static constexpr std::size_t kKeep = 16;
+    static constexpr std::size_t kKeep = 4;
     std::map<std::string, std::shared_ptr<const Extracted>> extracted_;
     std::vector<std::string> warnings_;
+    // CPU renders: the canvas after all but the top fragment of the last render, with those fragments'
+    // keys; a render whose bottom fragments are the same starts from it (the viewer's draft lies on top).
+    // The same operations in the same order: the same bits as drawing them again.
+    std::vector<std::string> under_keys_;
+    ImageF under_canvas_;
 };
 
 }  // namespace celkit::compose
