@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv)
 {
-    celkit::cli::tune_heap_for_images();
+    celkit::cli::tune_heap_for_images(argv);
     CLI::App app{"celkit - texturing, shading and re-composition of hand-drawn cartoons (Vulkan compute)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "celkit " CELKIT_VERSION_TEXT);

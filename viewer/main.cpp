@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv)
 {
-    celkit::cli::tune_heap_for_images();
+    celkit::cli::tune_heap_for_images(argv);
     namespace fs = std::filesystem;
     using celkit::viewer::AppOptions;
     CLI::App app{"celkit-viewer - live preview and editing of a celkit scene's shaded, textured animation\n"
