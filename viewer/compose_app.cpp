@@ -66,7 +66,7 @@ public:
         if (!options.source.empty()) set_source(options.source, "--source: ");
         else if (!editor_.doc().draft.source.empty()) remember_size(editor_.doc().draft.source, "");
         if (options.bench) bench_.emplace(editor_.doc().composition);
-        std::snprintf(ui_.source_text, sizeof ui_.source_text, "%s", editor_.doc().draft.source.string().c_str());
+        show_source_name(editor_.doc().draft.source);
     }
 
     ~ComposeApp() { context_.wait_idle(); }
@@ -75,6 +75,13 @@ public:
 
 private:
     void set_source(const fs::path& file, const std::string& where);
+    // The panel's source field: the file relative to the current directory where it is below it.
+    void show_source_name(const fs::path& file)
+    {
+        const fs::path relative = file.lexically_relative(fs::current_path());
+        const bool below = !relative.empty() && *relative.begin() != "..";
+        std::snprintf(ui_.source_text, sizeof ui_.source_text, "%s", (below ? relative : file).string().c_str());
+    }
     void remember_size(const fs::path& file, const std::string& where);
     void check_inside(const std::vector<float>& xy, const std::string& where, const char* what);
     void post();
@@ -132,7 +139,7 @@ void ComposeApp::set_source(const fs::path& file, const std::string& where)
     const fs::path resolved = fs::absolute(file).lexically_normal();
     remember_size(resolved, where);
     editor_.set_source(resolved);
-    std::snprintf(ui_.source_text, sizeof ui_.source_text, "%s", resolved.string().c_str());
+    show_source_name(resolved);
 }
 
 void ComposeApp::check_inside(const std::vector<float>& xy, const std::string& where, const char* what)
@@ -380,8 +387,15 @@ void ComposeApp::mouse()
             if (tool == ComposeTool::move) {  // the rigid fragment follows the cursor live
                 const float dx = p[0] - last[0], dy = p[1] - last[1];
                 editor_.edit([&](ComposeDoc& d) {
-                    d.draft.transform.translate[0] += dx;
-                    d.draft.transform.translate[1] += dy;
+                    compose::RigidTransform& t = d.draft.transform;
+                    if (io.KeyShift) {  // rotate: half a degree per pixel to the right
+                        t.rotate = std::remainder(t.rotate + 0.5f * dx, 360.0f);
+                    } else if (io.KeyCtrl) {  // scale: 2x per 140 px to the right
+                        t.scale = std::clamp(t.scale * std::exp(0.005f * dx), 1.0f / 64.0f, 64.0f);
+                    } else {
+                        t.translate[0] += dx;
+                        t.translate[1] += dy;
+                    }
                 }, group);
             }
             ui_.stroke.push_back(p);

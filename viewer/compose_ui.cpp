@@ -51,7 +51,7 @@ void fragment_list(ComposeEditor& ed, ComposeUi& ui)
             ed.edit([&](ComposeDoc& d) { d.composition.fragments.erase(d.composition.fragments.begin() + static_cast<std::ptrdiff_t>(k)); });
         ImGui::SameLine();
         if (ImGui::SmallButton("source")) {
-            std::snprintf(ui.source_text, sizeof ui.source_text, "%s", f.source.string().c_str());
+            std::snprintf(ui.source_text, sizeof ui.source_text, "%s", f.source.string().c_str());  // its file
             ui.load_requested = true;
         }
         ImGui::PopID();
@@ -104,7 +104,8 @@ void compose_panel(ComposeUi& ui, ComposeEditor& ed, const ComposeView& view, in
         moved |= ImGui::Checkbox("mirror", &t.mirror);
         ImGui::SameLine();
         if (ImGui::Button("reset")) t = {}, moved = true;
-        ImGui::Text("translate %.1f %.1f (move tool)", static_cast<double>(t.translate[0]), static_cast<double>(t.translate[1]));
+        ImGui::Text("translate %.1f %.1f", static_cast<double>(t.translate[0]), static_cast<double>(t.translate[1]));
+        ImGui::TextDisabled("move tool: drag moves, Shift rotates, Ctrl scales");
         if (moved) ed.edit([&](ComposeDoc& d) { d.draft.transform = t; }, "transform panel");
     } else {
         ImGui::Text("scribbles: source %zu, target %zu points", draft.scribble_source.size(), draft.scribble_target.size());
