@@ -128,7 +128,9 @@ target_link_libraries(celkit_gpu PUBLIC celkit_core Vulkan::Vulkan)
 target_link_libraries(celkit_ops PUBLIC celkit_gpu PRIVATE ${CELKIT_SPIRV} Eigen3::Eigen)
 target_link_libraries(celkit_paint PUBLIC celkit_ops PRIVATE celkit_boost_graph)
 target_link_libraries(celkit_render PUBLIC celkit_ops PRIVATE ${CELKIT_SPIRV})
-target_link_libraries(celkit_segment PUBLIC celkit_ops PRIVATE ${CELKIT_SPIRV} nlohmann_json::nlohmann_json)
+# Threads: extraction's two distance fields run side by side on the CPU.
+find_package(Threads REQUIRED)
+target_link_libraries(celkit_segment PUBLIC celkit_ops Threads::Threads PRIVATE ${CELKIT_SPIRV} nlohmann_json::nlohmann_json)
 target_link_libraries(celkit_vector PUBLIC celkit_segment)
 target_link_libraries(celkit_compose PUBLIC celkit_vector PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(celkit_track PUBLIC celkit_paint celkit_render PRIVATE ${CELKIT_SPIRV} Eigen3::Eigen

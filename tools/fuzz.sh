@@ -11,7 +11,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(fuzz_scene fuzz_composition fuzz_selection fuzz_png fuzz_jpeg fuzz_exr fuzz_pfm fuzz_render)
+    targets=(fuzz_scene fuzz_composition fuzz_selection fuzz_png fuzz_jpeg fuzz_exr fuzz_pfm fuzz_render fuzz_segcache)
 fi
 if [ ! -f build/fuzz/build.ninja ]; then cmake --preset fuzz >/dev/null; fi
 cmake --build build/fuzz >/dev/null

@@ -17,6 +17,7 @@ celkit_fuzz_target(fuzz_jpeg fuzz_image.cpp 1)
 celkit_fuzz_target(fuzz_exr fuzz_image.cpp 2)
 celkit_fuzz_target(fuzz_pfm fuzz_image.cpp 3)
 celkit_fuzz_target(fuzz_render fuzz_render.cpp 0)
+celkit_fuzz_target(fuzz_segcache fuzz_segcache.cpp 0)
 
 add_executable(celkit-fuzz-seeds make_seeds.cpp)
 target_link_libraries(celkit-fuzz-seeds PRIVATE celkit)

@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const celkit::Scene s = celkit::parse_scene(text, "base");
         (void)celkit::scene_to_json(s);  // the writer must take whatever the reader accepted
 #elif CELKIT_FUZZ_FORMAT == 2
-        (void)celkit::compose::parse_composition(text, "base");
+        const celkit::compose::Composition c = celkit::compose::parse_composition(text, "base");
+        (void)celkit::compose::composition_to_json(c);  // the writer must take whatever the reader accepted
 #else
         (void)celkit::segment::parse_selection(text);
 #endif

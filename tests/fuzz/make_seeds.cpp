@@ -1,7 +1,7 @@
 // Seed corpora of the fuzz targets, from the bundled assets: `celkit-fuzz-seeds ASSETS OUT` writes
 // OUT/<target>/ for each target: the scene, composition and selection files of assets/samples; a
 // frame of the character sample cut to 24x19 as 8- and 16-bit PNG (grey and RGBA), JPEG, EXR and PFM;
-// and small scenes for the tiny drawing of fuzz_render.
+// small scenes for the tiny drawing of fuzz_render; and a segmentation cache entry's payload.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +14,7 @@
 
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
+#include "celkit/segment/cache.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,7 +43,7 @@ int main(int argc, char** argv)
     }
     const fs::path assets = argv[1], out = argv[2];
     try {
-        for (const char* t : {"scene", "composition", "selection", "png", "jpeg", "exr", "pfm", "render"})
+        for (const char* t : {"scene", "composition", "selection", "png", "jpeg", "exr", "pfm", "render", "segcache"})
             fs::create_directories(out / t);
         copy_all(assets / "samples", "scene", out / "scene");
         copy_all(assets / "samples", "composition", out / "composition");
@@ -70,6 +71,10 @@ int main(int argc, char** argv)
                     rgb[static_cast<std::size_t>((y * 24 + x) * 3 + c)] =
                         static_cast<unsigned char>(255.0f * small.at(x, y, std::min(c, small.channels() - 1)));
         if (!stbi_write_jpg((out / "jpeg" / "rgb.jpg").c_str(), 24, 19, 3, rgb.data(), 80)) throw celkit::IoError("jpeg seed");
+        // fuzz_segcache: the payload of a cache entry, the small frame segmented (CPU).
+        const std::vector<char> entry =
+            celkit::segment::encode_segmentation(celkit::segment::segment(small, {}, celkit::ops::Exec::cpu()));
+        put(out / "segcache" / "small.bin", std::string(entry.begin(), entry.end()));
 
         // fuzz_render's drawing is 40x30: a ring around (12, 15) and a box from (26, 6) to (36, 24).
         put(out / "render" / "two_labels.json", R"({"frames": ["frame.png"],

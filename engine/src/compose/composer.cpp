@@ -140,7 +140,6 @@ std::shared_ptr<const Composer::Extracted> Composer::extract_at(const FragmentSp
                 bx1 = std::max(bx1, x / ss + 1), by1 = std::max(by1, y / ss + 1);
             }
     e->bounds = {float(bx0), float(by0), float(bx1), float(by1)};
-    e->crop = segment::dense_fragment_crop(image, seg, f, bx0, by0, bx1, by1);
     extracted_[key] = e;
     return e;
 }
@@ -223,14 +222,18 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
                 local.affine[2] -= b[0], local.affine[5] -= b[1];
             }
             const float ss = static_cast<float>(e->segmentation().supersample);
+            if (!e->crop && i >= reuse)
+                e->crop = std::make_shared<const ImageF>(segment::dense_fragment_crop(
+                    src->image, e->segmentation(), e->fragment, static_cast<int>(b[0]), static_cast<int>(b[1]),
+                    static_cast<int>(b[2]), static_cast<int>(b[3])));
             if (i < reuse) {
                 if (i + 1 == reuse) canvas = under_canvas_;  // fragments 0..i as the last render drew them
             } else if (rec) {
-                auto& image = rec->transient<gpu::GpuImage>(*exec_.context, e->crop.width(), e->crop.height(), 4);
-                gpu::upload(*rec, image, e->crop);
+                auto& image = rec->transient<gpu::GpuImage>(*exec_.context, e->crop->width(), e->crop->height(), 4);
+                gpu::upload(*rec, image, *e->crop);
                 ops::morph_over_gpu(*rec, image, ss, local, params_.morph, *gpu_canvas);
             } else {
-                ops::morph_over_cpu(e->crop, ss, local, params_.morph, canvas);
+                ops::morph_over_cpu(*e->crop, ss, local, params_.morph, canvas);
             }
             if (!rec && i + 2 == c.fragments.size()) {
                 under_canvas_ = canvas;

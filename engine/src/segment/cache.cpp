@@ -120,7 +120,9 @@ std::filesystem::path entry(const std::filesystem::path& dir, std::uint64_t key)
     return dir / name;
 }
 
-Segmentation decode(std::span<const char> payload)
+}  // namespace
+
+Segmentation decode_segmentation(std::span<const char> payload)
 {
     Reader r(payload);
     Segmentation s;
@@ -160,17 +162,7 @@ Segmentation decode(std::span<const char> payload)
     return s;
 }
 
-}  // namespace
-
-std::uint64_t segmentation_key(const std::filesystem::path& image_file, const SegmentParams& params, ops::Backend backend)
-{
-    std::uint64_t h = hash_bytes("celkit-segmentation-1 " CELKIT_VERSION_TEXT "\n");
-    h = hash_bytes(describe(params), h);
-    h = hash_bytes(backend == ops::Backend::gpu ? "\ngpu\n" : "\ncpu\n", h);
-    return hash_file(image_file, h);
-}
-
-void save_segmentation(const std::filesystem::path& dir, std::uint64_t key, const Segmentation& s)
+std::vector<char> encode_segmentation(const Segmentation& s)
 {
     Writer w;
     w.put(s.sigma), w.put(std::int32_t{s.supersample});
@@ -183,7 +175,20 @@ void save_segmentation(const std::filesystem::path& dir, std::uint64_t key, cons
         for (float v : g.median) w.put(v);
         w.put(static_cast<std::uint8_t>(g.textured));
     }
-    const std::vector<char>& payload = w.bytes();
+    return std::move(w.bytes());
+}
+
+std::uint64_t segmentation_key(const std::filesystem::path& image_file, const SegmentParams& params, ops::Backend backend)
+{
+    std::uint64_t h = hash_bytes("celkit-segmentation-1 " CELKIT_VERSION_TEXT "\n");
+    h = hash_bytes(describe(params), h);
+    h = hash_bytes(backend == ops::Backend::gpu ? "\ngpu\n" : "\ncpu\n", h);
+    return hash_file(image_file, h);
+}
+
+void save_segmentation(const std::filesystem::path& dir, std::uint64_t key, const Segmentation& s)
+{
+    const std::vector<char> payload = encode_segmentation(s);
     std::vector<char> file(kMagic, kMagic + sizeof kMagic);
     const std::uint64_t sum = hash_words(std::as_bytes(std::span(payload)));
     file.insert(file.end(), reinterpret_cast<const char*>(&key), reinterpret_cast<const char*>(&key) + 8);
@@ -212,7 +217,7 @@ std::optional<Segmentation> load_segmentation(const std::filesystem::path& dir, 
     const std::span<const char> payload(bytes.data() + 24, bytes.size() - 24);
     if (hash_words(std::as_bytes(payload)) != sum) return bad("its checksum does not match (damaged)");
     try {
-        Segmentation s = decode(payload);
+        Segmentation s = decode_segmentation(payload);
         s.times.push_back({"cache", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
         return s;
     } catch (const std::exception& e) {

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <future>
 #include <optional>
 
 #include "celkit/core/error.hpp"
@@ -60,8 +62,18 @@ std::optional<Fragment> extract_in(const Segmentation& s, const std::vector<std:
     ops::DistanceParams dp;
     dp.nearest = false;
     dp.allow_empty = true;  // every region selected: no "rest"
-    const ImageF d_sel = ops::distance_transform(sel, dp, exec).distance;
-    const ImageF d_rest = ops::distance_transform(rest, dp, exec).distance;
+    // The two fields are independent: on the CPU the second runs on another thread (the viewer's
+    // selection outline waits for both).
+    const auto field = [&](const ImageU8& mask) { return ops::distance_transform(mask, dp, exec).distance; };
+    ImageF d_sel, d_rest;
+    if (exec.backend == ops::Backend::cpu) {
+        std::future<ImageF> other = std::async(std::launch::async, field, std::cref(rest));
+        d_sel = field(sel);
+        d_rest = other.get();
+    } else {
+        d_sel = field(sel);
+        d_rest = field(rest);
+    }
 
     // Steps 1 and 2: the closer outline pixels, and the medial axis.
     ImageU8 mask(ww, wh, 1);

@@ -38,7 +38,9 @@ public:
         std::vector<int> regions;                  // selected region ids (of `segmentation()`)
         segment::Fragment fragment;
         std::array<float, 4> bounds{};             // source bounding box x0, y0, x1, y1 (pixels, exclusive max)
-        ImageF crop;                               // the dense fragment image of `bounds` (premultiplied RGBA)
+        // The dense fragment image of `bounds` (premultiplied RGBA), made by the first render that draws
+        // it (a selection shown is not drawn yet); only the Composer's thread touches it.
+        mutable std::shared_ptr<const ImageF> crop;
         const segment::Segmentation& segmentation() const { return cut ? *cut : source->seg; }
     };
 

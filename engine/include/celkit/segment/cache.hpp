@@ -18,7 +18,9 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "celkit/ops/backend.hpp"
 #include "celkit/segment/segment.hpp"
@@ -32,6 +34,12 @@ void save_segmentation(const std::filesystem::path& dir, std::uint64_t key, cons
 // and when present but invalid also `problem` (if given): the file and why.
 std::optional<Segmentation> load_segmentation(const std::filesystem::path& dir, std::uint64_t key,
                                               std::string* problem = nullptr);
+
+// An entry's payload (after its header: format, key, checksum). The decoder checks every size before
+// allocating and every label id against the regions (InvalidArgument naming the first problem); it is
+// what the checksum guards, and a fuzz target (tests/fuzz/fuzz_segcache.cpp) feeds it anything.
+std::vector<char> encode_segmentation(const Segmentation& s);
+Segmentation decode_segmentation(std::span<const char> payload);
 
 // The cache in use: the segmentation of `image` (read from `image_file`) from `dir`, or segmented on
 // `exec` and stored there. `hit` (if given) says which; `warn` gets a line for an invalid entry.
