@@ -1,7 +1,8 @@
 // celkit-viewer's composition mode end to end, under Xvfb with the validation layer on (the viewer exits
 // 3 on any validation error), on the generated cartoon of tools/segment_cartoon.hpp: a scripted
 // composition saved by the window and composed again by `celkit compose` gives the window's canvas to
-// the byte (the same Composer code, the canvas packed as the PNG writer rounds) and the same SVG; a warp
+// the byte (the same Composer code, the canvas packed as the PNG writer rounds) and the same SVG, on
+// the CPU and on the GPU backend; a warp
 // undone restores the canvas before it, redone the warped one; bad actions stop the viewer with one line
 // naming the script's line, exit 1, and nothing saved.
 #include <gtest/gtest.h>
@@ -74,26 +75,35 @@ transform translate -40 60
 add
 )";
 
+// On either backend (the GPU one shares the window's device and queue with the presenter, from the
+// worker thread) against `celkit compose` on the same backend.
 TEST_F(ViewerCompose, SavedCompositionComposesToTheCanvas)
 {
-    ASSERT_EQ(viewer(std::string(kTwoFragments) + "save\nexport-svg window.svg\nscreenshot shot.png\nquit\n"), 0)
-        << text_of("viewer.txt");
-    const std::string cli = "cd " + dir_.string() + " && CELKIT_VALIDATION=1 " + CELKIT_CLI_PATH +
-                            " compose comp.json -o ref.png --svg ref.svg --backend cpu" + log("compose.txt");
-    ASSERT_EQ(run(cli), 0) << text_of("compose.txt");
-    EXPECT_NE(text_of("compose.txt").find("2 fragments"), std::string::npos) << text_of("compose.txt");
-    const ImageF shot = io::read_image(dir_ / "shot.png").pixels, ref = io::read_image(dir_ / "ref.png").pixels;
-    ASSERT_EQ(ref.width(), 300);
-    ASSERT_EQ(ref.height(), 220);
-    ASSERT_GT(shot.width(), ref.width());  // the source pane and the panel beside the canvas
-    EXPECT_EQ(canvas_differences(shot, ref), 0);
-    // The canvas shows the fragments (not only the white background).
-    long ink = 0;
-    for (int y = 0; y < ref.height(); ++y)
-        for (int x = 0; x < ref.width(); ++x) ink += ref.at(x, y, 0) < 0.5f;
-    EXPECT_GT(ink, 200);
-    EXPECT_EQ(text_of("window.svg"), text_of("ref.svg"));
-    EXPECT_NE(text_of("window.svg").find("<svg"), std::string::npos);
+    for (const std::string backend : {"cpu", "gpu"}) {
+        SCOPED_TRACE(backend);
+        ASSERT_EQ(viewer(std::string(kTwoFragments) + "save\nexport-svg window.svg\nscreenshot shot.png\nquit\n", "comp.json",
+                         ("--backend " + backend).c_str()),
+                  0)
+            << text_of("viewer.txt");
+        const std::string cli = "cd " + dir_.string() + " && CELKIT_VALIDATION=1 " + CELKIT_CLI_PATH +
+                                " compose comp.json -o ref.png --svg ref.svg --backend " + backend + log("compose.txt");
+        ASSERT_EQ(run(cli), 0) << text_of("compose.txt");
+        EXPECT_NE(text_of("compose.txt").find("2 fragments"), std::string::npos) << text_of("compose.txt");
+        EXPECT_NE(text_of("viewer.txt").find("composing on " + backend), std::string::npos) << text_of("viewer.txt");
+        const ImageF shot = io::read_image(dir_ / "shot.png").pixels, ref = io::read_image(dir_ / "ref.png").pixels;
+        ASSERT_EQ(ref.width(), 300);
+        ASSERT_EQ(ref.height(), 220);
+        ASSERT_GT(shot.width(), ref.width());  // the source pane and the panel beside the canvas
+        EXPECT_EQ(canvas_differences(shot, ref), 0);
+        // The canvas shows the fragments (not only the white background).
+        long ink = 0;
+        for (int y = 0; y < ref.height(); ++y)
+            for (int x = 0; x < ref.width(); ++x) ink += ref.at(x, y, 0) < 0.5f;
+        EXPECT_GT(ink, 200);
+        EXPECT_EQ(text_of("window.svg"), text_of("ref.svg"));
+        EXPECT_NE(text_of("window.svg").find("<svg"), std::string::npos);
+        fs::remove(dir_ / "comp.json");
+    }
 }
 
 TEST_F(ViewerCompose, UndoOfAWarpRestoresTheCanvasAndRedoWarpsAgain)
