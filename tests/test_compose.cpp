@@ -321,6 +321,33 @@ TEST_F(ComposeConformance, GpuComposesTheCpuPicture)
     EXPECT_LE(large, int(cpu.image.data().size() / 500));
 }
 
+TEST_F(ComposeConformance, HeldFragmentsOnTheDeviceDrawWhatAFreshRenderDraws)
+{
+    // The GPU backend holds the fragments' images and the canvas under the top fragment on the device.
+    compose::Composer composer({}, {}, ops::Exec::gpu(context()));
+    Composition c = bent_and_turned(301, 223, 1.0f, false);
+    for (int step = 0; step < 4; ++step) {
+        SCOPED_TRACE("step " + std::to_string(step));
+        if (step == 1 || step == 3) c.fragments[1].transform.rotate += 10.0f;  // the top one alone
+        if (step == 2) c.fragments[0].scribble_target[1][1] += 7.0f;            // the one under it
+        const compose::ComposeResult held = composer.render(c, false);
+        const compose::ComposeResult fresh = compose::render_composition(c, {}, {}, ops::Exec::gpu(context()));
+        EXPECT_TRUE(std::equal(held.image.data().begin(), held.image.data().end(), fresh.image.data().begin()));
+        EXPECT_TRUE(std::equal(held.alpha.data().begin(), held.alpha.data().end(), fresh.alpha.data().begin()));
+    }
+    // A render that fails above the kept canvas keeps nothing of it: the next one is still right.
+    Composition bad = c;
+    bad.fragments.push_back(c.fragments[1]);
+    bad.fragments.push_back(c.fragments[1]);
+    bad.fragments.back().select.points = {{1.0f, 1.0f}};  // the textured paper: background
+    EXPECT_THROW(composer.render(bad, false), InvalidArgument);
+    c.fragments.push_back(c.fragments[1]);
+    c.fragments.back().transform.rotate = -20.0f;
+    const compose::ComposeResult held = composer.render(c, false);
+    const compose::ComposeResult fresh = compose::render_composition(c, {}, {}, ops::Exec::gpu(context()));
+    EXPECT_TRUE(std::equal(held.image.data().begin(), held.image.data().end(), fresh.image.data().begin()));
+}
+
 std::string parse_error(const std::string& text)
 {
     try {

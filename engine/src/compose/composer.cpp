@@ -155,15 +155,26 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
     ComposeResult result;
     std::set<std::filesystem::path> counted;
     std::set<std::string> used;
-    // The bottom fragments the last render drew the same: their canvas is kept (CPU only).
+    // The bottom fragments the last render drew the same: their canvas is kept.
     std::vector<std::string> keys;
     for (const FragmentSpec& f : c.fragments) keys.push_back(fragment_key(f, c.width, c.height));
+    // What this render holds on the device becomes valid only with its submit: until then a failure
+    // (a bad fragment further up) forgets it.
+    struct Pending {
+        std::vector<const Extracted*> uploads;
+        std::vector<std::string>* under_keys = nullptr;
+        bool done = false;
+        ~Pending()
+        {
+            if (done) return;
+            for (const Extracted* e : uploads) e->gpu_crop.reset();
+            if (under_keys) under_keys->clear();
+        }
+    } pending;
+    std::vector<std::string> new_under_keys;
     std::size_t reuse = 0;
-    if (exec_.backend == ops::Backend::cpu && !under_keys_.empty() && under_keys_.size() < keys.size() &&
-        std::equal(under_keys_.begin(), under_keys_.end(), keys.begin()))
+    if (!under_keys_.empty() && under_keys_.size() < keys.size() && std::equal(under_keys_.begin(), under_keys_.end(), keys.begin()))
         reuse = under_keys_.size();
-    // Fragments over a transparent canvas, which goes over the background at the end ("over" is
-    // associative): the same picture, and the fragments' coverage as alpha.
     ImageF canvas(c.width, c.height, 4);
     std::vector<vector::VectorImage> vectors;
     std::map<const Source*, std::array<float, 3>> outline_colours;  // with svg: once per source
@@ -222,22 +233,39 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
                 local.affine[2] -= b[0], local.affine[5] -= b[1];
             }
             const float ss = static_cast<float>(e->segmentation().supersample);
-            if (!e->crop && i >= reuse)
-                e->crop = std::make_shared<const ImageF>(segment::dense_fragment_crop(
+            const auto make_crop = [&] {
+                return std::make_shared<const ImageF>(segment::dense_fragment_crop(
                     src->image, e->segmentation(), e->fragment, static_cast<int>(b[0]), static_cast<int>(b[1]),
                     static_cast<int>(b[2]), static_cast<int>(b[3])));
+            };
             if (i < reuse) {
-                if (i + 1 == reuse) canvas = under_canvas_;  // fragments 0..i as the last render drew them
+                if (i + 1 == reuse) {  // fragments 0..i as the last render drew them
+                    if (rec) rec->copy(under_gpu_->buffer(), 0, gpu_canvas->buffer(), 0, gpu_canvas->buffer().size());
+                    else canvas = under_canvas_;
+                }
             } else if (rec) {
-                auto& image = rec->transient<gpu::GpuImage>(*exec_.context, e->crop->width(), e->crop->height(), 4);
-                gpu::upload(*rec, image, *e->crop);
-                ops::morph_over_gpu(*rec, image, ss, local, params_.morph, *gpu_canvas);
+                if (!e->gpu_crop) {
+                    const std::shared_ptr<const ImageF> crop = e->crop ? e->crop : make_crop();
+                    e->gpu_crop = std::make_shared<gpu::GpuImage>(*exec_.context, crop->width(), crop->height(), 4);
+                    gpu::upload(*rec, *e->gpu_crop, *crop);  // copied into the recorder's staging now
+                    pending.uploads.push_back(e.get());
+                }
+                ops::morph_over_gpu(*rec, *e->gpu_crop, ss, local, params_.morph, *gpu_canvas);
             } else {
+                if (!e->crop) e->crop = make_crop();
                 ops::morph_over_cpu(*e->crop, ss, local, params_.morph, canvas);
             }
-            if (!rec && i + 2 == c.fragments.size()) {
-                under_canvas_ = canvas;
-                under_keys_.assign(keys.begin(), keys.end() - 1);
+            if (i + 2 == c.fragments.size()) {
+                under_keys_.clear();  // the kept canvas is rewritten: valid again once the render succeeds
+                pending.under_keys = &under_keys_;
+                if (rec) {
+                    if (!under_gpu_ || under_gpu_->width() != c.width || under_gpu_->height() != c.height)
+                        under_gpu_ = std::make_unique<gpu::GpuImage>(*exec_.context, c.width, c.height, 4);
+                    rec->copy(gpu_canvas->buffer(), 0, under_gpu_->buffer(), 0, gpu_canvas->buffer().size());
+                } else {
+                    under_canvas_ = canvas;
+                }
+                new_under_keys.assign(keys.begin(), keys.end() - 1);
             }
             if (svg) {
                 auto [it, added] = outline_colours.try_emplace(src.get());
@@ -261,6 +289,8 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
         const auto times = rec->submit();
         if (exec_.pass_times) exec_.pass_times->insert(exec_.pass_times->end(), times.begin(), times.end());
     }
+    pending.done = true;
+    if (!new_under_keys.empty()) under_keys_ = std::move(new_under_keys);
     result.image = ImageF(c.width, c.height, 3);
     result.alpha = ImageF(c.width, c.height, 1);
     for (int y = 0; y < c.height; ++y)

@@ -4,7 +4,7 @@
 // the viewer's composition mode keeps one for the whole session, so an edited target scribble or
 // transform costs the warps alone, and both give the same pixels.
 //
-// A CPU render also keeps the canvas under its top fragment: the next render with the same fragments
+// A render also keeps the canvas under its top fragment: the next render with the same fragments
 // under a changed top one draws the top one alone.
 //
 // Not thread-safe: one thread at a time (the viewer's composition worker). What it hands out
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "celkit/compose/composition.hpp"
+#include "celkit/gpu/gpu_image.hpp"
 #include "celkit/segment/extract.hpp"
 
 namespace celkit::compose {
@@ -39,8 +40,10 @@ public:
         segment::Fragment fragment;
         std::array<float, 4> bounds{};             // source bounding box x0, y0, x1, y1 (pixels, exclusive max)
         // The dense fragment image of `bounds` (premultiplied RGBA), made by the first render that draws
-        // it (a selection shown is not drawn yet); only the Composer's thread touches it.
+        // it (a selection shown is not drawn yet): on the host, or on the device for the GPU backend
+        // (uploaded once, then held there). Only the Composer's thread touches them.
         mutable std::shared_ptr<const ImageF> crop;
+        mutable std::shared_ptr<gpu::GpuImage> gpu_crop;
         const segment::Segmentation& segmentation() const { return cut ? *cut : source->seg; }
     };
 
@@ -74,11 +77,12 @@ private:
     static constexpr std::size_t kKeep = 4;
     std::map<std::string, std::shared_ptr<const Extracted>> extracted_;
     std::vector<std::string> warnings_;
-    // CPU renders: the canvas after all but the top fragment of the last render, with those fragments'
-    // keys; a render whose bottom fragments are the same starts from it (the viewer's draft lies on top).
-    // The same operations in the same order: the same bits as drawing them again.
+    // The canvas after all but the top fragment of the last render (host or device), with those
+    // fragments' keys; a render whose bottom fragments are the same starts from it (the viewer's draft
+    // lies on top). The same operations in the same order: the same bits as drawing them again.
     std::vector<std::string> under_keys_;
     ImageF under_canvas_;
+    std::unique_ptr<gpu::GpuImage> under_gpu_;
 };
 
 }  // namespace celkit::compose
