@@ -61,7 +61,7 @@ TEST(VectorCli, WritesSvgWithStatsAndFragments)
 #ifdef CELKIT_RSVG_CONVERT
 // Rendered by librsvg at 1:1, the SVG of the bundled cartoon covers every pixel opaquely: abutting
 // anti-aliased edges leave no partly transparent seam (before the underlay: 16k pixels, alpha down to
-// 0.7). A renderer's rounding may leave a pixel at 254/255 where three shapes meet.
+// 0.7; with a 2 px underlay 2 pixels at 253/255 where three shapes meet).
 TEST(VectorCli, SvgRendersWithoutSeams)
 {
     const fs::path dir = fresh_dir("celkit_vector_seams");
@@ -83,8 +83,8 @@ TEST(VectorCli, SvgRendersWithoutSeams)
                 partial += a < 1.0f;
                 lowest = std::min(lowest, a);
             }
-    EXPECT_LE(partial, 3);
-    EXPECT_GE(lowest, 0.99f);
+    EXPECT_EQ(partial, 0);
+    EXPECT_EQ(lowest, 1.0f);
     std::printf("rsvg-convert: %ld partly transparent pixels, lowest alpha %.4f\n", partial, lowest);
     fs::remove_all(dir);
 }

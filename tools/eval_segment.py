@@ -3,7 +3,7 @@
 #
 # Usage:
 #   python3 tools/eval_segment.py [--celkit build/dev/tools/celkit] [--data ../shared/data/clipart]
-#                                 [--keep DIR] [NAME ...] [-- extra celkit segment options]
+#                                 [--keep DIR] [--clicks [--parts]] [NAME ...] [-- extra celkit segment options]
 #   e.g. python3 tools/eval_segment.py --celkit build/helperA/tools/celkit -- --sigma 2
 # Needs rsvg-convert, numpy and scipy (Debian: librsvg2-bin, python3-numpy, python3-scipy; run with the
 # system python3 if another python3 on PATH lacks them). NAMEs default to the six cartoons of the data
@@ -352,7 +352,7 @@ def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
         ink = bordering_ink(part, ink_core)
         ink_px = int(ink.sum())
         if run.returncode != 0:
-            results.append((False, 0.0, 0, area, ink_px))
+            results.append((False, 0.0, 0, area, ink_px, (x, y), None))
             continue
         alpha = read_png(frag)[..., 3] >= 128
         held = (alpha & part).sum() / area
@@ -365,7 +365,7 @@ def clicks(celkit, png_path, gt, count, ink_core, page, click_area, extra, tmp):
         fringe = ndimage.distance_transform_edt(~np.isin(gt, held_ids)) <= 2
         page_px = int((alpha & page & ~fringe).sum())
         kept = (alpha & ink).sum() / max(ink_px, 1)
-        results.append((held >= 0.5 and page_px <= 0.01 * area, float(kept), page_px, area, ink_px))
+        results.append((held >= 0.5 and page_px <= 0.01 * area, float(kept), page_px, area, ink_px, (x, y), ink & ~alpha))
     return results
 
 
@@ -386,6 +386,9 @@ def main():
     ap.add_argument("--clicks", action="store_true", help="also extract each part with one click")
     ap.add_argument("--click-area", type=int, default=400, help="smallest part clicked (pixels)")
     ap.add_argument("--keep", help="folder to keep the ground-truth and label maps in (.npy)")
+    ap.add_argument("--parts", action="store_true",
+                    help="with --clicks: a line per clicked part (its point, area, ink kept, page pixels); with "
+                         "--keep also NAME.missed_ink.npy, the bordering ink the clicks' fragments left out")
     a = ap.parse_args(argv)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -408,6 +411,17 @@ def main():
                 row.update(parts=len(c), ok=sum(1 for r in c if r[0]), inked=len(inked),
                            ink=float(np.median([r[1] for r in inked])) if inked else float("nan"),
                            ink95=sum(1 for r in inked if r[1] >= 0.95))
+                if a.parts:  # one line per clicked part, and (with --keep) the ink it missed
+                    for r in c:
+                        print("  %s part at (%d, %d): area %d, %s, bordering ink %d px, kept %.3f, page %d px" %
+                              (name, r[5][0], r[5][1], r[3], "ok" if r[0] else "FAILED", r[4], r[1], r[2]))
+                    if a.keep:
+                        missed = np.zeros(gt.shape, bool)
+                        for r in c:
+                            if r[6] is not None:
+                                missed |= r[6]
+                        os.makedirs(a.keep, exist_ok=True)
+                        np.save(os.path.join(a.keep, name + ".missed_ink.npy"), missed)
             rows.append(row)
             if a.keep:
                 os.makedirs(a.keep, exist_ok=True)

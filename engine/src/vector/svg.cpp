@@ -51,13 +51,15 @@ std::string shape_id(const Shape& shape, const std::string& prefix, int outline_
 }
 
 // The layers of one image; ids are prefixed (a composition holds several images). Under them, an
-// underlay draws every shape again with a 2 px stroke of its colour, in the same order: each pixel on a seam between two
+// underlay draws every shape again with a 3 px stroke of its colour, in the same order: each pixel on a seam between two
 // anti-aliased edges is then covered whole by a shape beneath, so the drawing has no partly
 // transparent seam (renderers composite abutting edges, which leaves up to 30% of the background
 // showing through); the shapes above keep the exact edges.
 void append_layers(std::string& out, const VectorImage& v, const std::string& prefix)
 {
-    out += "<g id=\"" + prefix + "underlay\" stroke-width=\"2\" stroke-linejoin=\"round\">\n";
+    // 3 px: with 2 px librsvg left a pixel at 253-254/255 where three shapes meet (2 on the Beethoven
+    // cartoon, 1 on the frog); 3 px covers those too, at the same raster error.
+    out += "<g id=\"" + prefix + "underlay\" stroke-width=\"3\" stroke-linejoin=\"round\">\n";
     int underlay_index = 0;
     for (Layer layer : {Layer::background, Layer::foreground, Layer::outline})
         for (const Shape& shape : v.shapes)
