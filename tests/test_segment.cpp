@@ -159,6 +159,28 @@ TEST(Segment, ALargeEnclosedRegionIsForegroundALargeBorderOneBackground)
     EXPECT_EQ(checked, 2);
 }
 
+// The texture rule with the border: a textured region on the border is background, and so is one of its
+// colour cluster enclosed by the drawing (the scenery through a hole); an enclosed textured region of
+// another cluster (hair with highlights, an iris with its glint) is part of the drawing. Without the
+// border or the clusters every textured region is background, as before.
+TEST(Segment, EnclosedTexturedRegionsAreBackgroundOnlyOfTheBordersClusters)
+{
+    std::vector<segment::RegionStats> stats(5);
+    for (auto& r : stats) r.area = 100, r.textured = true;
+    stats[4].textured = false;
+    const std::vector<bool> paper(5, false), border{true, false, false, true, false};
+    const std::vector<int> cluster{0, 0, 1, 2, 1};
+    const std::vector<RegionClass> c = segment::classify_regions(stats, 100000, {}, paper, border, cluster);
+    EXPECT_EQ(c[0], RegionClass::background);  // textured scenery on the border
+    EXPECT_EQ(c[1], RegionClass::background);  // the same seen through a hole
+    EXPECT_EQ(c[2], RegionClass::foreground);  // textured, enclosed, a colour the border does not show
+    EXPECT_EQ(c[3], RegionClass::background);
+    EXPECT_EQ(c[4], RegionClass::foreground);  // flat
+    EXPECT_EQ(segment::classify_regions(stats, 100000, {}, paper, border)[2], RegionClass::background);  // no clusters
+    const std::vector<RegionClass> legacy = segment::classify_regions(stats, 100000, {}, paper, {}, {});
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(legacy[static_cast<std::size_t>(i)], RegionClass::background) << i;
+}
+
 // Vertical dark lines of one width on white: sigma = width / 2 (nearest candidate).
 TEST(Segment, PaperSplitByTheDrawingIsBackground)
 {

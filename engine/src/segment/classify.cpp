@@ -1,5 +1,6 @@
 // Region statistics (median colour, homogeneity) and classification (segment/classify.hpp).
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <string>
 
@@ -130,17 +131,31 @@ std::vector<bool> border_regions(const ImageI32& labels, int count)
 
 std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
                                           const ClassifyParams& params, const std::vector<bool>& paper,
-                                          const std::vector<bool>& border)
+                                          const std::vector<bool>& border, const std::vector<int>& cluster)
 {
     if (!paper.empty() && paper.size() != stats.size()) throw InvalidArgument("classify_regions: paper flags per region");
     if (!border.empty() && border.size() != stats.size()) throw InvalidArgument("classify_regions: border flags per region");
+    if (!cluster.empty() && cluster.size() != stats.size()) throw InvalidArgument("classify_regions: a cluster per region");
     std::vector<RegionClass> out(stats.size());
     const double limit = params.background_area * static_cast<double>(image_area);
+    // The colour clusters of what the frame's border shows behind the drawing: a textured region
+    // enclosed by the drawing is background when it is of one of them (the scenery seen through a
+    // hole), else part of the drawing (hair with its highlights, an iris with its glint).
+    std::set<int> behind;
     for (std::size_t i = 0; i < stats.size(); ++i) {
         const bool is_paper = params.paper_from_border && !paper.empty() && paper[i];
         const bool large = stats[i].area > limit && (border.empty() || border[i]);
-        out[i] = large || stats[i].textured || is_paper ? RegionClass::background : RegionClass::foreground;
+        const bool textured = stats[i].textured && (border.empty() || border[i]);
+        if (large || textured || is_paper) {
+            out[i] = RegionClass::background;
+            if (!cluster.empty()) behind.insert(cluster[i]);
+        } else {
+            out[i] = RegionClass::foreground;
+        }
     }
+    for (std::size_t i = 0; i < stats.size(); ++i)
+        if (out[i] == RegionClass::foreground && stats[i].textured && (cluster.empty() || behind.count(cluster[i])))
+            out[i] = RegionClass::background;
     for (const auto& [id, c] : params.overrides) {
         if (id < 1 || id > static_cast<int>(stats.size()))
             throw InvalidArgument("class override: no region " + std::to_string(id) + " (regions are 1.." +

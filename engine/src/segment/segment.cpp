@@ -110,7 +110,8 @@ Segmentation segment(const ImageF& image, const SegmentParams& params, const ops
     // Paper by colour needs the clusters; the area and texture rules do not.
     const std::vector<RegionClass> classes =
         classify_regions(stats, static_cast<long long>(image.width()) * image.height(), params.classify,
-                         paper_regions(regions.labels, clusters.of_point), border_regions(regions.labels, regions.count));
+                         paper_regions(regions.labels, clusters.of_point), border_regions(regions.labels, regions.count),
+                         clusters.of_point);
     clock.lap("classification");
     out.regions.resize(stats.size());
     for (std::size_t i = 0; i < stats.size(); ++i) {

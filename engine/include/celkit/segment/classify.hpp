@@ -40,7 +40,10 @@ std::vector<RegionStats> region_stats(const ImageI32& labels, int count, const I
 // regions, the paper (below), and regions larger than background_area * image area that touch the image
 // border (a wall or a sky the character stands before; 0.25). A region enclosed by outline, not touching
 // the border, is part of the drawing however large: a seal's body that fills half the frame stays
-// foreground. Everything else is foreground. overrides (region id -> class) win over every rule.
+// foreground. A textured region enclosed by the drawing is background when its colour cluster is one of
+// the background's along the border (the textured scenery seen through a hole), else part of the
+// drawing (hair drawn with highlights, an iris with its glint). Everything else is foreground.
+// overrides (region id -> class) win over every rule.
 //
 // Paper: a character drawn on plain paper often cuts the paper into several regions, each under the
 // area limit (the paper left and right of a head whose hair reaches the top edge). The colour cluster
@@ -58,10 +61,11 @@ struct ClassifyParams {
 std::vector<bool> paper_regions(const ImageI32& labels, const std::vector<int>& cluster);
 // Per region (index id - 1): whether it has a pixel on the image border.
 std::vector<bool> border_regions(const ImageI32& labels, int count);
-// paper, border: per region (paper may be empty: none; border empty: every region may be background by
-// area, the rule without the border test).
+// paper, border, cluster: per region (paper may be empty: none; border empty: every region may be
+// background by area or texture, the rules without the border test; cluster empty: every textured
+// region is background).
 std::vector<RegionClass> classify_regions(const std::vector<RegionStats>& stats, long long image_area,
                                           const ClassifyParams& params, const std::vector<bool>& paper = {},
-                                          const std::vector<bool>& border = {});
+                                          const std::vector<bool>& border = {}, const std::vector<int>& cluster = {});
 
 }  // namespace celkit::segment
