@@ -19,9 +19,12 @@ int main(int argc, char** argv)
     celkit::cli::tune_heap_for_images(argv);
     namespace fs = std::filesystem;
     using celkit::viewer::AppOptions;
-    CLI::App app{"celkit-viewer - live preview and editing of a celkit scene's shaded, textured animation\n"
-                 "Keys: left/right frame, Home/End first/last, space play/pause, wheel zoom, right drag pan, F fit, 1 1:1;\n"
-                 "left drag: the chosen tool (light, scribble, erase, depth arrow); Ctrl+S saves the scene"};
+    CLI::App app{"celkit-viewer - live preview and editing of a celkit scene's shaded, textured animation, or\n"
+                 "(--composition) the sketch interface that composes new drawings from fragments of cartoons\n"
+                 "Scene keys: left/right frame, Home/End first/last, space play/pause, wheel zoom, right drag pan, F fit,\n"
+                 "1 1:1; left drag: the chosen tool (light, scribble, erase, depth arrow); Ctrl+S saves the scene.\n"
+                 "Composition keys: left drag: the chosen tool (select, force, cut, scribbles, move); Enter adds the\n"
+                 "fragment; Ctrl+Z / Ctrl+Y undo / redo; Ctrl+S saves the composition (README, \"Composition mode\")"};
     app.set_version_flag("--version", "celkit-viewer " CELKIT_VERSION_TEXT);
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
         return std::string("celkit-viewer: error: ") + e.what() + " (see --help)\n";
