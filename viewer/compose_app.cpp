@@ -64,7 +64,6 @@ public:
         scripted_ = !script_.empty() || options.bench;
         ui_.fitted = !scripted_;
         if (!options.source.empty()) set_source(options.source, "--source: ");
-        else if (!editor_.doc().draft.source.empty()) remember_size(editor_.doc().draft.source, "");
         if (options.bench) bench_.emplace(editor_.doc().composition);
         show_source_name(editor_.doc().draft.source);
     }
@@ -74,6 +73,7 @@ public:
     bool step();
 
 private:
+    // The draft's source: the file must exist; the worker reads and segments it.
     void set_source(const fs::path& file, const std::string& where);
     // The panel's source field: the file relative to the current directory where it is below it.
     void show_source_name(const fs::path& file)
@@ -82,7 +82,8 @@ private:
         const bool below = !relative.empty() && *relative.begin() != "..";
         std::snprintf(ui_.source_text, sizeof ui_.source_text, "%s", (below ? relative : file).string().c_str());
     }
-    void remember_size(const fs::path& file, const std::string& where);
+    // The source's size, for the script's point checks (a decode on this thread: scripts only).
+    std::pair<int, int> source_size(const fs::path& file, const std::string& where);
     void check_inside(const std::vector<float>& xy, const std::string& where, const char* what);
     void post();
     bool settled() const;
@@ -123,12 +124,12 @@ private:
     std::optional<ComposeBench> bench_;
 };
 
-void ComposeApp::remember_size(const fs::path& file, const std::string& where)
+std::pair<int, int> ComposeApp::source_size(const fs::path& file, const std::string& where)
 {
-    if (sizes_.count(file)) return;
+    if (const auto it = sizes_.find(file); it != sizes_.end()) return it->second;
     try {
         const io::LoadedImage image = io::read_image(file);
-        sizes_[file] = {image.pixels.width(), image.pixels.height()};
+        return sizes_[file] = {image.pixels.width(), image.pixels.height()};
     } catch (const std::exception& e) {
         throw InvalidArgument(where + e.what());
     }
@@ -137,7 +138,8 @@ void ComposeApp::remember_size(const fs::path& file, const std::string& where)
 void ComposeApp::set_source(const fs::path& file, const std::string& where)
 {
     const fs::path resolved = fs::absolute(file).lexically_normal();
-    remember_size(resolved, where);
+    std::error_code ec;
+    if (!fs::is_regular_file(resolved, ec)) throw InvalidArgument(where + file.string() + ": no such file");
     editor_.set_source(resolved);
     show_source_name(resolved);
 }
@@ -146,7 +148,7 @@ void ComposeApp::check_inside(const std::vector<float>& xy, const std::string& w
 {
     const fs::path& source = editor_.doc().draft.source;
     if (source.empty()) throw InvalidArgument(where + what + ": no source chosen yet (the source action comes first)");
-    const auto [w, h] = sizes_.at(source);
+    const auto [w, h] = source_size(source, where);
     for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
         if (!(xy[i] >= 0.0f && xy[i + 1] >= 0.0f && xy[i] < static_cast<float>(w) && xy[i + 1] < static_cast<float>(h))) {
             char b[160];
