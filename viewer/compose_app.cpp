@@ -528,7 +528,7 @@ bool ComposeApp::step()
     if (ui_.fitted) ui_.view = fit_view({static_cast<std::uint32_t>(ww), static_cast<std::uint32_t>(wh) + kPanelHeight},
                                         image_w, std::max(ui_.canvas_h, ui_.pane_h), false);
     compose_panel(ui_, editor_, view_, ww, wh);
-    compose_overlay(ui_, editor_);
+    compose_overlay(ui_, editor_, shown_pane_.get());
     ImGui::Render();
     post();
 

@@ -105,7 +105,8 @@ void compose_panel(ComposeUi& ui, ComposeEditor& ed, const ComposeView& view, in
         ImGui::SameLine();
         if (ImGui::Button("reset")) t = {}, moved = true;
         ImGui::Text("translate %.1f %.1f", static_cast<double>(t.translate[0]), static_cast<double>(t.translate[1]));
-        ImGui::TextDisabled("move tool: drag moves, Shift rotates, Ctrl scales");
+        ImGui::TextDisabled("move tool (canvas): drag moves,");
+        ImGui::TextDisabled("Shift+drag rotates, Ctrl+drag scales");
         if (moved) ed.edit([&](ComposeDoc& d) { d.draft.transform = t; }, "transform panel");
     } else {
         ImGui::Text("scribbles: source %zu, target %zu points", draft.scribble_source.size(), draft.scribble_target.size());
@@ -144,7 +145,7 @@ void compose_panel(ComposeUi& ui, ComposeEditor& ed, const ComposeView& view, in
     ImGui::End();
 }
 
-void compose_overlay(const ComposeUi& ui, const ComposeEditor& ed)
+void compose_overlay(const ComposeUi& ui, const ComposeEditor& ed, const SourcePane* shown)
 {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
     const View& v = ui.view;
@@ -166,6 +167,17 @@ void compose_overlay(const ComposeUi& ui, const ComposeEditor& ed)
     if (d.mode != compose::Mode::rigid) {
         line(d.scribble_source, true, IM_COL32(40, 200, 80, 255), 3.0f);
         line(d.scribble_target, false, IM_COL32(230, 40, 200, 255), 3.0f);
+    }
+    // The rigid draft's handle: where its source bounding box lands (the move tool drags it).
+    if (d.mode == compose::Mode::rigid && shown && shown->extracted && shown->path == d.source) {
+        const auto& b = shown->extracted->bounds;
+        const ops::InverseWarp warp = compose::fragment_warp(d, b, {});
+        const ops::Point2 corners[4] = {{b[0], b[1]}, {b[2], b[1]}, {b[2], b[3]}, {b[0], b[3]}};
+        ImVec2 q[4];
+        for (int k = 0; k < 4; ++k) q[k] = at(ops::forward_map(warp, {}, corners[k]), false);
+        const ImU32 handle = IM_COL32(255, 200, 40, 230);
+        dl->AddPolyline(q, 4, handle, ImDrawFlags_Closed, 1.5f);
+        dl->AddCircleFilled(at(ops::forward_map(warp, {}, {0.5f * (b[0] + b[2]), 0.5f * (b[1] + b[3])}), false), 4.0f, handle);
     }
     const bool on_canvas = ui.tool == ComposeTool::target_scribble || ui.tool == ComposeTool::move;
     if (ui.tool != ComposeTool::move) line(ui.stroke, !on_canvas, IM_COL32(255, 255, 255, 220), 1.5f);

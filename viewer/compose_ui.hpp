@@ -37,7 +37,9 @@ struct ComposeUi {
 // The controls at the right: source, tools, mode and transform, the fragments' order, undo/redo,
 // save and export, and the worker's status.
 void compose_panel(ComposeUi& ui, ComposeEditor& ed, const ComposeView& view, int ww, int wh);
-// The draft's selection and scribbles over the two panes, and the stroke being drawn.
-void compose_overlay(const ComposeUi& ui, const ComposeEditor& ed);
+// The draft's selection and scribbles over the two panes, the stroke being drawn, and in rigid mode the
+// draft's handle on the canvas: its transformed bounding box and centre (`shown`: the source pane on the
+// screen, whose extraction gives the bounds; may be null).
+void compose_overlay(const ComposeUi& ui, const ComposeEditor& ed, const SourcePane* shown);
 
 }  // namespace celkit::viewer
