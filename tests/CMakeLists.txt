@@ -46,6 +46,9 @@ add_executable(celkit_tests
   test_colour_split.cpp
   test_morph.cpp
   test_compose.cpp
+  test_composer.cpp
+  test_composition_file.cpp
+  test_extract_window.cpp
 )
 # Test-only kernels (exercise GPU-layer features no operator uses yet).
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)

@@ -9,7 +9,7 @@ if(NOT CELKIT_GLFW_FOUND OR NOT CELKIT_IMGUI_FOUND)
 endif()
 # The policy table of --backend auto (tools/backend_policy.cpp) decides where the frames' solves run.
 add_executable(celkit_viewer main.cpp app.cpp actions.cpp bench.cpp frame_worker.cpp input.cpp panels.cpp presenter.cpp
-               script.cpp window.cpp compose_app.cpp compose_bench.cpp compose_editor.cpp compose_script.cpp compose_ui.cpp
+               script.cpp window.cpp compose_actions.cpp compose_app.cpp compose_bench.cpp compose_editor.cpp compose_script.cpp compose_ui.cpp
                compose_worker.cpp ${PROJECT_SOURCE_DIR}/tools/backend_policy.cpp)
 target_include_directories(celkit_viewer PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 set_target_properties(celkit_viewer PROPERTIES OUTPUT_NAME celkit-viewer)

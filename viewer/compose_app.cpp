@@ -20,6 +20,7 @@
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/ops/pack_rgba8.hpp"
+#include "compose_actions.hpp"
 #include "compose_bench.hpp"
 #include "compose_editor.hpp"
 #include "compose_script.hpp"
@@ -38,13 +39,6 @@ using Clock = std::chrono::steady_clock;
 using Kind = ComposeAction::Kind;
 
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-std::vector<ops::Point2> points_of(const std::vector<float>& v)
-{
-    std::vector<ops::Point2> p;
-    for (std::size_t i = 0; i + 1 < v.size(); i += 2) p.push_back({v[i], v[i + 1]});
-    return p;
-}
 
 class ComposeApp {
 public:
@@ -82,12 +76,8 @@ private:
         const bool below = !relative.empty() && *relative.begin() != "..";
         std::snprintf(ui_.source_text, sizeof ui_.source_text, "%s", (below ? relative : file).string().c_str());
     }
-    // The source's size, for the script's point checks (a decode on this thread: scripts only).
-    std::pair<int, int> source_size(const fs::path& file, const std::string& where);
-    void check_inside(const std::vector<float>& xy, const std::string& where, const char* what);
     void post();
     bool settled() const;
-    void apply(const ComposeAction& a);  // a non-blocking action
     bool run_script();                   // false once a quit has completed
     void keys();
     void mouse();
@@ -107,7 +97,7 @@ private:
     std::size_t next_ = 0;
     bool scripted_ = false;
     Clock::time_point action_started_ = Clock::now();
-    std::map<fs::path, std::pair<int, int>> sizes_;  // of the sources named so far
+    ComposeActions actions_{editor_};  // the script's non-blocking actions
 
     // What was posted, and what the screen shows.
     std::uint64_t posted_editor_ = 0, request_ = 0;
@@ -124,38 +114,10 @@ private:
     std::optional<ComposeBench> bench_;
 };
 
-std::pair<int, int> ComposeApp::source_size(const fs::path& file, const std::string& where)
-{
-    if (const auto it = sizes_.find(file); it != sizes_.end()) return it->second;
-    try {
-        const io::LoadedImage image = io::read_image(file);
-        return sizes_[file] = {image.pixels.width(), image.pixels.height()};
-    } catch (const std::exception& e) {
-        throw InvalidArgument(where + e.what());
-    }
-}
-
 void ComposeApp::set_source(const fs::path& file, const std::string& where)
 {
-    const fs::path resolved = fs::absolute(file).lexically_normal();
-    std::error_code ec;
-    if (!fs::is_regular_file(resolved, ec)) throw InvalidArgument(where + file.string() + ": no such file");
-    editor_.set_source(resolved);
-    show_source_name(resolved);
-}
-
-void ComposeApp::check_inside(const std::vector<float>& xy, const std::string& where, const char* what)
-{
-    const fs::path& source = editor_.doc().draft.source;
-    if (source.empty()) throw InvalidArgument(where + what + ": no source chosen yet (the source action comes first)");
-    const auto [w, h] = source_size(source, where);
-    for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
-        if (!(xy[i] >= 0.0f && xy[i + 1] >= 0.0f && xy[i] < static_cast<float>(w) && xy[i + 1] < static_cast<float>(h))) {
-            char b[160];
-            std::snprintf(b, sizeof b, "%s: (%g, %g) is outside the source (%dx%d)", what, static_cast<double>(xy[i]),
-                          static_cast<double>(xy[i + 1]), w, h);
-            throw InvalidArgument(where + b);
-        }
+    set_draft_source(editor_, file, where);
+    show_source_name(editor_.doc().draft.source);
 }
 
 void ComposeApp::post()
@@ -185,105 +147,6 @@ bool ComposeApp::settled() const
            drawn_canvas_version_ == request_ && drawn_outline_version_ == request_;
 }
 
-void ComposeApp::apply(const ComposeAction& a)
-{
-    const std::string& where = a.where;
-    auto draft_edit = [&](const std::function<void(compose::FragmentSpec&)>& change) {
-        editor_.edit([&](ComposeDoc& d) { change(d.draft); });
-    };
-    auto fragment_index = [&](const char* verb) {
-        const auto k = static_cast<std::size_t>(a.values[0]);
-        const std::size_t n = editor_.doc().composition.fragments.size();
-        if (k < 1 || k > n)
-            throw InvalidArgument(where + verb + " " + std::to_string(k) + ": the composition has " + std::to_string(n) +
-                                  " fragment(s)");
-        return k - 1;
-    };
-    switch (a.kind) {
-        case Kind::source: set_source(a.name, where + "source: "); break;
-        case Kind::select_points:
-            check_inside(a.values, where, "select points");
-            draft_edit([&](compose::FragmentSpec& f) {
-                for (const ops::Point2& p : points_of(a.values)) f.select.points.push_back(p);
-            });
-            break;
-        case Kind::force:
-            check_inside(a.values, where, "force");
-            draft_edit([&](compose::FragmentSpec& f) {
-                f.select.points.push_back({a.values[0], a.values[1]});
-                f.select.force = true;
-            });
-            break;
-        case Kind::select_scribble:
-            check_inside({}, where, "select scribble");
-            draft_edit([&](compose::FragmentSpec& f) { f.select.scribbles.push_back(points_of(a.values)); });
-            break;
-        case Kind::select_curve:
-            check_inside({}, where, "select curve");
-            draft_edit([&](compose::FragmentSpec& f) {
-                f.select.curve = points_of(a.values);
-                f.select.closed = a.closed;
-            });
-            break;
-        case Kind::cut:
-            check_inside({}, where, "cut");
-            draft_edit([&](compose::FragmentSpec& f) { f.select.cuts.push_back(points_of(a.values)); });
-            break;
-        case Kind::source_scribble:
-        case Kind::target_scribble: {
-            const std::vector<ops::Point2> strip = points_of(a.values);
-            if (!(compose::strip_length(strip) > 0.0f)) throw InvalidArgument(where + "the scribble has zero length");
-            draft_edit([&](compose::FragmentSpec& f) {
-                (a.kind == Kind::source_scribble ? f.scribble_source : f.scribble_target) = strip;
-            });
-            break;
-        }
-        case Kind::mode:
-            draft_edit([&](compose::FragmentSpec& f) {
-                f.mode = a.name == "warp" ? compose::Mode::warp : a.name == "rigid" ? compose::Mode::rigid : compose::Mode::uniform;
-            });
-            break;
-        case Kind::translate:
-            draft_edit([&](compose::FragmentSpec& f) {
-                f.transform.translate[0] += a.values[0];
-                f.transform.translate[1] += a.values[1];
-            });
-            break;
-        case Kind::rotate: draft_edit([&](compose::FragmentSpec& f) { f.transform.rotate += a.values[0]; }); break;
-        case Kind::scale: draft_edit([&](compose::FragmentSpec& f) { f.transform.scale *= a.values[0]; }); break;
-        case Kind::flip: draft_edit([&](compose::FragmentSpec& f) { f.transform.flip = !f.transform.flip; }); break;
-        case Kind::mirror: draft_edit([&](compose::FragmentSpec& f) { f.transform.mirror = !f.transform.mirror; }); break;
-        case Kind::remove: {
-            const std::size_t k = fragment_index("delete");
-            editor_.edit([&](ComposeDoc& d) { d.composition.fragments.erase(d.composition.fragments.begin() + static_cast<std::ptrdiff_t>(k)); });
-            break;
-        }
-        case Kind::raise:
-        case Kind::lower: {
-            const std::size_t k = fragment_index(a.kind == Kind::raise ? "raise" : "lower");
-            const std::size_t n = editor_.doc().composition.fragments.size();
-            const std::size_t j = a.kind == Kind::raise ? std::min(k + 1, n - 1) : (k == 0 ? 0 : k - 1);
-            editor_.edit([&](ComposeDoc& d) { std::swap(d.composition.fragments[k], d.composition.fragments[j]); });
-            break;
-        }
-        case Kind::duplicate: {
-            const std::size_t k = fragment_index("duplicate");
-            editor_.edit([&](ComposeDoc& d) {
-                d.composition.fragments.insert(d.composition.fragments.begin() + static_cast<std::ptrdiff_t>(k) + 1,
-                                               d.composition.fragments[k]);
-            });
-            break;
-        }
-        case Kind::undo:
-            if (!editor_.undo()) throw InvalidArgument(where + "undo: nothing to undo");
-            break;
-        case Kind::redo:
-            if (!editor_.redo()) throw InvalidArgument(where + "redo: nothing to redo");
-            break;
-        default: break;
-    }
-}
-
 void ComposeApp::save(const fs::path& file)
 {
     editor_.save(file);
@@ -295,7 +158,8 @@ bool ComposeApp::run_script()
     while (next_ < script_.size()) {
         const ComposeAction& a = script_[next_];
         if (!a.blocking()) {
-            apply(a);
+            actions_.apply(a);
+            if (a.kind == Kind::source) show_source_name(editor_.doc().draft.source);
             ++next_;
             action_started_ = Clock::now();
             continue;
@@ -607,12 +471,7 @@ int run_compose_app(const ComposeAppOptions& options)
         while (app.step()) {
         }
     }
-    if (options.validation && context.validation_errors() > 0) {
-        std::fprintf(stderr, "celkit-viewer: error: %u Vulkan validation errors (last: %s)\n", context.validation_errors(),
-                     context.last_validation_message().c_str());
-        return 3;
-    }
-    return 0;
+    return validation_status(context, options.validation);
 }
 
 }  // namespace celkit::viewer
