@@ -239,12 +239,7 @@ int run_app(const AppOptions& options)
         while (app.step()) {
         }
     }
-    if (options.validation && context.validation_errors() > 0) {
-        std::fprintf(stderr, "celkit-viewer: error: %u Vulkan validation errors (last: %s)\n", context.validation_errors(),
-                     context.last_validation_message().c_str());
-        return 3;
-    }
-    return 0;
+    return validation_status(context, options.validation);
 }
 
 }  // namespace celkit::viewer

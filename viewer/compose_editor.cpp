@@ -42,27 +42,20 @@ void ComposeEditor::edit(const std::function<void(ComposeDoc&)>& change, const s
     ++version_;
 }
 
-bool ComposeEditor::undo()
+bool ComposeEditor::restore(std::vector<ComposeDoc>& from, std::vector<ComposeDoc>& to)
 {
-    if (undo_.empty()) return false;
+    if (from.empty()) return false;
     group_.clear();
-    redo_.push_back(std::move(doc_));
-    doc_ = std::move(undo_.back());
-    undo_.pop_back();
+    to.push_back(std::move(doc_));
+    doc_ = std::move(from.back());
+    from.pop_back();
     ++version_;
     return true;
 }
 
-bool ComposeEditor::redo()
-{
-    if (redo_.empty()) return false;
-    group_.clear();
-    undo_.push_back(std::move(doc_));
-    doc_ = std::move(redo_.back());
-    redo_.pop_back();
-    ++version_;
-    return true;
-}
+bool ComposeEditor::undo() { return restore(undo_, redo_); }
+
+bool ComposeEditor::redo() { return restore(redo_, undo_); }
 
 void ComposeEditor::set_source(const fs::path& file)
 {

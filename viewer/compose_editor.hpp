@@ -52,6 +52,9 @@ public:
     void save(const std::filesystem::path& file = {});
 
 private:
+    // The last state of `from` becomes the document; the document goes onto `to`.
+    bool restore(std::vector<ComposeDoc>& from, std::vector<ComposeDoc>& to);
+
     std::filesystem::path file_;
     ComposeDoc doc_;
     std::vector<ComposeDoc> undo_, redo_;

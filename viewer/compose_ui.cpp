@@ -13,13 +13,6 @@ namespace celkit::viewer {
 
 namespace {
 
-void section(const char* title)
-{
-    ImGui::Spacing();
-    ImGui::TextDisabled("%s", title);
-    ImGui::Separator();
-}
-
 const char* mode_name(compose::Mode m)
 {
     return m == compose::Mode::uniform ? "uniform" : m == compose::Mode::warp ? "warp" : "rigid";

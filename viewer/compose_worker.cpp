@@ -7,6 +7,7 @@
 #include "celkit/core/error.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/segment/select.hpp"
+#include "compose_editor.hpp"
 
 namespace celkit::viewer {
 
@@ -146,8 +147,7 @@ void ComposeWorker::run()
             if (superseded(r.version)) continue;
             // 2. The draft's selection: its regions at once, then its extraction.
             std::shared_ptr<const compose::Composer::Extracted> extracted;
-            const bool selects = r.draft && (!r.draft->select.points.empty() || !r.draft->select.scribbles.empty() ||
-                                             !r.draft->select.curve.empty());
+            const bool selects = r.draft && has_selection(*r.draft);
             const auto show = [&](std::shared_ptr<const SourcePane> pane) {
                 publish([&](ComposeView& v) {
                     v.pane = std::move(pane);

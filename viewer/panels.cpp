@@ -13,14 +13,6 @@ namespace celkit::viewer {
 
 namespace {
 
-// A titled separator (ImGui 1.86 has no SeparatorText).
-void section(const char* title)
-{
-    ImGui::Spacing();
-    ImGui::TextDisabled("%s", title);
-    ImGui::Separator();
-}
-
 std::string stage_summary(const render::FrameStats& stats)
 {
     std::string s;
@@ -44,6 +36,13 @@ ImU32 label_colour(const Label& l)
 }
 
 }  // namespace
+
+void section(const char* title)
+{
+    ImGui::Spacing();
+    ImGui::TextDisabled("%s", title);
+    ImGui::Separator();
+}
 
 View fit_view(VkExtent2D window, int width, int height, bool pixel_exact)
 {

@@ -13,6 +13,9 @@ namespace celkit::viewer {
 inline constexpr int kPanelHeight = 92;     // the timeline panel at the bottom of the window
 inline constexpr int kControlsWidth = 290;  // the controls panel at the right
 
+// A titled separator in a panel (ImGui 1.86 has no SeparatorText).
+void section(const char* title);
+
 // Zoom 1 at the top-left when the frame fits beside and above the panels, else fitted and centred.
 View fit_view(VkExtent2D window, int width, int height, bool pixel_exact);
 

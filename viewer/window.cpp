@@ -82,6 +82,14 @@ Ui::~Ui()
     ImGui::DestroyContext();
 }
 
+int validation_status(const gpu::Context& context, bool validation)
+{
+    if (!validation || context.validation_errors() == 0) return 0;
+    std::fprintf(stderr, "celkit-viewer: error: %u Vulkan validation errors (last: %s)\n", context.validation_errors(),
+                 context.last_validation_message().c_str());
+    return 3;
+}
+
 gpu::ContextOptions window_context_options(const Window& window, bool validation)
 {
     gpu::ContextOptions co;

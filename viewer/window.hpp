@@ -44,6 +44,10 @@ struct Ui {
     Ui& operator=(const Ui&) = delete;
 };
 
+// The viewer's exit status after its window closed: 3 (with the count and the last message on stderr)
+// when validation is on and reported errors, else 0.
+int validation_status(const gpu::Context& context, bool validation);
+
 // A Vulkan context presenting to `window` (its surface made by GLFW), validation as asked.
 gpu::ContextOptions window_context_options(const Window& window, bool validation);
 

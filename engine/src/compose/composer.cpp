@@ -188,21 +188,25 @@ ComposeResult Composer::render(const Composition& c, bool svg, const segment::Pr
     for (std::size_t i = 0; i < c.fragments.size(); ++i) {
         const FragmentSpec& spec = c.fragments[i];
         const std::string path = index_path("fragments", i);
-        if (!has_source(spec.source)) {
-            ImageF image = io::read_image(spec.source).pixels;
-            if (spec.mode != Mode::rigid)  // before the source's segmentation, the slow part
+        // The source scribble against its source, before a source's segmentation (the slow part).
+        const auto check_source_scribble = [&](const ImageF& image) {
+            if (spec.mode != Mode::rigid)
                 check_near(spec.scribble_source, key_path(key_path(path, "scribbles"), "source"), image.width(),
                            image.height(), "source image");
-            segment_source(spec.source, std::move(image), progress);
+        };
+        std::shared_ptr<const Source> src;
+        if (has_source(spec.source)) {
+            src = source(spec.source);
+            check_source_scribble(src->image);
+        } else {
+            ImageF image = io::read_image(spec.source).pixels;
+            check_source_scribble(image);
+            src = segment_source(spec.source, std::move(image), progress);
         }
-        const std::shared_ptr<const Source> src = source(spec.source);
         if (counted.insert(spec.source).second) {
             result.sources.push_back(spec.source);
             result.sources_cached += src->from_cache;
         }
-        if (spec.mode != Mode::rigid)
-            check_near(spec.scribble_source, key_path(key_path(path, "scribbles"), "source"), src->image.width(),
-                       src->image.height(), "source image");
         const std::shared_ptr<const Extracted> e = extract_at(spec, path, progress);
         used.insert(extraction_key(spec));
         PlacedFragment placed;
