@@ -10,12 +10,12 @@
 #include <cmath>
 #include <random>
 
+#include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/texture_sample.hpp"
 #include "celkit/render/normals.hpp"
-#include "celkit/render/rounding.hpp"
 #include "celkit/render/problems_gpu.hpp"
+#include "celkit/render/rounding.hpp"
 #include "celkit/render/surface_gpu.hpp"
-#include "celkit/gpu/recorder.hpp"
 #include "gpu_test.hpp"
 
 namespace celkit::test {
@@ -65,7 +65,8 @@ protected:
     ops::Exec gpu() { return ops::Exec::gpu(context()); }
 };
 
-// Max-norm errors (on 35-px discs). The Dirichlet ring lies on the disc's outermost pixels, about half a pixel inside the radius.
+// Max-norm errors (on 35-px discs). The Dirichlet ring lies on the disc's outermost pixels, about half a pixel inside
+// the radius.
 void expect_hemisphere(const ImageF& n, float cx, float cy, float r)
 {
     const float re = r - 0.5f;
@@ -158,75 +159,83 @@ TEST_F(RenderSurface, RoundingCompressesTowardTheSilhouette)
     }
 }
 
-// The three surface kernels on a 93 x 71 frame (not a multiple of the 8 x 8 workgroup) against their
-// CPU references, on the same inputs: normals from a random (nx, ny) (some outside the unit disc), the
-// rounding weights from those normals, and the uv pass from random rounded positions and carried
-// coordinates, with and without each. Tolerance 1e-5 (fp32 rounding of sqrt and the bilinear sums).
+// The three surface kernels against their CPU references, on the same inputs: normals from a random
+// (nx, ny) (some outside the unit disc), the rounding weights from those normals, and the uv pass from
+// random rounded positions and carried coordinates, with and without each. Tolerance 1e-5 (fp32
+// rounding of sqrt and the bilinear sums). Three sizes, none a multiple of a workgroup's 256 pixels:
+// 93 x 71 (the general variant, gpu/planar4.hpp: planes after the first start inside a vec4, the last
+// quad is partial), 92 x 71 (the aligned variant: rows and planes in whole vec4s, as 720 x 576) and
+// 94 x 70 (the general variant with every plane in whole vec4s, the rows not).
 TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
 {
-    const int w = 93, h = 71;
-    const ImageI32 labels = disc_image(w, h, 40.0f, 35.0f, 30.0f, 60);
-    const std::vector<Label> scene_labels = disc_labels();
-    const render::DepthLayers layers = render::resolve_depth(labels, scene_labels, {});
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> unit(-0.8f, 0.8f), jitter(-3.0f, 3.0f);
-    ImageF nxy(w, h, 2);
-    for (float& v : nxy.data()) v = unit(rng);
-    ImageF rounded = ops::identity_coords(w, h), coords = ops::identity_coords(w, h);
-    for (float& v : rounded.data()) v += jitter(rng);
-    for (float& v : coords.data()) v = 0.5f * v + jitter(rng);
-    const render::RoundingDomain domain = render::rounding_domain(layers, scene_labels, 0.7f);
-    ASSERT_GT(domain.problem.width(), 0);
+    for (const auto [w, h] : {std::pair{93, 71}, std::pair{92, 71}, std::pair{94, 70}}) {
+        SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+        const ImageI32 labels = disc_image(w, h, 40.0f, 35.0f, 30.0f, 60);
+        const std::vector<Label> scene_labels = disc_labels();
+        const render::DepthLayers layers = render::resolve_depth(labels, scene_labels, {});
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<float> unit(-0.8f, 0.8f), jitter(-3.0f, 3.0f);
+        ImageF nxy(w, h, 2);
+        for (float& v : nxy.data()) v = unit(rng);
+        ImageF rounded = ops::identity_coords(w, h), coords = ops::identity_coords(w, h);
+        for (float& v : rounded.data()) v += jitter(rng);
+        for (float& v : coords.data()) v = 0.5f * v + jitter(rng);
+        const render::RoundingDomain domain = render::rounding_domain(layers, scene_labels, 0.7f);
+        ASSERT_GT(domain.problem.width(), 0);
 
-    const ImageF normals = render::complete_normals(nxy, render::shaded_mask(layers, scene_labels));
-    const ImageF weights = render::rounding_weights(domain, normals);
-    gpu::Context& ctx = context();
-    gpu::GpuImage g_nxy(ctx, w, h, 2), g_normals(ctx, w, h, 3), g_scale(ctx, w, h, 1), g_weights(ctx, w, h, 2);
-    gpu::GpuImage g_rounded(ctx, w, h, 2), g_coords(ctx, w, h, 2), g_uv(ctx, w, h, 2);
-    gpu::Recorder rec(ctx);
-    gpu::Buffer label_bits(ctx, labels.plane_size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                           gpu::MemoryUsage::device_local);
-    rec.upload(label_bits, std::as_bytes(labels.data()));
-    const gpu::Buffer& flags = rec.constants(render::surface_flags(scene_labels));
-    gpu::upload(rec, g_nxy, nxy);
-    gpu::upload(rec, g_scale, domain.scale);
-    gpu::upload(rec, g_rounded, rounded);
-    gpu::upload(rec, g_coords, coords);
-    render::complete_normals_gpu(rec, label_bits, flags, g_nxy, g_normals);
-    render::rounding_weights_gpu(rec, label_bits, flags, g_scale, g_normals, g_weights);
-    ImageF got_normals, got_weights, got_uv[4];
-    gpu::download(rec, g_normals, got_normals);
-    gpu::download(rec, g_weights, got_weights);
-    rec.submit();
-    // The uv pass in its four modes, each in its own recording (one output image).
-    for (int mode = 0; mode < 4; ++mode) {
-        gpu::Recorder r(ctx);
-        const gpu::Buffer& f = r.constants(render::surface_flags(scene_labels));
-        render::compose_coords_gpu(r, label_bits, f, mode & 1 ? &g_rounded : nullptr, mode & 2 ? &g_coords : nullptr, g_uv);
-        gpu::download(r, g_uv, got_uv[mode]);
-        r.submit();
+        const ImageF normals = render::complete_normals(nxy, render::shaded_mask(layers, scene_labels));
+        const ImageF weights = render::rounding_weights(domain, normals);
+        gpu::Context& ctx = context();
+        gpu::GpuImage g_nxy(ctx, w, h, 2), g_normals(ctx, w, h, 3), g_scale(ctx, w, h, 1), g_weights(ctx, w, h, 2);
+        gpu::GpuImage g_rounded(ctx, w, h, 2), g_coords(ctx, w, h, 2), g_uv(ctx, w, h, 2);
+        gpu::Recorder rec(ctx);
+        gpu::Buffer label_bits(ctx, gpu::planar4_bytes(labels.plane_size()),
+                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                               gpu::MemoryUsage::device_local);
+        rec.upload(label_bits, std::as_bytes(labels.data()));
+        const gpu::Buffer& flags = rec.constants(render::surface_flags(scene_labels));
+        gpu::upload(rec, g_nxy, nxy);
+        gpu::upload(rec, g_scale, domain.scale);
+        gpu::upload(rec, g_rounded, rounded);
+        gpu::upload(rec, g_coords, coords);
+        render::complete_normals_gpu(rec, label_bits, flags, g_nxy, g_normals);
+        render::rounding_weights_gpu(rec, label_bits, flags, g_scale, g_normals, g_weights);
+        ImageF got_normals, got_weights, got_uv[4];
+        gpu::download(rec, g_normals, got_normals);
+        gpu::download(rec, g_weights, got_weights);
+        rec.submit();
+        // The uv pass in its four modes, each in its own recording (one output image).
+        for (int mode = 0; mode < 4; ++mode) {
+            gpu::Recorder r(ctx);
+            const gpu::Buffer& f = r.constants(render::surface_flags(scene_labels));
+            render::compose_coords_gpu(r, label_bits, f, mode & 1 ? &g_rounded : nullptr,
+                                       mode & 2 ? &g_coords : nullptr, g_uv);
+            gpu::download(r, g_uv, got_uv[mode]);
+            r.submit();
+        }
+        auto max_diff = [](const ImageF& a, const ImageF& b) {
+            double m = 0.0;
+            for (std::size_t i = 0; i < a.data().size(); ++i)
+                m = std::max(m, double(std::abs(a.data()[i] - b.data()[i])));
+            return m;
+        };
+        EXPECT_LE(max_diff(got_normals, normals), 1e-5);
+        EXPECT_LE(max_diff(got_weights, weights), 1e-5);
+        // CPU references of the four modes: the identity stands for a missing input.
+        const ImageF id = ops::identity_coords(w, h);
+        auto cpu_uv = [&](const ImageF& r, const ImageF* c) {
+            if (c) return render::compose_coords(r, *c, labels, scene_labels);
+            ImageF out = id;  // no carried coordinates: r in texture labels, the identity elsewhere
+            for (std::size_t i = 0; i < labels.plane_size(); ++i)
+                if (scene_labels[static_cast<std::size_t>(labels.data()[i])].kind == LabelKind::texture)
+                    for (int ch = 0; ch < 2; ++ch) out.plane(ch)[i] = r.plane(ch)[i];
+            return out;
+        };
+        EXPECT_LE(max_diff(got_uv[0], cpu_uv(id, nullptr)), 1e-5);
+        EXPECT_LE(max_diff(got_uv[1], cpu_uv(rounded, nullptr)), 1e-5);
+        EXPECT_LE(max_diff(got_uv[2], cpu_uv(id, &coords)), 1e-5);
+        EXPECT_LE(max_diff(got_uv[3], cpu_uv(rounded, &coords)), 1e-5);
     }
-    auto max_diff = [](const ImageF& a, const ImageF& b) {
-        double m = 0.0;
-        for (std::size_t i = 0; i < a.data().size(); ++i) m = std::max(m, double(std::abs(a.data()[i] - b.data()[i])));
-        return m;
-    };
-    EXPECT_LE(max_diff(got_normals, normals), 1e-5);
-    EXPECT_LE(max_diff(got_weights, weights), 1e-5);
-    // CPU references of the four modes: the identity stands for a missing input.
-    const ImageF id = ops::identity_coords(w, h);
-    auto cpu_uv = [&](const ImageF& r, const ImageF* c) {
-        if (c) return render::compose_coords(r, *c, labels, scene_labels);
-        ImageF out = id;  // no carried coordinates: r in texture labels, the identity elsewhere
-        for (std::size_t i = 0; i < labels.plane_size(); ++i)
-            if (scene_labels[static_cast<std::size_t>(labels.data()[i])].kind == LabelKind::texture)
-                for (int ch = 0; ch < 2; ++ch) out.plane(ch)[i] = r.plane(ch)[i];
-        return out;
-    };
-    EXPECT_LE(max_diff(got_uv[0], cpu_uv(id, nullptr)), 1e-5);
-    EXPECT_LE(max_diff(got_uv[1], cpu_uv(rounded, nullptr)), 1e-5);
-    EXPECT_LE(max_diff(got_uv[2], cpu_uv(id, &coords)), 1e-5);
-    EXPECT_LE(max_diff(got_uv[3], cpu_uv(rounded, &coords)), 1e-5);
 }
 
 // On the rim (|n|^2 within 1e-6 of 1: the silhouettes' Dirichlet values, or solver rounding just past
@@ -235,8 +244,8 @@ TEST_F(RenderSurface, SurfacePassesMatchTheirCpuReferences)
 TEST_F(RenderSurface, RimNormalsLieInTheImagePlane)
 {
     const float below = std::nextafter(1.0f, 0.0f), above = std::nextafter(1.0f, 2.0f);
-    const std::vector<std::array<float, 2>> v{{1.0f, 0.0f}, {below, 0.0f}, {above, 0.0f},      {0.6f, 0.8f},
-                                              {0.0f, -above}, {0.5f, 0.5f}, {0.9995f, 0.0f}};
+    const std::vector<std::array<float, 2>> v{{1.0f, 0.0f},   {below, 0.0f}, {above, 0.0f},  {0.6f, 0.8f},
+                                              {0.0f, -above}, {0.5f, 0.5f},  {0.9995f, 0.0f}};
     const int w = static_cast<int>(v.size()), h = 1;
     ImageF nxy(w, h, 2);
     for (int x = 0; x < w; ++x) nxy.at(x, 0, 0) = v[x][0], nxy.at(x, 0, 1) = v[x][1];
@@ -251,7 +260,8 @@ TEST_F(RenderSurface, RimNormalsLieInTheImagePlane)
     gpu::Context& ctx = context();
     const std::vector<Label> scene_labels = disc_labels();  // label 1 is shaded
     const ImageI32 labels(w, h, 1, 1);
-    gpu::Buffer label_bits(ctx, labels.plane_size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+    gpu::Buffer label_bits(ctx, gpu::planar4_bytes(labels.plane_size()),
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                            gpu::MemoryUsage::device_local);
     gpu::GpuImage g_nxy(ctx, w, h, 2), g_normals(ctx, w, h, 3);
     gpu::Recorder rec(ctx);
@@ -304,8 +314,9 @@ TEST_F(RenderSurface, DeviceBuiltProblemsMatchTheCpuBuilders)
     ASSERT_GE(normal.gauge_components, 1);  // the wall
 
     gpu::Context& ctx = context();
-    const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
-    gpu::Buffer label_bits(ctx, labels.plane_size() * 4, usage, gpu::MemoryUsage::device_local);
+    const auto usage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    gpu::Buffer label_bits(ctx, gpu::planar4_bytes(labels.plane_size()), usage, gpu::MemoryUsage::device_local);
     gpu::Buffer normal_kinds(ctx, (labels.plane_size() + 3) / 4 * 4, usage, gpu::MemoryUsage::device_local);
     gpu::Buffer rounding_kinds(ctx, (labels.plane_size() + 3) / 4 * 4, usage, gpu::MemoryUsage::device_local);
     gpu::GpuImage g_weights(ctx, w, h, 2), g_values(ctx, w, h, 2), g_rvalues(ctx, w, h, 2), g_scale(ctx, w, h, 1);
@@ -332,13 +343,17 @@ TEST_F(RenderSurface, DeviceBuiltProblemsMatchTheCpuBuilders)
     for (std::size_t i = 0; i < labels.plane_size(); ++i) {
         normal_mismatch += got_kinds[i] != normal.problem.kind.data()[i];
         rounding_mismatch += got_rkinds[i] != rounding.problem.kind.data()[i];
-        anchors += normal.problem.kind.data()[i] == dirichlet && render::normal_problem(layers, scene_labels).kind.data()[i] != dirichlet;
+        anchors += normal.problem.kind.data()[i] == dirichlet &&
+                   render::normal_problem(layers, scene_labels).kind.data()[i] != dirichlet;
         for (int c = 0; c < 2; ++c) {
-            weight_err = std::max(weight_err, double(std::abs(got_weights.plane(c)[i] - normal.problem.weights.plane(c)[i])));
+            weight_err =
+                std::max(weight_err, double(std::abs(got_weights.plane(c)[i] - normal.problem.weights.plane(c)[i])));
             if (normal.problem.kind.data()[i] == dirichlet)
-                value_err = std::max(value_err, double(std::abs(got_values.plane(c)[i] - normal.problem.values.plane(c)[i])));
+                value_err =
+                    std::max(value_err, double(std::abs(got_values.plane(c)[i] - normal.problem.values.plane(c)[i])));
             if (rounding.problem.kind.data()[i] == dirichlet)
-                rvalue_err = std::max(rvalue_err, double(std::abs(got_rvalues.plane(c)[i] - rounding.problem.values.plane(c)[i])));
+                rvalue_err = std::max(rvalue_err,
+                                      double(std::abs(got_rvalues.plane(c)[i] - rounding.problem.values.plane(c)[i])));
         }
         const float want = domain.scale.data()[i];
         scale_err = std::max(scale_err, double(std::abs(got_scale.data()[i] - want)) / std::max(1.0f, want));

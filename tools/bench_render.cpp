@@ -17,13 +17,13 @@
 #include <string>
 
 #include "bench_model.hpp"
+#include "bundled.hpp"
 #include "celkit/core/image_io.hpp"
 #include "celkit/core/scene.hpp"
 #include "celkit/gpu/context.hpp"
 #include "celkit/paint/lazybrush.hpp"
 #include "celkit/render/depth.hpp"
 #include "celkit/render/frame.hpp"
-#include "bundled.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -121,7 +121,8 @@ constexpr std::array<const char*, 3> kPhases{"cold", "new light", "new strength"
 struct PhaseSamples {
     std::map<std::string, std::vector<double>> wall, gpu;  // per stage, and "total"
     render::FrameStats last;
-    gpu::TrafficSnapshot traffic;  // GPU: of the last run
+    gpu::TrafficSnapshot traffic;                        // GPU: of the last run
+    std::map<std::string, std::vector<double>> pass_ms;  // GPU: per pass name, its summed timestamps per run
 };
 
 std::string iterations_text(const ops::LaplaceReport& r, bool reused)
@@ -146,9 +147,13 @@ std::array<PhaseSamples, 3> measure(const Scene& scene, const render::SceneAsset
     for (int r = 0; r < repeat; ++r) {
         const BenchStage stage(std::string(exec.backend == ops::Backend::gpu ? "GPU" : "CPU") + " frames", r + 1,
                                repeat);
-        render::FrameRenderer renderer(scene.labels, assets, exec);
+        std::vector<gpu::PassTime> passes;
+        ops::Exec timed = exec;
+        timed.pass_times = &passes;
+        render::FrameRenderer renderer(scene.labels, assets, timed);
         for (std::size_t p = 0; p < phases.size(); ++p) {
             render::FrameStats st;
+            passes.clear();
             const gpu::TrafficSnapshot before =
                 exec.context ? exec.context->traffic().snapshot() : gpu::TrafficSnapshot{};
             const auto t0 = Clock::now();
@@ -166,6 +171,10 @@ std::array<PhaseSamples, 3> measure(const Scene& scene, const render::SceneAsset
                 }
             }
             phases[p].wall["total"].push_back(total);
+            std::map<std::string, double> by_name;
+            for (const gpu::PassTime& t : passes)
+                if (t.gpu_ms >= 0.0) by_name[t.name] += t.gpu_ms;
+            for (const auto& [name, ms] : by_name) phases[p].pass_ms[name].push_back(ms);
             if (gpu_any) phases[p].gpu["total"].push_back(gpu_total);
             phases[p].last = std::move(st);
         }
@@ -270,6 +279,28 @@ int run_bench_render(const std::vector<std::pair<int, int>>& sizes, int repeat)
             for (std::size_t p = 0; p < kPhases.size(); ++p)
                 print_traffic_row(std::string("GPU ") + kPhases[p], gpu[p].traffic, median_of(gpu[p].wall, "total"),
                                   device.model);
+        }
+        if (have_gpu && context->caps().timestamps) {
+            // Where a GPU frame's time goes: the passes taking 1 ms or more (medians over the runs).
+            std::printf("GPU time by pass (ms, medians per frame; passes under 1 ms in every phase left out)\n%-24s",
+                        "pass");
+            for (const char* phase : kPhases) std::printf(" %13s", phase);
+            std::printf("\n");
+            std::map<std::string, int> names;
+            for (const PhaseSamples& s : gpu)
+                for (const auto& [name, ms] : s.pass_ms)
+                    if (median(ms) >= 1.0) names[name] = 1;
+            for (const auto& [name, unused] : names) {
+                std::printf("%-24s", name.c_str());
+                for (const PhaseSamples& s : gpu) {
+                    const auto it = s.pass_ms.find(name);
+                    if (it == s.pass_ms.end())
+                        std::printf(" %13s", "-");
+                    else
+                        std::printf(" %13.1f", median(it->second));
+                }
+                std::printf("\n");
+            }
         }
         // Solves that stopped short of the tolerance (marked !), with their residuals.
         for (std::size_t p = 0; p < kPhases.size(); ++p)

@@ -15,8 +15,10 @@ VkDeviceSize bytes_for(Context& context, int w, int h, int c)
     if (w <= 0 || h <= 0 || c < 1 || c > 4) throw InvalidArgument("GPU image size must be positive with 1-4 channels");
     // May exceed maxStorageBufferRange: such images are filled by copies (banded operators), and a
     // dispatch that binds too much is refused by the recorder with the numbers.
+    // Whole vec4s: kernels that read four pixels per lane (shaders/planar4.glsl) index the last
+    // partial vec4 too.
     (void)context;
-    return VkDeviceSize(w) * VkDeviceSize(h) * VkDeviceSize(c) * sizeof(float);
+    return planar4_bytes(VkDeviceSize(w) * VkDeviceSize(h) * VkDeviceSize(c));
 }
 
 }  // namespace

@@ -3,6 +3,11 @@
 
 #include "celkit/gpu/context.hpp"
 
+#include <algorithm>
+#include <string>
+
+#include "celkit/core/error.hpp"
+
 namespace celkit::gpu {
 
 namespace {
@@ -10,9 +15,12 @@ namespace {
 VkDescriptorType descriptor_type(BindingKind kind)
 {
     switch (kind) {
-        case BindingKind::storage_buffer: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        case BindingKind::storage_image: return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-        case BindingKind::sampled_image: return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        case BindingKind::storage_buffer:
+            return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        case BindingKind::storage_image:
+            return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        case BindingKind::sampled_image:
+            return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     }
     return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 }
@@ -48,8 +56,9 @@ Kernel::Kernel(Context& context, const KernelDecl& decl) : device_(context.devic
         layout.pPushConstantRanges = &push;
         CELKIT_VK_CHECK(vkCreatePipelineLayout(device_, &layout, nullptr, &layout_));
 
-        const std::array<VkSpecializationMapEntry, 3> entries{{{0, 0, 4}, {1, 4, 4}, {2, 8, 4}}};
-        VkSpecializationInfo spec{3, entries.data(), sizeof(ls), ls.data()};
+        const std::array<std::uint32_t, 4> constants{ls[0], ls[1], ls[2], decl.variant};
+        const std::array<VkSpecializationMapEntry, 4> entries{{{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}}};
+        VkSpecializationInfo spec{4, entries.data(), sizeof(constants), constants.data()};
         VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
         info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
         info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -64,7 +73,10 @@ Kernel::Kernel(Context& context, const KernelDecl& decl) : device_(context.devic
     }
 }
 
-Kernel::~Kernel() { destroy(); }
+Kernel::~Kernel()
+{
+    destroy();
+}
 
 void Kernel::destroy()
 {
@@ -84,6 +96,16 @@ std::array<std::uint32_t, 3> groups_for(const KernelDecl& decl, std::uint32_t x,
     const auto& ls = decl.local_size;
     auto div = [](std::uint32_t n, std::uint32_t d) { return (n + d - 1) / d; };
     return {div(x, ls[0] * per[0]), div(y, ls[1] * per[1]), div(z, ls[2] * per[2])};
+}
+
+std::array<std::uint32_t, 3> linear_groups(const KernelDecl& decl, std::uint64_t items, std::uint32_t per)
+{
+    const std::uint64_t per_group = std::uint64_t{decl.local_size[0]} * per;
+    const std::uint64_t groups = std::max<std::uint64_t>(1, (items + per_group - 1) / per_group);
+    constexpr std::uint64_t kMax = 65535;
+    const std::uint64_t rows = (groups + kMax - 1) / kMax;
+    if (rows > kMax) throw InvalidArgument("linear_groups: " + std::to_string(items) + " items exceed one dispatch");
+    return {static_cast<std::uint32_t>((groups + rows - 1) / rows), static_cast<std::uint32_t>(rows), 1};
 }
 
 }  // namespace celkit::gpu

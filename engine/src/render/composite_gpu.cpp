@@ -2,11 +2,11 @@
 // shaders/composite.comp.
 #include <cmath>
 
-#include "celkit/gpu/kernel.hpp"
-#include "celkit/shaders/composite.spv.h"
+#include "celkit/gpu/planar4.hpp"
 #include "celkit/gpu/recorder.hpp"
 #include "celkit/ops/gaussian_blur.hpp"
 #include "celkit/render/composite.hpp"
+#include "celkit/shaders/composite.spv.h"
 
 namespace celkit::render {
 
@@ -18,16 +18,17 @@ namespace k {
 // Compositing of a rendered frame (render/composite.hpp, shaders/composite.comp).
 struct CompositePush {
     std::int32_t width, height, use_envmap, flags;  // flags: 1 no shading, 2 no lines
-    float light[3];  // normalised (a vec3 at offset 16, std430-aligned)
+    float light[3];                                 // normalised (a vec3 at offset 16, std430-aligned)
     float ambient;
     float ao_strength;
     float pad[3];
 };
 static_assert(sizeof(CompositePush) == 48);
 
-// Compositing: one lane per pixel, 8 x 8.
+// Compositing: four pixels per lane (gpu/planar4.hpp).
 // envmap (sampled), labels, table, depth, blurred, normals, ink, base -> color, shade, ao, base out
-const gpu::TypedKernel<CompositePush> composite{"composite", celkit_spirv_composite, {gpu::BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B, B}, {8, 8, 1}};
+const gpu::Planar4Kernel<CompositePush> composite{
+    "composite", celkit_spirv_composite, {gpu::BindingKind::sampled_image, B, B, B, B, B, B, B, B, B, B, B}};
 
 }  // namespace k
 }  // namespace
@@ -35,7 +36,8 @@ const gpu::TypedKernel<CompositePush> composite{"composite", celkit_spirv_compos
 std::vector<float> label_table(const std::vector<LabelStyle>& styles)
 {
     std::vector<float> t;
-    for (const LabelStyle& s : styles) t.insert(t.end(), {s.color[0], s.color[1], s.color[2], static_cast<float>(s.mode)});
+    for (const LabelStyle& s : styles)
+        t.insert(t.end(), {s.color[0], s.color[1], s.color[2], static_cast<float>(s.mode)});
     return t;
 }
 
@@ -47,6 +49,10 @@ void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buff
     using gpu::Access;
     using gpu::Binding;
     if (ink.channels() != 3) throw InvalidArgument("composite_gpu: the line art must have 3 channels");
+    if (labels.size() < gpu::planar4_bytes(depth.plane_elements()))
+        throw InvalidArgument(
+            "composite_gpu: the label buffer must hold one int32 per pixel in whole vec4s "
+            "(gpu::planar4_bytes)");
     const float len = std::sqrt(params.light[0] * params.light[0] + params.light[1] * params.light[1] +
                                 params.light[2] * params.light[2]);
     if (!(len > 0.0f)) throw InvalidArgument("composite: the light direction must not be zero");
@@ -59,17 +65,15 @@ void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buff
                           params.ambient,
                           params.occlusion_strength,
                           {0.0f, 0.0f, 0.0f}};
-    rec.dispatch(k::composite,
-                 {Binding::sampled_image(envmap.image(), envmap.sampler()), Binding::buffer(labels, Access::read),
-                  Binding::buffer(table, Access::read), Binding::buffer(depth.buffer(), Access::read),
-                  Binding::buffer(blurred.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::read),
-                  Binding::buffer(ink.buffer(), Access::read), Binding::buffer(base.buffer(), Access::read),
-                  Binding::buffer(out.color.buffer(), Access::write), Binding::buffer(out.shading.buffer(), Access::write),
-                  Binding::buffer(out.ao.buffer(), Access::write), Binding::buffer(out.base.buffer(), Access::write)},
-                 push,
-                 gpu::groups_for(k::composite, static_cast<std::uint32_t>(depth.width()),
-                                 static_cast<std::uint32_t>(depth.height())),
-                 "composite");
+    rec.dispatch(
+        k::composite.variant(depth.width()),
+        {Binding::sampled_image(envmap.image(), envmap.sampler()), Binding::buffer(labels, Access::read),
+         Binding::buffer(table, Access::read), Binding::buffer(depth.buffer(), Access::read),
+         Binding::buffer(blurred.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::read),
+         Binding::buffer(ink.buffer(), Access::read), Binding::buffer(base.buffer(), Access::read),
+         Binding::buffer(out.color.buffer(), Access::write), Binding::buffer(out.shading.buffer(), Access::write),
+         Binding::buffer(out.ao.buffer(), Access::write), Binding::buffer(out.base.buffer(), Access::write)},
+        push, k::composite.groups(depth.plane_elements()), "composite");
 }
 
 }  // namespace celkit::render

@@ -102,7 +102,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         for (auto* kinds : {&g->normal_kinds, &g->rounding_kinds})
             *kinds = std::make_unique<gpu::Buffer>(gpu::storage_buffer(ctx, kind_bytes));
         g->builder = std::make_unique<GpuProblemBuilder>(ctx);
-        g->labels = std::make_unique<gpu::Buffer>(gpu::storage_buffer(ctx, labels.plane_size() * sizeof(std::int32_t)));
+        g->labels = std::make_unique<gpu::Buffer>(gpu::storage_buffer(ctx, gpu::planar4_bytes(labels.plane_size())));
         if (gpu_)
             g->textures = std::move(gpu_->textures), g->envmap = std::move(gpu_->envmap),
             g->flags = std::move(gpu_->flags);
@@ -180,7 +180,8 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                                                  &g.normals_solver, 0, defer ? &st.normals : nullptr},
                                                 &times);
         }
-        complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
+        // Reused (n, y) leave the normals completed from them in place.
+        if (!reuse_normals) complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
         stages.finish("normals", rec->passes_recorded());
 
         stages.start("rounding", rec->passes_recorded());

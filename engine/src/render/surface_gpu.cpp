@@ -2,10 +2,10 @@
 // rounding_weights.comp and compose_coords.comp.
 #include "celkit/render/surface_gpu.hpp"
 
-#include "celkit/gpu/kernel.hpp"
+#include "celkit/gpu/planar4.hpp"
+#include "celkit/shaders/compose_coords.spv.h"
 #include "celkit/shaders/normals_complete.spv.h"
 #include "celkit/shaders/rounding_weights.spv.h"
-#include "celkit/shaders/compose_coords.spv.h"
 
 namespace celkit::render {
 
@@ -14,28 +14,33 @@ namespace {
 constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
 namespace k {
 
-// The surface passes between the render's solves (render/normals.hpp, render/rounding.hpp), one lane
-// per pixel; `flags` holds per label (shaded, textured) as a vec2.
+// The surface passes between the render's solves (render/normals.hpp, render/rounding.hpp), four
+// pixels per lane (gpu/planar4.hpp); `flags` holds per label (shaded, textured) as a vec2.
 struct SurfacePush {
     std::int32_t width, height, mode, pad;
 };
 static_assert(sizeof(SurfacePush) == 16);
 
 // labels, flags, nxy -> normals
-const gpu::TypedKernel<SurfacePush> normals_complete{"normals_complete", celkit_spirv_normals_complete, {B, B, B, B}, {8, 8, 1}};
+const gpu::Planar4Kernel<SurfacePush> normals_complete{"normals_complete", celkit_spirv_normals_complete, {B, B, B, B}};
 // labels, flags, scale, normals -> weights
-const gpu::TypedKernel<SurfacePush> rounding_weights{"rounding_weights", celkit_spirv_rounding_weights, {B, B, B, B, B}, {8, 8, 1}};
+const gpu::Planar4Kernel<SurfacePush> rounding_weights{
+    "rounding_weights", celkit_spirv_rounding_weights, {B, B, B, B, B}};
 // labels, flags, rounded, coords -> uv (mode: 1 rounded, 2 coords)
-const gpu::TypedKernel<SurfacePush> compose_coords{"compose_coords", celkit_spirv_compose_coords, {B, B, B, B, B}, {8, 8, 1}};
+const gpu::Planar4Kernel<SurfacePush> compose_coords{"compose_coords", celkit_spirv_compose_coords, {B, B, B, B, B}};
 
 }  // namespace k
 
 using gpu::Access;
 using gpu::Binding;
 
-std::array<std::uint32_t, 3> pixel_groups(const gpu::TypedKernel<k::SurfacePush>& kernel, const gpu::GpuImage& image)
+// The kernels that read the labels four per lane (shaders/planar4.glsl) need them in whole vec4s.
+void check_labels(const gpu::Buffer& labels, const gpu::GpuImage& like)
 {
-    return gpu::groups_for(kernel, static_cast<std::uint32_t>(image.width()), static_cast<std::uint32_t>(image.height()));
+    const VkDeviceSize need = gpu::planar4_bytes(like.plane_elements());
+    if (labels.size() < need)
+        throw InvalidArgument("render: the label buffer holds " + std::to_string(labels.size()) + " bytes, " +
+                              std::to_string(need) + " needed (one int32 per pixel, whole vec4s: gpu::planar4_bytes)");
 }
 
 void check(const gpu::GpuImage& image, const gpu::GpuImage& like, int channels, const char* what)
@@ -60,11 +65,12 @@ void complete_normals_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const g
 {
     check(nxy, normals, 2, "nxy");
     check(normals, normals, 3, "normals");
-    rec.dispatch(k::normals_complete,
+    check_labels(labels, normals);
+    rec.dispatch(k::normals_complete.variant(normals.width()),
                  {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
                   Binding::buffer(nxy.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::write)},
-                 k::SurfacePush{normals.width(), normals.height(), 0, 0}, pixel_groups(k::normals_complete, normals),
-                 "normals_complete");
+                 k::SurfacePush{normals.width(), normals.height(), 0, 0},
+                 k::normals_complete.groups(normals.plane_elements()), "normals_complete");
 }
 
 void rounding_weights_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
@@ -73,29 +79,31 @@ void rounding_weights_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const g
     check(scale, weights, 1, "rounding scale");
     check(normals, weights, 3, "normals");
     check(weights, weights, 2, "rounding weights");
-    rec.dispatch(k::rounding_weights,
+    check_labels(labels, weights);
+    rec.dispatch(k::rounding_weights.variant(weights.width()),
                  {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
                   Binding::buffer(scale.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::read),
                   Binding::buffer(weights.buffer(), Access::write)},
-                 k::SurfacePush{weights.width(), weights.height(), 0, 0}, pixel_groups(k::rounding_weights, weights),
-                 "rounding_weights");
+                 k::SurfacePush{weights.width(), weights.height(), 0, 0},
+                 k::rounding_weights.groups(weights.plane_elements()), "rounding_weights");
 }
 
 void compose_coords_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu::Buffer& flags,
                         const gpu::GpuImage* rounded, const gpu::GpuImage* coords, const gpu::GpuImage& uv)
 {
     check(uv, uv, 2, "uv");
+    check_labels(labels, uv);
     if (rounded) check(*rounded, uv, 2, "rounded coordinate");
     if (coords) check(*coords, uv, 2, "carried coordinate");
     // An absent input binds the flags buffer in its place; the kernel does not read it then.
     const gpu::Buffer& r = rounded ? rounded->buffer() : flags;
     const gpu::Buffer& c = coords ? coords->buffer() : flags;
-    rec.dispatch(k::compose_coords,
-                 {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
-                  Binding::buffer(r, Access::read), Binding::buffer(c, Access::read),
-                  Binding::buffer(uv.buffer(), Access::write)},
-                 k::SurfacePush{uv.width(), uv.height(), (rounded ? 1 : 0) | (coords ? 2 : 0), 0},
-                 pixel_groups(k::compose_coords, uv), "compose_coords");
+    rec.dispatch(
+        k::compose_coords.variant(uv.width()),
+        {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read), Binding::buffer(r, Access::read),
+         Binding::buffer(c, Access::read), Binding::buffer(uv.buffer(), Access::write)},
+        k::SurfacePush{uv.width(), uv.height(), (rounded ? 1 : 0) | (coords ? 2 : 0), 0},
+        k::compose_coords.groups(uv.plane_elements()), "compose_coords");
 }
 
 }  // namespace celkit::render

@@ -27,6 +27,10 @@ private:
     Buffer buffer_;
 };
 
+// Bytes of a buffer of `elements` 32-bit values, rounded up to whole vec4s: what a buffer read or
+// written four pixels per lane (shaders/planar4.glsl) must hold, e.g. a label pass; GpuImage's are.
+constexpr VkDeviceSize planar4_bytes(std::uint64_t elements) { return (elements * 4 + 15) / 16 * 16; }
+
 // Recorded copies; `download` fills `dst` (resized to the GPU image's shape) when the recorder submits.
 void upload(Recorder& recorder, const GpuImage& dst, const ImageF& src);
 void download(Recorder& recorder, const GpuImage& src, ImageF& dst);

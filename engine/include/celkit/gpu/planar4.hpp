@@ -1,0 +1,28 @@
+// The host side of shaders/planar4.glsl: a kernel that runs four consecutive pixels of planar images
+// (GpuImage) per lane, declared in its two variants. The aligned one (specialisation constant 3 set)
+// moves each plane's four pixels in one vec4 access and needs the image width to be a multiple of 4;
+// the general one takes any size. The buffers it binds hold whole vec4s (planar4_bytes, gpu_image.hpp).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "celkit/gpu/kernel.hpp"
+
+namespace celkit::gpu {
+
+template <typename Push>
+struct Planar4Kernel {
+    Planar4Kernel(const char* name, std::span<const std::uint32_t> spirv, const std::vector<BindingKind>& bindings)
+        : general{name, spirv, bindings, {64, 1, 1}, 0}, aligned{name, spirv, bindings, {64, 1, 1}, 1}
+    {
+    }
+    // The variant for images `width` wide, and the workgroups covering `pixels` of them.
+    const TypedKernel<Push>& variant(int width) const { return width % 4 == 0 ? aligned : general; }
+    std::array<std::uint32_t, 3> groups(std::uint64_t pixels) const { return linear_groups(general, pixels, 4); }
+
+    TypedKernel<Push> general, aligned;
+};
+
+}  // namespace celkit::gpu
