@@ -252,7 +252,8 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                     ops::Affine2::placement(labels_[l].scale, labels_[l].rotation, labels_[l].offset), *g.base,
                     ops::label_bounds(labels, static_cast<int>(l)));
     const std::vector<float> table = label_table(in.styles);
-    const bool blur = !resident || g.blurred_radius != cp.occlusion_radius;
+    // The depth blur stands while the surface (so the depth) and the radius do.
+    const bool blur = !plan.same_surface || g.blurred_radius != cp.occlusion_radius;
     composite_gpu(*rec, *g.ink, *g.labels, rec->constants(table), *g.base, *g.depth, *g.normals, *g.envmap,
                   cp.envmap != nullptr, cp, {*g.color, *g.shade, *g.ao, *g.base_out}, *g.blurred, blur);
     if (read_back_) {
@@ -262,7 +263,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
         gpu::download(*rec, *g.base_out, out.base);
     }
     if (!resident && read_back_) {
-        gpu::download(*rec, *g.normals, g.normals_host);
+        if (!reuse_normals || g.normals_host.empty()) gpu::download(*rec, *g.normals, g.normals_host);
         gpu::download(*rec, *g.uv, g.uv_host);
     }
     g.blurred_radius = -1.0f;

@@ -10,6 +10,7 @@
 
 #include "celkit/gpu/context.hpp"
 #include "celkit/gpu/kernel.hpp"
+#include "celkit/gpu/planar4.hpp"
 #include "celkit/ops/distance.hpp"
 #include "celkit/shaders/normal_problem.spv.h"
 #include "celkit/shaders/normal_rim.spv.h"
@@ -46,12 +47,14 @@ constexpr float kRimSigma = 2.0f;
 
 constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
 // Word kernels: one invocation per word of kinds (4 pixels), 64 per group, folded into rows of groups.
-const gpu::TypedKernel<ProblemPush> surface_keys{"surface_keys", celkit_spirv_surface_keys, {B, B, B}, {8, 8, 1}};
+// Four pixels per lane (gpu/planar4.hpp).
+const gpu::Planar4Kernel<ProblemPush> surface_keys{"surface_keys", celkit_spirv_surface_keys, {B, B, B}};
+const gpu::Planar4Kernel<ProblemPush> region_inradius{"region_inradius", celkit_spirv_region_inradius, {B, B, B}};
 const gpu::TypedKernel<ProblemPush> normal_problem_k{"normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, {64, 1, 1}};
 const gpu::TypedKernel<RimPush> normal_rim{"normal_rim", celkit_spirv_normal_rim, {B, B, B}, {64, 1, 1}};
 const gpu::TypedKernel<ProblemPush> rounding_problem_k{"rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, {64, 1, 1}};
-const gpu::TypedKernel<ProblemPush> region_inradius{"region_inradius", celkit_spirv_region_inradius, {B, B, B}, {8, 8, 1}};
-const gpu::TypedKernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}, {64, 1, 1}};
+// A word kernel reading and writing four pixels per access (gpu/planar4.hpp: its variants).
+const gpu::Planar4Kernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}};
 
 constexpr std::uint32_t kWordGroupsPerRow = 4096;
 
@@ -71,8 +74,8 @@ void GpuProblemBuilder::upload(gpu::Recorder& rec, const DepthLayers& layers)
         b = gpu::storage_buffer(context_, bytes, extra);
     };
     if (w != width_ || h != height_) {
-        replace(region_, pixels * 4);
-        replace(keys_, pixels * 8);
+        replace(region_, gpu::planar4_bytes(pixels));
+        replace(keys_, (pixels + 3) / 4 * 32);  // whole ivec4s (surface_keys.comp)
         replace(rim_, (pixels + 1) * 4);
         replace(features_, (pixels + 3) / 4 * 4);
         if (distance_) (void)rec.transient<std::unique_ptr<gpu::GpuImage>>(std::move(distance_));
@@ -93,11 +96,10 @@ void GpuProblemBuilder::upload(gpu::Recorder& rec, const DepthLayers& layers)
     rec.upload(region_, std::as_bytes(layers.region.data()));
     rec.upload(table_, std::as_bytes(std::span<const std::int32_t>(table)));
     const ProblemPush push{w, h, 0, 0, 0.0f, 0.0f, 0.0f, 0.0f};
-    rec.dispatch(surface_keys,
+    rec.dispatch(surface_keys.variant(w),
                  {Binding::buffer(region_, Access::read), Binding::buffer(table_, Access::read),
                   Binding::buffer(keys_, Access::write)},
-                 push, gpu::groups_for(surface_keys, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h)),
-                 "surface_keys");
+                 push, surface_keys.groups(pixels), "surface_keys");
 }
 
 namespace {
@@ -120,7 +122,7 @@ void GpuProblemBuilder::anchor(gpu::Recorder& rec, int mode, float strength, con
                                const gpu::Buffer& scale)
 {
     const auto [push, groups] = word_grid(width_, height_, mode, strength);
-    rec.dispatch(region_anchor,
+    rec.dispatch(region_anchor.variant(width_),
                  {Binding::buffer(region_, Access::read),
                   Binding::buffer(kinds, mode == 3 ? Access::read : Access::read_write),
                   Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
@@ -191,10 +193,10 @@ void GpuProblemBuilder::rounding_problem(gpu::Recorder& rec, const gpu::Buffer& 
         std::memcpy(&bits, &one, sizeof bits);
         rec.fill(radius_, bits);
         ops::distance_transform_gpu(rec, features_, *distance_);
-        rec.dispatch(region_inradius,
+        rec.dispatch(region_inradius.variant(width_),
                      {Binding::buffer(region_, Access::read), Binding::buffer(distance_->buffer(), Access::read),
                       Binding::buffer(radius_, Access::read_write)},
-                     push, gpu::groups_for(region_inradius, static_cast<std::uint32_t>(width_), static_cast<std::uint32_t>(height_)),
+                     push, region_inradius.groups(static_cast<std::uint64_t>(width_) * static_cast<std::uint64_t>(height_)),
                      "region_inradius");
     } else {
         const float half = 0.5f * static_cast<float>(std::min(width_, height_));
