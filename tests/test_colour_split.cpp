@@ -22,17 +22,19 @@ sample::CartoonOptions plain_paper()
     return o;
 }
 
-// A face with an outline, a bow and a cheek painted on it without lines, and an outline-less yellow
-// body standing on the page: every area is its own region, matched at IoU >= 0.9.
+// A face with an outline, a bow, a cheek and an eye's white painted on it without lines, and an
+// outline-less yellow body standing on the page: every area is its own region, matched at IoU >= 0.9
+// (the eye's white, about 290 px, at 0.75: its boundary is a fifth of its pixels). The eye is smaller
+// than the parts' minimum area once the edge band has taken its rim; counting the band nearest to it,
+// it is a part.
 TEST(ColourSplit, AreasWithoutALineBetweenThemAreSeparateRegions)
 {
     const std::array<float, 3> skin{0.95f, 0.72f, 0.48f}, blue{0.30f, 0.50f, 0.90f}, pink{0.95f, 0.55f, 0.60f},
-        yellow{0.95f, 0.85f, 0.20f};
+        yellow{0.95f, 0.85f, 0.20f}, white{0.98f, 0.98f, 0.97f};
     const std::vector<sample::CartoonShape> shapes{
-        {false, 0.32f, 0.50f, 0.24f, 0.36f, skin, 3.0f},
-        {true, 0.32f, 0.80f, 0.12f, 0.06f, blue, 0.0f},
-        {false, 0.24f, 0.45f, 0.06f, 0.07f, pink, 0.0f},
-        {false, 0.76f, 0.55f, 0.16f, 0.30f, yellow, 0.0f},
+        {false, 0.32f, 0.50f, 0.24f, 0.36f, skin, 3.0f},  {true, 0.32f, 0.80f, 0.12f, 0.06f, blue, 0.0f},
+        {false, 0.24f, 0.45f, 0.06f, 0.07f, pink, 0.0f},  {false, 0.76f, 0.55f, 0.16f, 0.30f, yellow, 0.0f},
+        {false, 0.42f, 0.33f, 0.03f, 0.04f, white, 0.0f},
     };
     const sample::CartoonArt art = sample::make_cartoon(plain_paper(), shapes);
     const segment::Segmentation seg = segment::segment(art.image, {}, ops::Exec::cpu());
@@ -40,7 +42,7 @@ TEST(ColourSplit, AreasWithoutALineBetweenThemAreSeparateRegions)
     std::vector<int> matched(seg.regions.size() + 1, 0);
     for (const TruthRegion& r : truth) {
         if (r.area < 100) continue;
-        EXPECT_GE(r.iou, 0.9) << "shape " << r.shape << " (" << r.area << " px)";
+        EXPECT_GE(r.iou, r.shape == 5 ? 0.75 : 0.9) << "shape " << r.shape << " (" << r.area << " px)";
         ++matched[r.segment];
     }
     for (std::size_t id = 1; id < matched.size(); ++id) EXPECT_LE(matched[id], 1) << "segment " << id << " merges";

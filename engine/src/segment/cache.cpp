@@ -180,7 +180,7 @@ std::vector<char> encode_segmentation(const Segmentation& s)
 
 std::uint64_t segmentation_key(const std::filesystem::path& image_file, const SegmentParams& params, ops::Backend backend)
 {
-    std::uint64_t h = hash_bytes("celkit-segmentation-2 " CELKIT_VERSION_TEXT "\n");
+    std::uint64_t h = hash_bytes("celkit-segmentation-3 " CELKIT_VERSION_TEXT "\n");
     h = hash_bytes(describe(params), h);
     h = hash_bytes(backend == ops::Backend::gpu ? "\ngpu\n" : "\ncpu\n", h);
     return hash_file(image_file, h);

@@ -64,7 +64,8 @@ int split_colour_regions(Regions& regions, const ImageF& lab, int supersample, c
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
             const std::int32_t l = labels[p];
             if (l == 0) continue;
-            edge[p] = step2(lab, labels, w, h, x, y, true, l) >= limit || step2(lab, labels, w, h, x, y, false, l) >= limit;
+            edge[p] =
+                step2(lab, labels, w, h, x, y, true, l) >= limit || step2(lab, labels, w, h, x, y, false, l) >= limit;
         }
     // 2. Parts: 4-connected components of non-edge pixels of one region.
     std::vector<std::int32_t> part(n, 0);
@@ -81,6 +82,22 @@ int split_colour_regions(Regions& regions, const ImageF& lab, int supersample, c
         });
         part_area.push_back(static_cast<int>(queue.size()));
         part_region.push_back(l);
+    }
+    // A part's size counts the edge pixels of its region nearest to it (breadth-first from every part):
+    // the edge band, two pixels on each side of a step, would otherwise eat the rim of a small part
+    // (an eye's white of 300 px keeps half of it) and not that of a large one.
+    {
+        std::vector<std::int32_t> owner(part);
+        queue.clear();
+        for (std::size_t p = 0; p < n; ++p)
+            if (owner[p]) queue.push_back(static_cast<int>(p));
+        grow4(queue, w, h, [&](int p, int q) {
+            if (owner[q] || labels[q] != labels[p]) return false;
+            owner[q] = owner[p];
+            return true;
+        });
+        for (std::size_t p = 0; p < n; ++p)
+            if (owner[p] && !part[p]) ++part_area[static_cast<std::size_t>(owner[p])];
     }
     std::vector<int> kept_parts(static_cast<std::size_t>(regions.count) + 1, 0);
     for (std::size_t id = 1; id < part_area.size(); ++id)

@@ -10,7 +10,8 @@
 //    anti-aliased over a pixel, differs by its whole height; a smooth gradient by a little, so it stays
 //    one region; the block means keep pixel noise (a few delta E) far below the limit.
 // 2. The region's pixels off the edges form 4-connected parts; parts of at least min_area input pixels
-//    are kept. Smaller ones are texture, shading or noise, not parts of a character: a two-tone texture
+//    are kept, a part's area counting the edge pixels of its region nearer to it than to any other
+//    part (the edge band would otherwise take a small part's rim: an eye's white). Smaller ones are texture, shading or noise, not parts of a character: a two-tone texture
 //    of small blobs keeps its region whole.
 // 3. With two or more kept parts, every pixel of the region goes to the part nearest to it within the
 //    region (breadth-first from the parts, so the new boundary runs along the middle of the edge), and
