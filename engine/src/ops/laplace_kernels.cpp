@@ -34,7 +34,7 @@ constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
 // dot-product kernels' workgroup sums assume at most 64 lanes, laplace_reduce.glsl). Cell kernels
 // (setup, restriction, prolongation): one padded cell per lane, 64 along x.
 constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
-constexpr std::array<std::uint32_t, 3> kRow{64, 1, 1};
+constexpr std::array<std::uint32_t, 3> kRow{64, 8, 1};
 }  // namespace
 
 const Kernel<WindowPush> pack{"laplace_pack", celkit_spirv_laplace_pack, {B, B, B, B, B, B, B, B}, kRow};
