@@ -46,13 +46,15 @@ constexpr int kRimRadius = 6;
 constexpr float kRimSigma = 2.0f;
 
 constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
-// Word kernels: one invocation per word of kinds (4 pixels), 64 per group, folded into rows of groups.
+// Word kernels: one invocation per word of kinds (4 pixels), kWordLanes per group (as many as the
+// planar4 kernels: region_anchor is both), folded into rows of groups.
+constexpr std::uint32_t kWordLanes = gpu::kPlanar4Lanes;
 // Four pixels per lane (gpu/planar4.hpp).
 const gpu::Planar4Kernel<ProblemPush> surface_keys{"surface_keys", celkit_spirv_surface_keys, {B, B, B}};
 const gpu::Planar4Kernel<ProblemPush> region_inradius{"region_inradius", celkit_spirv_region_inradius, {B, B, B}};
-const gpu::TypedKernel<ProblemPush> normal_problem_k{"normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, {64, 1, 1}};
+const gpu::TypedKernel<ProblemPush> normal_problem_k{"normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, {kWordLanes, 1, 1}};
 const gpu::TypedKernel<RimPush> normal_rim{"normal_rim", celkit_spirv_normal_rim, {B, B, B}, {64, 1, 1}};
-const gpu::TypedKernel<ProblemPush> rounding_problem_k{"rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, {64, 1, 1}};
+const gpu::TypedKernel<ProblemPush> rounding_problem_k{"rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, {kWordLanes, 1, 1}};
 // A word kernel reading and writing four pixels per access (gpu/planar4.hpp: its variants).
 const gpu::Planar4Kernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}};
 
@@ -108,7 +110,7 @@ namespace {
 std::pair<ProblemPush, std::array<std::uint32_t, 3>> word_grid(int w, int h, int mode, float strength)
 {
     const std::uint64_t words = (static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) + 3) / 4;
-    const std::uint64_t groups = (words + 63) / 64;
+    const std::uint64_t groups = (words + kWordLanes - 1) / kWordLanes;
     const auto gx = static_cast<std::uint32_t>(std::min<std::uint64_t>(groups, kWordGroupsPerRow));
     const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
     return {ProblemPush{w, h, static_cast<std::int32_t>(gx), mode, strength, 0.0f, 0.0f, 0.0f}, {gx, gy, 1}};

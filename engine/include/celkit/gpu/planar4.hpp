@@ -12,10 +12,14 @@
 
 namespace celkit::gpu {
 
+// Lanes per workgroup: llvmpipe runs each workgroup as one task of its thread pool, and tasks of 64
+// lanes cost it more in the pool's hand-over than in their work; a GPU is indifferent at 256.
+inline constexpr std::uint32_t kPlanar4Lanes = 256;
+
 template <typename Push>
 struct Planar4Kernel {
     Planar4Kernel(const char* name, std::span<const std::uint32_t> spirv, const std::vector<BindingKind>& bindings)
-        : general{name, spirv, bindings, {64, 1, 1}, 0}, aligned{name, spirv, bindings, {64, 1, 1}, 1}
+        : general{name, spirv, bindings, {kPlanar4Lanes, 1, 1}, 0}, aligned{name, spirv, bindings, {kPlanar4Lanes, 1, 1}, 1}
     {
     }
     // The variant for images `width` wide, and the workgroups covering `pixels` of them.
