@@ -13,7 +13,7 @@
 namespace celkit::cli {
 
 const gpu::TypedKernel<CopyPush> copy_vec4{
-    "copy_vec4", celkit_spirv_copy_vec4, {gpu::BindingKind::storage_buffer, gpu::BindingKind::storage_buffer}, {64, 1, 1}};
+    "copy_vec4", celkit_spirv_copy_vec4, {gpu::BindingKind::storage_buffer, gpu::BindingKind::storage_buffer}, {256, 1, 1}};
 const gpu::TypedKernel<FmaPush> fma_vec4{"fma_vec4", celkit_spirv_fma_vec4, {gpu::BindingKind::storage_buffer}, {64, 1, 1}};
 
 namespace {
