@@ -47,9 +47,10 @@ constexpr std::array measures{
                      "celkit-viewer --bench, not-yet-cached frame: 494 ms with the solves on the device vs 502 ms "
                      "on the host (first frame 960 vs 717 ms: the solver's pipelines); bench render 720x576 cold "
                      "frame: normals + rounding solves 159 ms of device timestamps vs 288 ms of Eigen direct"},
-    CpuDeviceMeasure{"render", 2.39,
-                     "celkit render, the bundled character frame 1: 536 vs 1281 ms; bench render 720x576 cold "
-                     "frame: 348 vs 285 ms (the command pays the pipelines' compilation)"},
+    CpuDeviceMeasure{"render", 3.46,
+                     "celkit render, the bundled character frame 1: 351 vs 1215 ms (2026-12-22, after the heap "
+                     "tuning and the four-pixel kernels); bench render 720x576 cold frame: 116-120 vs 204-217 ms "
+                     "(the command pays the pipelines' compilation as well)"},
 };
 
 const CpuDeviceMeasure& measure_of(std::string_view operation, std::span<const CpuDeviceMeasure> table)
