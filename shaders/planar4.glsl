@@ -41,5 +41,6 @@ layout(constant_id = 3) const bool PLANAR4_ALIGNED = false;
 
 // The lane's first pixel (a multiple of 4) in a 1-D dispatch of gpu::linear_groups(kernel, pixels, 4)
 // workgroups (spread over y past 65535 groups), and its pixel count n (<= 0: none).
-int planar4_first() { return 4 * int((gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x + gl_LocalInvocationID.x); }
+int planar4_lane() { return int((gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x + gl_LocalInvocationID.x); }
+int planar4_first() { return 4 * planar4_lane(); }
 int planar4_count(int first, int pixels) { return min(4, pixels - first); }

@@ -30,7 +30,6 @@ class GpuSolve::Impl {
     static constexpr double kInnerMargin = 0.9;  // inner target below the requested tolerance: the true
                                                  // residual is a little above the recursively updated one
 
-
 public:
     Impl(gpu::Recorder& rec, const Level0Source& source, const LaplaceParams& params, Box box,
          const gpu::GpuImage* initial, LaplaceGpuCache& cache, std::vector<gpu::PassTime>* times)
@@ -57,7 +56,11 @@ public:
                                   " is below the fp32 floor (" + std::to_string(params.fp32_floor) + ") and " +
                                   caps.name + " has no shaderFloat64 for the mixed-precision path; ask for >= " +
                                   std::to_string(params.fp32_floor) + " or use the CPU backend");
-        grid_ = {box.width, box.height};
+        // The box's left edge on a multiple of 4 columns (the columns added hold none of the problem):
+        // the pack and unpad kernels then move four pixels per access (window_aligned).
+        box_.width += box_.x0 % 4;
+        box_.x0 -= box_.x0 % 4;
+        grid_ = {box_.width, box_.height};
         check_fits();
         prepare();
     }
@@ -79,12 +82,11 @@ public:
     // Records the solution's copy into a full-frame device image (free and Dirichlet pixels).
     void record_unpad(const gpu::GpuImage& solution)
     {
-        const lp::WindowPush push{grid_.width, grid_.height, channels_,        0,
-                                  box_.x0,     box_.y0,      in_.width,   in_.height};
-        lp::run(rec_, lp::unpad,
+        const lp::WindowPush push{grid_.width, grid_.height, channels_, 0, box_.x0, box_.y0, in_.width, in_.height};
+        lp::run(rec_, lp::unpad.pick(window_aligned()),
                 {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.x, Access::read),
                  Binding::buffer(solution.buffer(), Access::read_write)},
-                push, lp::cell_groups(lp::unpad.decl, grid_, false), "laplace_unpad");
+                push, lp::unpad.groups(grid_.plane_cells()), "laplace_unpad");
     }
 
     // The solution read back, without the row padding (host mode: the box is the whole problem).
@@ -104,6 +106,9 @@ public:
     }
 
 private:
+    // The pack and unpad kernels' aligned variant: the box's rows start on whole vec4s of the input.
+    bool window_aligned() const { return in_.width % 4 == 0 && box_.x0 % 4 == 0; }
+
     VkDeviceSize vector_bytes() const { return grid_.plane_quads() * 16 * static_cast<VkDeviceSize>(channels_); }
 
     void check_fits() const
@@ -122,14 +127,9 @@ private:
     void prepare()
     {
         std::uint64_t key = kFnvOffset;
-        const std::int32_t shape[8] = {box_.x0,
-                                       box_.y0,
-                                       box_.width,
-                                       box_.height,
-                                       channels_,
-                                       in_.width,
-                                       static_cast<std::int32_t>(params_.method),
-                                       0};
+        const std::int32_t shape[8] = {
+            box_.x0, box_.y0, box_.width, box_.height, channels_, in_.width, static_cast<std::int32_t>(params_.method),
+            0};
         key = hash_words(std::as_bytes(std::span<const std::int32_t>(shape)), key);
         if (in_.host) key = hash_words(std::as_bytes(in_.host->kind.data()), key);
         if (in_.weights || !in_.host)
@@ -198,8 +198,7 @@ public:
     void record_setup(bool solving = true)
     {
         const std::size_t count = static_cast<std::size_t>(in_.width) * static_cast<std::size_t>(in_.height);
-        const lp::WindowPush base{grid_.width, grid_.height, channels_,        0,
-                                  box_.x0,     box_.y0,      in_.width,   in_.height};
+        const lp::WindowPush base{grid_.width, grid_.height, channels_, 0, box_.x0, box_.y0, in_.width, in_.height};
         const Buffer* kind = &c_.dummy;
         const Buffer* weights = &c_.dummy;
         int flags = 0;
@@ -236,14 +235,14 @@ public:
         auto pack = [&](int mode, const Buffer& initial) {
             lp::WindowPush p = base;
             p.mode = mode;
-            lp::run(rec_, lp::pack,
+            lp::run(rec_, lp::pack.pick(window_aligned()),
                     {Binding::buffer(*kind, Access::read), Binding::buffer(*weights, Access::read),
                      Binding::buffer(*values, Access::read), Binding::buffer(*rhs, Access::read),
                      Binding::buffer(initial, Access::read),
                      Binding::buffer(c_.coef,
                                      mode & static_cast<int>(lp::PackFlag::coef) ? Access::read_write : Access::read),
                      Binding::buffer(c_.x, Access::write), Binding::buffer(g(), Access::write)},
-                    p, lp::cell_groups(lp::pack.decl, grid_, true), "laplace_pack");
+                    p, lp::pack.groups(grid_.plane_cells()), "laplace_pack");
         };
         const int vectors = static_cast<int>(lp::PackFlag::vectors);
         pack(flags | vectors, c_.dummy);
@@ -370,7 +369,6 @@ public:
     void run_deferred(LaplaceReport* out);
 
 private:
-
     void run_jacobi(LaplaceReport& report);
     gpu::Recorder& rec_;
     gpu::Context& context_;

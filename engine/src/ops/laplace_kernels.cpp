@@ -32,17 +32,18 @@ namespace {
 constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
 // Quad kernels: 8 x 8 lanes, each over kBlock quads of a row (a workgroup covers 128 x 8 cells; the
 // dot-product kernels' workgroup sums assume at most 64 lanes, laplace_reduce.glsl). Cell kernels
-// (setup, restriction, prolongation): one padded cell per lane, 64 along x.
+// (setup): one padded cell per lane, 64 x 8 per workgroup (llvmpipe runs a workgroup as one task).
 constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
 constexpr std::array<std::uint32_t, 3> kRow{64, 8, 1};
 }  // namespace
 
-const Kernel<WindowPush> pack{"laplace_pack", celkit_spirv_laplace_pack, {B, B, B, B, B, B, B, B}, kRow};
+const gpu::Planar4Kernel<WindowPush> pack{"laplace_pack", celkit_spirv_laplace_pack, {B, B, B, B, B, B, B, B}};
 const Kernel<GridPush> pweights0{"laplace_pweights0", celkit_spirv_laplace_pweights0, {B, B}, kRow};
 const Kernel<GridPush> pweights9{"laplace_pweights9", celkit_spirv_laplace_pweights9, {B, B}, kRow};
 const Kernel<GridPush> galerkin0{"laplace_galerkin0", celkit_spirv_laplace_galerkin0, {B, B, B}, kRow};
 const Kernel<GridPush> galerkin9{"laplace_galerkin9", celkit_spirv_laplace_galerkin9, {B, B, B}, kRow};
-const Kernel<GridPush> coarse_solve{"laplace_coarse", celkit_spirv_laplace_coarse, {B, B, B, B}, {static_cast<std::uint32_t>(kCoarseCells), 1, 1}};
+const Kernel<GridPush> coarse_solve{
+    "laplace_coarse", celkit_spirv_laplace_coarse, {B, B, B, B}, {static_cast<std::uint32_t>(kCoarseCells), 1, 1}};
 constexpr std::array<std::uint32_t, 3> kPipe{kPipeLanes, 1, 1};
 const Kernel<GridPush> pre0{"laplace_pre0", celkit_spirv_laplace_pre0, {B, B, B, B, B, B, B}, kPipe};
 const Kernel<GridPush> pre0_c4{"laplace_pre0_c4", celkit_spirv_laplace_pre0_c4, {B, B, B, B, B, B, B}, kPipe};
@@ -55,12 +56,14 @@ const Kernel<GridPush> pre9_c4{"laplace_pre9_c4", celkit_spirv_laplace_pre9_c4, 
 const Kernel<GridPush> post9{"laplace_post9", celkit_spirv_laplace_post9, {B, B, B, B, B, B}, kPipe};
 const Kernel<GridPush> post9_c4{"laplace_post9_c4", celkit_spirv_laplace_post9_c4, {B, B, B, B, B, B}, kPipe};
 const Kernel<GridPush> residual0{"laplace_residual0", celkit_spirv_laplace_residual0, {B, B, B, B, B}, kTile};
-const Kernel<GridPush> residual0_f64{"laplace_residual0_f64", celkit_spirv_laplace_residual0_f64, {B, B, B, B, B}, kTile};
-const Kernel<GridPush> residual0_x64{"laplace_residual0_x64", celkit_spirv_laplace_residual0_x64, {B, B, B, B, B}, kTile};
+const Kernel<GridPush> residual0_f64{
+    "laplace_residual0_f64", celkit_spirv_laplace_residual0_f64, {B, B, B, B, B}, kTile};
+const Kernel<GridPush> residual0_x64{
+    "laplace_residual0_x64", celkit_spirv_laplace_residual0_x64, {B, B, B, B, B}, kTile};
 const Kernel<GridPush> update{"laplace_update", celkit_spirv_laplace_update, {B, B, B, B}, kTile};
 const Kernel<GridPush> refine{"laplace_refine", celkit_spirv_laplace_refine, {B, B, B}, kTile};
 const Kernel<ScalarsPush> scalars{"laplace_scalars", celkit_spirv_laplace_scalars, {B, B, B}, {256, 1, 1}};
 const Kernel<GridPush> jacobi0{"laplace_jacobi0", celkit_spirv_laplace_jacobi0, {B, B, B, B}, kTile};
-const Kernel<WindowPush> unpad{"laplace_unpad", celkit_spirv_laplace_unpad, {B, B, B}, kRow};
+const gpu::Planar4Kernel<WindowPush> unpad{"laplace_unpad", celkit_spirv_laplace_unpad, {B, B, B}};
 
 }  // namespace celkit::ops::laplace

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "celkit/gpu/kernel.hpp"
+#include "celkit/gpu/planar4.hpp"
 #include "laplace_modes.glsl"
 
 namespace celkit::ops::laplace {
@@ -58,12 +59,13 @@ inline constexpr int kCoarseCells = 64;
 template <typename Push>
 using Kernel = gpu::TypedKernel<Push>;
 
-extern const Kernel<WindowPush> pack;     // kind, weights, values, rhs, initial -> coef, x, g
-extern const Kernel<GridPush> pweights0;  // coef -> pw (level 0 -> 1 prolongation weights)
-extern const Kernel<GridPush> pweights9;  // a9 -> pw
-extern const Kernel<GridPush> galerkin0;  // coef, pw -> a9 of level 1
-extern const Kernel<GridPush> galerkin9;  // a9, pw -> a9 of the next level
-extern const Kernel<GridPush> coarse_solve;   // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
+// One lane per quad of the box, aligned where in_width and in_x0 are multiples of 4 (gpu/planar4.hpp).
+extern const gpu::Planar4Kernel<WindowPush> pack;  // kind, weights, values, rhs, initial -> coef, x, g
+extern const Kernel<GridPush> pweights0;           // coef -> pw (level 0 -> 1 prolongation weights)
+extern const Kernel<GridPush> pweights9;           // a9 -> pw
+extern const Kernel<GridPush> galerkin0;           // coef, pw -> a9 of level 1
+extern const Kernel<GridPush> galerkin9;           // a9, pw -> a9 of the next level
+extern const Kernel<GridPush> coarse_solve;        // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
 // Level-0 V-cycle halves and conjugate-gradient step, several half-sweeps per dispatch
 // (laplace_pipe0.glsl); _c4 for 3-4 channels. 64 lanes per workgroup, split into subgroups.
 extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, p, r out, z, coarse b
@@ -74,15 +76,15 @@ extern const Kernel<GridPush> pre9, pre9_c4;    // a9, b, x pre, pw, next b
 extern const Kernel<GridPush> post9, post9_c4;  // a9, b, x pre, pw, next x, x
 inline constexpr std::uint32_t kPipeLanes = 64;
 // Pipe kernel modes (bits of GridPush::mode; param = rows per workgroup, even).
-inline constexpr std::int32_t kPipeFold = 2;   // pre0: r -= alpha A p first
-inline constexpr std::int32_t kPipeFirst = 2;  // cg0: the first direction p = z
-extern const Kernel<GridPush> residual0;       // coef, g, x -> r, partials (fp32)
-extern const Kernel<GridPush> residual0_f64;   // same, fp64 arithmetic
-extern const Kernel<GridPush> residual0_x64;   // same, fp64 x
-extern const Kernel<GridPush> update;          // state, a, b, e
-extern const Kernel<GridPush> refine;          // e, x, x64
-extern const Kernel<ScalarsPush> scalars;      // partials, state, indirect args (one workgroup)
-extern const Kernel<GridPush> jacobi0;         // coef, g, x in -> x out
-extern const Kernel<WindowPush> unpad;         // coef, x -> full-frame solution
+inline constexpr std::int32_t kPipeFold = 2;        // pre0: r -= alpha A p first
+inline constexpr std::int32_t kPipeFirst = 2;       // cg0: the first direction p = z
+extern const Kernel<GridPush> residual0;            // coef, g, x -> r, partials (fp32)
+extern const Kernel<GridPush> residual0_f64;        // same, fp64 arithmetic
+extern const Kernel<GridPush> residual0_x64;        // same, fp64 x
+extern const Kernel<GridPush> update;               // state, a, b, e
+extern const Kernel<GridPush> refine;               // e, x, x64
+extern const Kernel<ScalarsPush> scalars;           // partials, state, indirect args (one workgroup)
+extern const Kernel<GridPush> jacobi0;              // coef, g, x in -> x out
+extern const gpu::Planar4Kernel<WindowPush> unpad;  // coef, x -> full-frame solution (as pack)
 
 }  // namespace celkit::ops::laplace

@@ -52,11 +52,14 @@ constexpr std::uint32_t kWordLanes = gpu::kPlanar4Lanes;
 // Four pixels per lane (gpu/planar4.hpp).
 const gpu::Planar4Kernel<ProblemPush> surface_keys{"surface_keys", celkit_spirv_surface_keys, {B, B, B}};
 const gpu::Planar4Kernel<ProblemPush> region_inradius{"region_inradius", celkit_spirv_region_inradius, {B, B, B}};
-const gpu::TypedKernel<ProblemPush> normal_problem_k{"normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, {kWordLanes, 1, 1}};
+const gpu::TypedKernel<ProblemPush> normal_problem_k{
+    "normal_problem", celkit_spirv_normal_problem, {B, B, B, B, B, B, B, B, B, B}, {kWordLanes, 1, 1}};
 const gpu::TypedKernel<RimPush> normal_rim{"normal_rim", celkit_spirv_normal_rim, {B, B, B}, {64, 1, 1}};
-const gpu::TypedKernel<ProblemPush> rounding_problem_k{"rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, {kWordLanes, 1, 1}};
+const gpu::TypedKernel<ProblemPush> rounding_problem_k{
+    "rounding_problem", celkit_spirv_rounding_problem, {B, B, B, B, B, B, B, B}, {kWordLanes, 1, 1}};
 // A word kernel reading and writing four pixels per access (gpu/planar4.hpp: its variants).
-const gpu::Planar4Kernel<ProblemPush> region_anchor{"region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}};
+const gpu::Planar4Kernel<ProblemPush> region_anchor{
+    "region_anchor", celkit_spirv_region_anchor, {B, B, B, B, B, B, B, B}};
 
 constexpr std::uint32_t kWordGroupsPerRow = 4096;
 
@@ -124,13 +127,13 @@ void GpuProblemBuilder::anchor(gpu::Recorder& rec, int mode, float strength, con
                                const gpu::Buffer& scale)
 {
     const auto [push, groups] = word_grid(width_, height_, mode, strength);
-    rec.dispatch(region_anchor.variant(width_),
-                 {Binding::buffer(region_, Access::read),
-                  Binding::buffer(kinds, mode == 3 ? Access::read : Access::read_write),
-                  Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
-                  Binding::buffer(radius_, Access::read), Binding::buffer(scale, mode == 2 ? Access::read : Access::write),
-                  Binding::buffer(rim_, Access::read), Binding::buffer(args_, mode == 2 ? Access::write : Access::read)},
-                 push, groups, "region_anchor");
+    rec.dispatch(
+        region_anchor.variant(width_),
+        {Binding::buffer(region_, Access::read), Binding::buffer(kinds, mode == 3 ? Access::read : Access::read_write),
+         Binding::buffer(dirichlet_, Access::read), Binding::buffer(first_, Access::read),
+         Binding::buffer(radius_, Access::read), Binding::buffer(scale, mode == 2 ? Access::read : Access::write),
+         Binding::buffer(rim_, Access::read), Binding::buffer(args_, mode == 2 ? Access::write : Access::read)},
+        push, groups, "region_anchor");
 }
 
 void GpuProblemBuilder::check(const gpu::GpuImage& image, int channels, const char* what) const
@@ -198,7 +201,8 @@ void GpuProblemBuilder::rounding_problem(gpu::Recorder& rec, const gpu::Buffer& 
         rec.dispatch(region_inradius.variant(width_),
                      {Binding::buffer(region_, Access::read), Binding::buffer(distance_->buffer(), Access::read),
                       Binding::buffer(radius_, Access::read_write)},
-                     push, region_inradius.groups(static_cast<std::uint64_t>(width_) * static_cast<std::uint64_t>(height_)),
+                     push,
+                     region_inradius.groups(static_cast<std::uint64_t>(width_) * static_cast<std::uint64_t>(height_)),
                      "region_inradius");
     } else {
         const float half = 0.5f * static_cast<float>(std::min(width_, height_));

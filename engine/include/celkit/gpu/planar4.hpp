@@ -19,11 +19,14 @@ inline constexpr std::uint32_t kPlanar4Lanes = 256;
 template <typename Push>
 struct Planar4Kernel {
     Planar4Kernel(const char* name, std::span<const std::uint32_t> spirv, const std::vector<BindingKind>& bindings)
-        : general{name, spirv, bindings, {kPlanar4Lanes, 1, 1}, 0}, aligned{name, spirv, bindings, {kPlanar4Lanes, 1, 1}, 1}
+        : general{name, spirv, bindings, {kPlanar4Lanes, 1, 1}, 0},
+          aligned{name, spirv, bindings, {kPlanar4Lanes, 1, 1}, 1}
     {
     }
-    // The variant for images `width` wide, and the workgroups covering `pixels` of them.
-    const TypedKernel<Push>& variant(int width) const { return width % 4 == 0 ? aligned : general; }
+    // The variant for images `width` wide (or by the caller's own condition), and the workgroups
+    // covering `pixels` of them (`pixels` / 4 lanes).
+    const TypedKernel<Push>& variant(int width) const { return pick(width % 4 == 0); }
+    const TypedKernel<Push>& pick(bool aligned_ok) const { return aligned_ok ? aligned : general; }
     std::array<std::uint32_t, 3> groups(std::uint64_t pixels) const { return linear_groups(general, pixels, 4); }
 
     TypedKernel<Push> general, aligned;
