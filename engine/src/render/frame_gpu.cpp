@@ -180,7 +180,7 @@ void FrameRenderer::render_gpu(const Inputs& in, const Plan& plan, FramePasses& 
                                                  &g.normals_solver, 0, defer ? &st.normals : nullptr},
                                                 &times);
         }
-        // Reused (n, y) leave the normals completed from them in place.
+        // A reused (nx, ny) leaves the normals completed from it in place.
         if (!reuse_normals) complete_normals_gpu(*rec, *g.labels, flags, *g.nxy, *g.normals);
         stages.finish("normals", rec->passes_recorded());
 
