@@ -17,11 +17,15 @@
 // The lane's quad and its role. pc.cwidth/cheight hold the coarse level's size; pc.param the segment
 // rows (even); the caller dispatches ceil(nq / (quads per workgroup)) x ceil(height / rows) groups.
 struct Lane {
-    int q;       // quad index in the row (may be -1 or >= nq: a virtual quad of zeros)
-    bool valid;  // a real quad
-    bool core;   // writes its results
-    int y0, y1;  // owned rows
+    int q;        // quad index in the row (may be -1 or >= nq: a virtual quad of zeros)
+    bool valid;   // a real quad
+    bool core;    // writes its results
+    int y0, y1;   // owned rows
+    bool in_domain;  // the segment holds part of the domain (laplace_active0.comp): else it skips its rows
 };
+
+// Per segment (subgroup x workgroup row), whether it holds part of the domain (laplace_active0.comp).
+layout(std430, set = 0, binding = 7) readonly buffer Active { uint active0[]; };
 
 Lane lane_of(int nq, int rows)
 {
@@ -33,6 +37,7 @@ Lane lane_of(int nq, int rows)
     l.core = l.valid && lane > 0 && lane < s - 1;
     l.y0 = int(gl_WorkGroupID.y) * rows;
     l.y1 = min(l.y0 + rows, pc.height);
+    l.in_domain = active0[int(gl_WorkGroupID.y) * int(gl_NumWorkGroups.x * gl_NumSubgroups) + subgroup] != 0u;
     return l;
 }
 

@@ -34,7 +34,8 @@ void main()
         [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = zs[i][c] = vec4(0.0);
     }
     vec4 rr = vec4(0.0), rz = vec4(0.0);
-    for (int t = ystart; t <= l.y1 + 3; ++t) {
+    const int t_last = l.in_domain ? l.y1 + 3 : ystart - 1;  // an inactive segment sums and writes nothing
+    for (int t = ystart; t <= t_last; ++t) {
         [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
             rs[i] = rs[i + 1];
             [[unroll]] for (int c = 0; c < CHANNELS; ++c) rv[i][c] = rv[i + 1][c], zs[i][c] = zs[i + 1][c];

@@ -49,7 +49,8 @@ void main()
     }
     restriction_begin();
     int last_rr = -1;
-    for (int t = t0; t <= l.y1 + 2; ++t) {
+    const int t_last = l.in_domain ? l.y1 + 2 : t0 - 1;  // an inactive segment writes nothing
+    for (int t = t0; t <= t_last; ++t) {
         [[unroll]] for (int i = 0; i + 1 < SLOTS; ++i) {
             rs[i] = rs[i + 1];
             pa[i] = pa[i + 1], pb[i] = pb[i + 1];

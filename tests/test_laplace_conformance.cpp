@@ -118,6 +118,50 @@ TEST_F(LaplaceGpu, MultigridMatchesDirectOnCartoonDomains)
     }
 }
 
+// Two islands at opposite corners of their box: most of the level-0 pipe kernels' segments hold no
+// cell of the domain and skip their rows (laplace_active0.comp). Each solve must still match the
+// direct one, in the usual number of cycles, through one cache: a full-box cartoon domain first (its
+// vectors are non-zero where the islands' skipped segments lie), then two island domains of the same
+// box (same layout, new operators: the skipped segments' vectors are zeroed with each).
+LaplaceProblem islands_problem(int w, int h, float radius, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> weight(0.2f, 5.0f), value(-1.0f, 1.0f);
+    LaplaceProblem p = ops::make_laplace_problem(w, h, 2);
+    p.weights = ImageF(w, h, 2);
+    for (float& v : p.weights.data()) v = weight(rng);
+    const float cx[2] = {0.16f * w, 0.84f * w}, cy[2] = {0.2f * h, 0.8f * h};
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            p.kind.at(x, y) = kOutside;
+            for (int k = 0; k < 2; ++k) {
+                const float d = std::hypot(x + 0.5f - cx[k], y + 0.5f - cy[k]);
+                if (d >= radius) continue;
+                p.kind.at(x, y) = d >= radius - 1.5f ? kDirichlet : kFree;
+                for (int c = 0; c < 2; ++c) p.values.at(x, y, c) = value(rng) + c;
+            }
+        }
+    return p;
+}
+
+TEST_F(LaplaceGpu, SegmentsOutsideTheDomainSkipAndTheSolveStaysExact)
+{
+    const int w = 301, h = 203;
+    ops::LaplaceGpuCache cache;
+    const LaplaceProblem full = cartoon_problem(w, h, 2, 11u);
+    const LaplaceProblem islands[2] = {islands_problem(w, h, 40.0f, 5u), islands_problem(w, h, 40.0f, 6u)};
+    for (const LaplaceProblem* p : {&full, &islands[0], &islands[1]}) {
+        SCOPED_TRACE(p == &full ? "full box" : p == &islands[0] ? "islands 1" : "islands 2");
+        const auto direct = ops::solve_laplace_cpu(*p, {.method = LaplaceMethod::direct});
+        const auto mg = ops::solve_laplace_gpu(*p, {.tolerance = 1e-5}, context(), nullptr, &cache);
+        EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual << " after " << mg.report.iterations;
+        std::printf("iterations %d\n", mg.report.iterations);
+        EXPECT_LE(mg.report.iterations, p == &full ? 30 : 8);  // measured: 5 and 6 on the islands
+        EXPECT_LE(max_residual(*p, mg.solution), 1e-5);
+        EXPECT_LE(range_error(*p, mg.solution, direct.solution), 1e-3);
+    }
+}
+
 TEST_F(LaplaceGpu, AnalyticHarmonicSquare)
 {
     // f = x^2 - y^2 is harmonic for the 5-point stencil as well: Dirichlet border, unit weights.

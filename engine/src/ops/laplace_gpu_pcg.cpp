@@ -25,7 +25,7 @@ void GpuSolve::Impl::cg_step(bool first)
                    {Binding::buffer(c_.coef, Access::read), Binding::buffer(c_.state, Access::read),
                     Binding::buffer(c_.z, Access::read), Binding::buffer(*p_cur_, Access::read),
                     Binding::buffer(other, Access::write), Binding::buffer(c_.e, Access::read_write),
-                    Binding::buffer(c_.partials, Access::write)},
+                    Binding::buffer(c_.partials, Access::write), Binding::buffer(c_.mg->active0(), Access::read)},
                    push0(first ? lp::kPipeFirst : 0, c_.mg->pipe().rows),
                    lp::Groups{c_.mg->pipe().groups, first ? nullptr : &c_.args, 0}, "pcg_step");
     p_cur_ = &other;

@@ -247,7 +247,13 @@ public:
         const int vectors = static_cast<int>(lp::PackFlag::vectors);
         pack(flags | vectors, c_.dummy);
         if (!solving) return;  // c_.valid stays false: no hierarchy was built
-        if (!hit_ && c_.mg) c_.mg->record_setup(rec_, c_.coef);
+        if (!hit_ && c_.mg) {
+            // The pipe kernels skip the segments with no cell of the domain (laplace_active0.comp), which
+            // then hold what the vectors held before: zero them with each new operator.
+            for (const Buffer* b : {&c_.r, &c_.r2, &c_.z_pre, &c_.z, &c_.p, &c_.p2})
+                if (b->handle()) rec_.fill(*b, 0);
+            c_.mg->record_setup(rec_, c_.coef);
+        }
         // ||c||^2 from the solution with 0 at free cells (x as packed without an initial guess); without
         // an initial guess that residual is also the first one.
         residual(false);

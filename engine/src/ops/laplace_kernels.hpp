@@ -61,6 +61,7 @@ using Kernel = gpu::TypedKernel<Push>;
 
 // One lane per quad of the box, aligned where in_width and in_x0 are multiples of 4 (gpu/planar4.hpp).
 extern const gpu::Planar4Kernel<WindowPush> pack;  // kind, weights, values, rhs, initial -> coef, x, g
+extern const Kernel<GridPush> active0;    // coef -> per level-0 segment: holds part of the domain
 extern const Kernel<GridPush> pweights0;           // coef -> pw (level 0 -> 1 prolongation weights)
 extern const Kernel<GridPush> pweights9;           // a9 -> pw
 extern const Kernel<GridPush> galerkin0;           // coef, pw -> a9 of level 1
@@ -68,9 +69,9 @@ extern const Kernel<GridPush> galerkin9;           // a9, pw -> a9 of the next l
 extern const Kernel<GridPush> coarse_solve;        // a9, factor, b -> x (mode 0 factor, 1 solve; one workgroup)
 // Level-0 V-cycle halves and conjugate-gradient step, several half-sweeps per dispatch
 // (laplace_pipe0.glsl); _c4 for 3-4 channels. 64 lanes per workgroup, split into subgroups.
-extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, p, r out, z, coarse b
-extern const Kernel<GridPush> post0, post0_c4;  // coef, r, z pre, pw, coarse x, z, partials
-extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, e, partials
+extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, p, r out, z, coarse b, active0
+extern const Kernel<GridPush> post0, post0_c4;  // coef, r, z pre, pw, coarse x, z, partials, active0
+extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, e, partials, active0
 // Coarse-level V-cycle halves, two four-colour sweeps per dispatch (laplace_pipe9.glsl).
 extern const Kernel<GridPush> pre9, pre9_c4;    // a9, b, x pre, pw, next b
 extern const Kernel<GridPush> post9, post9_c4;  // a9, b, x pre, pw, next x, x

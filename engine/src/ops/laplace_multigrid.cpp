@@ -67,6 +67,9 @@ Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
         }
     }
     factor_ = gpu::storage_buffer(context, VkDeviceSize{kCoarseCells} * kCoarseCells * sizeof(float));
+    subgroup_ = context.caps().subgroup_size;
+    segments_per_row_ = pipe_.groups[0] * (kPipeLanes / subgroup_);
+    active0_ = gpu::storage_buffer(context, VkDeviceSize{segments_per_row_} * pipe_.groups[1] * 4);
 }
 
 GridPush Multigrid::push(int level, int mode, int param, float fparam) const
@@ -80,6 +83,14 @@ GridPush Multigrid::push(int level, int mode, int param, float fparam) const
 
 void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
 {
+    {
+        const Grid& g = levels_[0].grid;
+        const GridPush p{g.width, g.height, channels_, static_cast<std::int32_t>(subgroup_),
+                         static_cast<std::int32_t>(segments_per_row_), 0, pipe_.rows, 0.0f};
+        const std::uint32_t segments = segments_per_row_ * pipe_.groups[1];
+        run(rec, laplace::active0, {Binding::buffer(coef, Access::read), Binding::buffer(active0_, Access::write)}, p,
+            gpu::groups_for(laplace::active0.decl, segments), "mg_setup_active");
+    }
     // Padding cells of the coarse vectors are read (times 0) but never written by the level kernels.
     for (std::size_t l = 1; l < levels_.size(); ++l)
         for (const gpu::Buffer* b : {&levels_[l].b, &levels_[l].x, &levels_[l].x_pre})
@@ -130,14 +141,14 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const
                {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read),
                 Binding::buffer(v.r_in, Access::read), Binding::buffer(v.p, Access::read),
                 Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
-                Binding::buffer(l1.b, Access::write)},
+                Binding::buffer(l1.b, Access::write), Binding::buffer(active0_, Access::read)},
                push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");
     record_coarse(rec, args);
     run_groups(
         rec, c4 ? post0_c4 : post0,
         {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read), Binding::buffer(v.z_pre, Access::read),
          Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.x, Access::read), Binding::buffer(v.z, Access::write),
-         Binding::buffer(v.partials, Access::write)},
+         Binding::buffer(v.partials, Access::write), Binding::buffer(active0_, Access::read)},
         push(0, 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_post_l0");
 }
 

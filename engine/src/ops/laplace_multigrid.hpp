@@ -96,6 +96,9 @@ public:
     void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold,
                        const gpu::Buffer* args = nullptr) const;
     const PipeShape& pipe() const { return pipe_; }
+    // Per level-0 segment whether it holds part of the domain (laplace_active0.comp, written by
+    // record_setup); the level-0 pipe kernels bind it.
+    const gpu::Buffer& active0() const { return active0_; }
     std::vector<std::array<std::uint32_t, 3>> shapes() const;
 
     GridPush push(int level, int mode = 0, int param = 0, float fparam = 0.0f) const;
@@ -118,6 +121,8 @@ private:
     int channels_;
     PipeShape pipe_;
     gpu::Buffer factor_;  // the coarsest level's Cholesky factor
+    gpu::Buffer active0_;  // one uint per level-0 segment (active0())
+    std::uint32_t subgroup_ = 0, segments_per_row_ = 0;
     std::vector<Level> levels_;
 };
 
