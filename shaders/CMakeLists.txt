@@ -20,7 +20,7 @@ celkit_add_shaders(celkit_shaders
   distance_jfa.comp
   distance_signed.comp
   laplace_pack.comp
-  laplace_active0.comp
+  laplace_active.comp
   laplace_pweights0.comp
   laplace_pweights9.comp
   laplace_galerkin0.comp

@@ -21,10 +21,10 @@ struct Lane {
     bool valid;   // a real quad
     bool core;    // writes its results
     int y0, y1;   // owned rows
-    bool in_domain;  // the segment holds part of the domain (laplace_active0.comp): else it skips its rows
+    bool in_domain;  // the segment holds part of the domain (laplace_active.comp): else it skips its rows
 };
 
-// Per segment (subgroup x workgroup row), whether it holds part of the domain (laplace_active0.comp).
+// Per segment (subgroup x workgroup row), whether it holds part of the domain (laplace_active.comp).
 layout(std430, set = 0, binding = 7) readonly buffer Active { uint active0[]; };
 
 Lane lane_of(int nq, int rows)

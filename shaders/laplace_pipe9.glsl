@@ -9,7 +9,8 @@
 // travel several cells per sweep; counted for both sides and both orders) but only 4 rows, so a
 // subgroup has two halo quads on each side (it steps by S - 4 quads, needs S >= 8) and a workgroup
 // loads 8 rows above and below the ones it owns.
-// Before including, declare `readonly buffer A { vec4 a9[]; }` (laplace_stencil9.glsl's five planes).
+// Before including, declare `readonly buffer A { vec4 a9[]; }` (laplace_stencil9.glsl's five planes)
+// and define LAPLACE_ACTIVE_BINDING.
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_shuffle_relative : require
 
@@ -19,7 +20,12 @@ struct Lane {
     int q;
     bool valid, core;
     int y0, y1;
+    bool in_domain;  // the segment holds part of the domain (laplace_active.comp): else it skips its rows
 };
+
+// Per segment (subgroup x workgroup row), whether it holds part of the domain; the including kernel
+// defines LAPLACE_ACTIVE_BINDING, its binding.
+layout(std430, set = 0, binding = LAPLACE_ACTIVE_BINDING) readonly buffer Active { uint active9[]; };
 
 Lane lane_of(int nq, int rows)
 {
@@ -31,6 +37,7 @@ Lane lane_of(int nq, int rows)
     l.core = l.valid && lane >= HALO_QUADS && lane < s - HALO_QUADS;
     l.y0 = int(gl_WorkGroupID.y) * rows;
     l.y1 = min(l.y0 + rows, pc.height);
+    l.in_domain = active9[int(gl_WorkGroupID.y) * int(gl_NumWorkGroups.x * gl_NumSubgroups) + subgroup] != 0u;
     return l;
 }
 

@@ -13,6 +13,7 @@ layout(std430, set = 0, binding = 4) readonly buffer XC { vec4 xc[]; };  // coar
 layout(std430, set = 0, binding = 5) writeonly buffer X { vec4 xv[]; };
 
 #include "laplace_stencil9.glsl"
+#define LAPLACE_ACTIVE_BINDING 6
 #include "laplace_pipe9.glsl"
 #include "laplace_window9.glsl"
 
@@ -25,7 +26,8 @@ void main()
     const Lane l = lane_of(nq, pc.param);
     const int ystart = max(l.y0 - HALO_ROWS, 0), yend = min(l.y1 + HALO_ROWS, pc.height);
     window_clear();
-    for (int t = max(ystart - 1, 0); t <= l.y1 + STAGES - 1; ++t) {
+    const int t_last = l.in_domain ? l.y1 + STAGES - 1 : -1;  // an inactive segment writes nothing
+    for (int t = max(ystart - 1, 0); t <= t_last; ++t) {
         window_shift();
         const bool loaded = t < yend && l.valid, entries_only = t < ystart;
         const bool values = loaded && !entries_only;

@@ -13,6 +13,7 @@ layout(std430, set = 0, binding = 3) readonly buffer P { uvec4 pw[]; };  // two 
 layout(std430, set = 0, binding = 4) writeonly buffer BC { float bc[]; };
 
 #include "laplace_stencil9.glsl"
+#define LAPLACE_ACTIVE_BINDING 5
 #include "laplace_pipe9.glsl"
 #include "laplace_window9.glsl"
 #define LAPLACE_RESTRICTION
@@ -27,7 +28,8 @@ void main()
     restriction_begin();
     int last_rr = -1;
     // Row ystart - 1 lends its entries (the next row's N, NW, NE) and nothing else.
-    for (int t = max(ystart - 1, 0); t <= l.y1 + STAGES - 1; ++t) {
+    const int t_last = l.in_domain ? l.y1 + STAGES - 1 : -1;  // an inactive segment writes nothing
+    for (int t = max(ystart - 1, 0); t <= t_last; ++t) {
         window_shift();
         const bool loaded = t < yend && l.valid, entries_only = t < ystart;
         const int o = t * nq + l.q;

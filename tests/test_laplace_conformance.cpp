@@ -155,7 +155,6 @@ TEST_F(LaplaceGpu, SegmentsOutsideTheDomainSkipAndTheSolveStaysExact)
         const auto direct = ops::solve_laplace_cpu(*p, {.method = LaplaceMethod::direct});
         const auto mg = ops::solve_laplace_gpu(*p, {.tolerance = 1e-5}, context(), nullptr, &cache);
         EXPECT_TRUE(mg.report.converged) << mg.report.relative_residual << " after " << mg.report.iterations;
-        std::printf("iterations %d\n", mg.report.iterations);
         EXPECT_LE(mg.report.iterations, p == &full ? 30 : 8);  // measured: 5 and 6 on the islands
         EXPECT_LE(max_residual(*p, mg.solution), 1e-5);
         EXPECT_LE(range_error(*p, mg.solution, direct.solution), 1e-3);
@@ -433,8 +432,8 @@ TEST_F(LaplaceGpu, DeviceProblemSolvesInTheCallersOneSubmit)
         gpu::Recorder rec(context());
         upload(rec, gauged.problem);
         ops::LaplaceReport late;
-        const ops::LaplaceReport now = ops::solve_laplace_gpu(
-            device, {}, rec, {nullptr, nullptr, &solution, cached ? &cache : &fresh, 0, &late});
+        const ops::LaplaceReport now =
+            ops::solve_laplace_gpu(device, {}, rec, {nullptr, nullptr, &solution, cached ? &cache : &fresh, 0, &late});
         EXPECT_EQ(now.iterations, -1);  // known after the submit
         ImageF got;
         gpu::download(rec, solution, got);

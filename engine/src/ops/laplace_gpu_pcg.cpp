@@ -213,8 +213,8 @@ void GpuSolve::Impl::run_jacobi(LaplaceReport& report)
             lp::run(rec_, lp::jacobi0,
                     {Binding::buffer(c_.coef, Access::read), Binding::buffer(g(), Access::read),
                      Binding::buffer(*cur, Access::read), Binding::buffer(other, Access::write)},
-                    push0(0, in_.has_rhs() ? 1 : 0, params_.jacobi_omega),
-                    lp::quad_groups(lp::jacobi0.decl, grid_), "jacobi");
+                    push0(0, in_.has_rhs() ? 1 : 0, params_.jacobi_omega), lp::quad_groups(lp::jacobi0.decl, grid_),
+                    "jacobi");
             cur = &other;
         }
         total += count;

@@ -248,7 +248,7 @@ public:
         pack(flags | vectors, c_.dummy);
         if (!solving) return;  // c_.valid stays false: no hierarchy was built
         if (!hit_ && c_.mg) {
-            // The pipe kernels skip the segments with no cell of the domain (laplace_active0.comp), which
+            // The pipe kernels skip the segments with no cell of the domain (laplace_active.comp), which
             // then hold what the vectors held before: zero them with each new operator.
             for (const Buffer* b : {&c_.r, &c_.r2, &c_.z_pre, &c_.z, &c_.p, &c_.p2})
                 if (b->handle()) rec_.fill(*b, 0);

@@ -1,7 +1,7 @@
 // The Laplace solver's kernel declarations with their embedded SPIR-V (laplace_kernels.hpp).
 #include "laplace_kernels.hpp"
 
-#include "celkit/shaders/laplace_active0.spv.h"
+#include "celkit/shaders/laplace_active.spv.h"
 #include "celkit/shaders/laplace_cg0.spv.h"
 #include "celkit/shaders/laplace_cg0_c4.spv.h"
 #include "celkit/shaders/laplace_coarse.spv.h"
@@ -38,7 +38,7 @@ constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
 constexpr std::array<std::uint32_t, 3> kRow{64, 8, 1};
 }  // namespace
 
-const Kernel<GridPush> active0{"laplace_active0", celkit_spirv_laplace_active0, {B, B}, {64, 1, 1}};
+const Kernel<GridPush> active{"laplace_active", celkit_spirv_laplace_active, {B, B}, {64, 1, 1}};
 const gpu::Planar4Kernel<WindowPush> pack{"laplace_pack", celkit_spirv_laplace_pack, {B, B, B, B, B, B, B, B}};
 const Kernel<GridPush> pweights0{"laplace_pweights0", celkit_spirv_laplace_pweights0, {B, B}, kRow};
 const Kernel<GridPush> pweights9{"laplace_pweights9", celkit_spirv_laplace_pweights9, {B, B}, kRow};
@@ -53,10 +53,10 @@ const Kernel<GridPush> post0{"laplace_post0", celkit_spirv_laplace_post0, {B, B,
 const Kernel<GridPush> post0_c4{"laplace_post0_c4", celkit_spirv_laplace_post0_c4, {B, B, B, B, B, B, B, B}, kPipe};
 const Kernel<GridPush> cg0{"laplace_cg0", celkit_spirv_laplace_cg0, {B, B, B, B, B, B, B, B}, kPipe};
 const Kernel<GridPush> cg0_c4{"laplace_cg0_c4", celkit_spirv_laplace_cg0_c4, {B, B, B, B, B, B, B, B}, kPipe};
-const Kernel<GridPush> pre9{"laplace_pre9", celkit_spirv_laplace_pre9, {B, B, B, B, B}, kPipe};
-const Kernel<GridPush> pre9_c4{"laplace_pre9_c4", celkit_spirv_laplace_pre9_c4, {B, B, B, B, B}, kPipe};
-const Kernel<GridPush> post9{"laplace_post9", celkit_spirv_laplace_post9, {B, B, B, B, B, B}, kPipe};
-const Kernel<GridPush> post9_c4{"laplace_post9_c4", celkit_spirv_laplace_post9_c4, {B, B, B, B, B, B}, kPipe};
+const Kernel<GridPush> pre9{"laplace_pre9", celkit_spirv_laplace_pre9, {B, B, B, B, B, B}, kPipe};
+const Kernel<GridPush> pre9_c4{"laplace_pre9_c4", celkit_spirv_laplace_pre9_c4, {B, B, B, B, B, B}, kPipe};
+const Kernel<GridPush> post9{"laplace_post9", celkit_spirv_laplace_post9, {B, B, B, B, B, B, B}, kPipe};
+const Kernel<GridPush> post9_c4{"laplace_post9_c4", celkit_spirv_laplace_post9_c4, {B, B, B, B, B, B, B}, kPipe};
 const Kernel<GridPush> residual0{"laplace_residual0", celkit_spirv_laplace_residual0, {B, B, B, B, B}, kTile};
 const Kernel<GridPush> residual0_f64{
     "laplace_residual0_f64", celkit_spirv_laplace_residual0_f64, {B, B, B, B, B}, kTile};

@@ -61,7 +61,7 @@ using Kernel = gpu::TypedKernel<Push>;
 
 // One lane per quad of the box, aligned where in_width and in_x0 are multiples of 4 (gpu/planar4.hpp).
 extern const gpu::Planar4Kernel<WindowPush> pack;  // kind, weights, values, rhs, initial -> coef, x, g
-extern const Kernel<GridPush> active0;    // coef -> per level-0 segment: holds part of the domain
+extern const Kernel<GridPush> active;     // coef or a9 -> per segment of a level: holds part of the domain
 extern const Kernel<GridPush> pweights0;           // coef -> pw (level 0 -> 1 prolongation weights)
 extern const Kernel<GridPush> pweights9;           // a9 -> pw
 extern const Kernel<GridPush> galerkin0;           // coef, pw -> a9 of level 1
@@ -73,8 +73,8 @@ extern const Kernel<GridPush> pre0, pre0_c4;    // coef, state, r in, p, r out, 
 extern const Kernel<GridPush> post0, post0_c4;  // coef, r, z pre, pw, coarse x, z, partials, active0
 extern const Kernel<GridPush> cg0, cg0_c4;      // coef, state, z, p in, p out, e, partials, active0
 // Coarse-level V-cycle halves, two four-colour sweeps per dispatch (laplace_pipe9.glsl).
-extern const Kernel<GridPush> pre9, pre9_c4;    // a9, b, x pre, pw, next b
-extern const Kernel<GridPush> post9, post9_c4;  // a9, b, x pre, pw, next x, x
+extern const Kernel<GridPush> pre9, pre9_c4;    // a9, b, x pre, pw, next b, active
+extern const Kernel<GridPush> post9, post9_c4;  // a9, b, x pre, pw, next x, x, active
 inline constexpr std::uint32_t kPipeLanes = 64;
 // Pipe kernel modes (bits of GridPush::mode; param = rows per workgroup, even).
 inline constexpr std::int32_t kPipeFold = 2;        // pre0: r -= alpha A p first

@@ -68,8 +68,31 @@ Multigrid::Multigrid(gpu::Context& context, Grid grid, int channels)
     }
     factor_ = gpu::storage_buffer(context, VkDeviceSize{kCoarseCells} * kCoarseCells * sizeof(float));
     subgroup_ = context.caps().subgroup_size;
-    segments_per_row_ = pipe_.groups[0] * (kPipeLanes / subgroup_);
-    active0_ = gpu::storage_buffer(context, VkDeviceSize{segments_per_row_} * pipe_.groups[1] * 4);
+    for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+        Level& level = levels_[l];
+        const PipeShape& shape = l == 0 ? pipe_ : level.pipe;
+        level.segments_per_row = shape.groups[0] * (kPipeLanes / subgroup_);
+        level.active = gpu::storage_buffer(context, VkDeviceSize{level.segments_per_row} * shape.groups[1] * 4);
+    }
+}
+
+void Multigrid::record_active(gpu::Recorder& rec, std::size_t l, const gpu::Buffer& words) const
+{
+    const Level& level = levels_[l];
+    const PipeShape& shape = l == 0 ? pipe_ : level.pipe;
+    // The rows a segment loads beyond its own: level 0's way down reaches 5 above (laplace_pre0.glsl),
+    // a coarse level's HALO_ROWS + 1 (laplace_pipe9.glsl).
+    const int halo_quads = l == 0 ? 1 : LAPLACE_COARSE_SWEEPS, halo_rows = l == 0 ? 5 : 4 * LAPLACE_COARSE_SWEEPS + 1;
+    const GridPush p{level.grid.width,
+                     level.grid.height,
+                     halo_quads,
+                     static_cast<std::int32_t>(subgroup_),
+                     static_cast<std::int32_t>(level.segments_per_row),
+                     halo_rows,
+                     shape.rows,
+                     l == 0 ? 0.0f : 1.0f};
+    run(rec, laplace::active, {Binding::buffer(words, Access::read), Binding::buffer(level.active, Access::write)}, p,
+        gpu::groups_for(laplace::active.decl, level.segments_per_row * shape.groups[1]), "mg_setup_active");
 }
 
 GridPush Multigrid::push(int level, int mode, int param, float fparam) const
@@ -83,14 +106,7 @@ GridPush Multigrid::push(int level, int mode, int param, float fparam) const
 
 void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
 {
-    {
-        const Grid& g = levels_[0].grid;
-        const GridPush p{g.width, g.height, channels_, static_cast<std::int32_t>(subgroup_),
-                         static_cast<std::int32_t>(segments_per_row_), 0, pipe_.rows, 0.0f};
-        const std::uint32_t segments = segments_per_row_ * pipe_.groups[1];
-        run(rec, laplace::active0, {Binding::buffer(coef, Access::read), Binding::buffer(active0_, Access::write)}, p,
-            gpu::groups_for(laplace::active0.decl, segments), "mg_setup_active");
-    }
+    record_active(rec, 0, coef);
     // Padding cells of the coarse vectors are read (times 0) but never written by the level kernels.
     for (std::size_t l = 1; l < levels_.size(); ++l)
         for (const gpu::Buffer* b : {&levels_[l].b, &levels_[l].x, &levels_[l].x_pre})
@@ -116,6 +132,7 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
              Binding::buffer(coarse.a9, Access::write)},
             push(li), cell_groups(galerkin.decl, coarse.grid, true), "mg_setup_galerkin");
     }
+    for (std::size_t l = 1; l + 1 < levels_.size(); ++l) record_active(rec, l, levels_[l].a9);
     const Level& last = levels_.back();
     run(rec, coarse_solve,
         {Binding::buffer(last.a9, Access::read), Binding::buffer(factor_, Access::write),
@@ -141,14 +158,14 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const
                {Binding::buffer(coef, Access::read), Binding::buffer(v.state, Access::read),
                 Binding::buffer(v.r_in, Access::read), Binding::buffer(v.p, Access::read),
                 Binding::buffer(v.r_out, Access::write), Binding::buffer(v.z_pre, Access::write),
-                Binding::buffer(l1.b, Access::write), Binding::buffer(active0_, Access::read)},
+                Binding::buffer(l1.b, Access::write), Binding::buffer(l0.active, Access::read)},
                push(0, fold ? kPipeFold : 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_pre_l0");
     record_coarse(rec, args);
     run_groups(
         rec, c4 ? post0_c4 : post0,
         {Binding::buffer(coef, Access::read), Binding::buffer(r, Access::read), Binding::buffer(v.z_pre, Access::read),
          Binding::buffer(l0.pw, Access::read), Binding::buffer(l1.x, Access::read), Binding::buffer(v.z, Access::write),
-         Binding::buffer(v.partials, Access::write), Binding::buffer(active0_, Access::read)},
+         Binding::buffer(v.partials, Access::write), Binding::buffer(l0.active, Access::read)},
         push(0, 0, pipe_.rows), groups(args, 0, pipe_.groups), "mg_post_l0");
 }
 
@@ -163,7 +180,7 @@ void Multigrid::record_coarse(gpu::Recorder& rec, const gpu::Buffer* args) const
         run_groups(rec, c4 ? pre9_c4 : pre9,
                    {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
                     Binding::buffer(fine.x_pre, Access::write), Binding::buffer(fine.pw, Access::read),
-                    Binding::buffer(levels_[l + 1].b, Access::write)},
+                    Binding::buffer(levels_[l + 1].b, Access::write), Binding::buffer(fine.active, Access::read)},
                    push(static_cast<int>(l), 0, fine.pipe.rows),
                    groups(args, 1 + static_cast<int>(l), fine.pipe.groups), "mg_pre");
     }
@@ -177,7 +194,8 @@ void Multigrid::record_coarse(gpu::Recorder& rec, const gpu::Buffer* args) const
         run_groups(rec, c4 ? post9_c4 : post9,
                    {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.b, Access::read),
                     Binding::buffer(fine.x_pre, Access::read), Binding::buffer(fine.pw, Access::read),
-                    Binding::buffer(levels_[l + 1].x, Access::read), Binding::buffer(fine.x, Access::write)},
+                    Binding::buffer(levels_[l + 1].x, Access::read), Binding::buffer(fine.x, Access::write),
+                    Binding::buffer(fine.active, Access::read)},
                    push(static_cast<int>(l), 0, fine.pipe.rows),
                    groups(args, 1 + static_cast<int>(l), fine.pipe.groups), "mg_post");
     }

@@ -96,9 +96,9 @@ public:
     void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold,
                        const gpu::Buffer* args = nullptr) const;
     const PipeShape& pipe() const { return pipe_; }
-    // Per level-0 segment whether it holds part of the domain (laplace_active0.comp, written by
-    // record_setup); the level-0 pipe kernels bind it.
-    const gpu::Buffer& active0() const { return active0_; }
+    // Per level-0 segment whether it holds part of the domain (laplace_active.comp, written by
+    // record_setup); the level-0 pipe kernels bind it (the coarse ones their level's).
+    const gpu::Buffer& active0() const { return levels_[0].active; }
     std::vector<std::array<std::uint32_t, 3>> shapes() const;
 
     GridPush push(int level, int mode = 0, int param = 0, float fparam = 0.0f) const;
@@ -110,9 +110,13 @@ private:
         gpu::Buffer pw;           // prolongation weights from the next level into this one (not the coarsest)
         gpu::Buffer b, x, x_pre;  // coarse levels: right-hand side, correction, and before the way up
         PipeShape pipe;           // coarse levels but the coarsest: the pipe kernels' dispatch
+        gpu::Buffer active;  // but the coarsest: per segment of the pipe kernels, whether it holds part of the domain
+        std::uint32_t segments_per_row = 0;
     };
 
     void record_coarse(gpu::Recorder& rec, const gpu::Buffer* args) const;
+    // laplace_active.comp for level l, from its words (level 0) or operator (coarse levels).
+    void record_active(gpu::Recorder& rec, std::size_t l, const gpu::Buffer& words) const;
     Groups groups(const gpu::Buffer* args, int shape, std::array<std::uint32_t, 3> direct) const
     {
         return {direct, args, shape};
@@ -121,8 +125,7 @@ private:
     int channels_;
     PipeShape pipe_;
     gpu::Buffer factor_;  // the coarsest level's Cholesky factor
-    gpu::Buffer active0_;  // one uint per level-0 segment (active0())
-    std::uint32_t subgroup_ = 0, segments_per_row_ = 0;
+    std::uint32_t subgroup_ = 0;
     std::vector<Level> levels_;
 };
 
