@@ -33,10 +33,9 @@ namespace {
 constexpr gpu::BindingKind B = gpu::BindingKind::storage_buffer;
 // Quad kernels: 8 x 8 lanes, each over kBlock quads of a row (a workgroup covers 128 x 8 cells; the
 // dot-product kernels' workgroup sums assume at most 64 lanes, laplace_reduce.glsl). Cell kernels
-// (setup): one padded cell per lane, 64 x 4 per workgroup (llvmpipe runs a workgroup as one task; 256
-// lanes, as every device holds).
+// (setup): one padded cell per lane, 64 x 8 per workgroup (llvmpipe runs a workgroup as one task).
 constexpr std::array<std::uint32_t, 3> kTile{8, 8, 1};
-constexpr std::array<std::uint32_t, 3> kRow{64, 4, 1};
+constexpr std::array<std::uint32_t, 3> kRow{64, 8, 1};
 }  // namespace
 
 const Kernel<GridPush> active{"laplace_active", celkit_spirv_laplace_active, {B, B}, {64, 1, 1}};
