@@ -33,7 +33,8 @@ void expect_same(const segment::Segmentation& a, const segment::Segmentation& b)
 {
     EXPECT_EQ(a.sigma, b.sigma);
     EXPECT_EQ(a.supersample, b.supersample);
-    EXPECT_TRUE(std::equal(a.labels.data().begin(), a.labels.data().end(), b.labels.data().begin(), b.labels.data().end()));
+    EXPECT_TRUE(
+        std::equal(a.labels.data().begin(), a.labels.data().end(), b.labels.data().begin(), b.labels.data().end()));
     EXPECT_TRUE(std::equal(a.dense_labels.data().begin(), a.dense_labels.data().end(), b.dense_labels.data().begin(),
                            b.dense_labels.data().end()));
     EXPECT_TRUE(std::equal(a.dense_outline.data().begin(), a.dense_outline.data().end(), b.dense_outline.data().begin(),
@@ -100,6 +101,24 @@ TEST_F(SegmentCache, TheKeyFollowsBytesParametersAndBackend)
     EXPECT_NE(segment::segmentation_key(dir_ / "other.png", {}, ops::Backend::cpu), base);
 }
 
+// The payload's encoding is canonical: what decodes encodes back to the same bytes, so a flag byte
+// other than 0 or 1 is refused (fuzz_segcache found a texture flag of 0x8c that decoded as true).
+TEST_F(SegmentCache, APayloadDecodesOnlyFromItsCanonicalBytes)
+{
+    const segment::Segmentation fresh = segment::segment(image_, {}, ops::Exec::cpu());
+    std::vector<char> bytes = segment::encode_segmentation(fresh);
+    ASSERT_FALSE(fresh.regions.empty());
+    expect_same(segment::decode_segmentation(bytes), fresh);
+    ASSERT_EQ(bytes.back(), fresh.regions.back().textured ? 1 : 0);  // the last region's texture flag
+    bytes.back() = 2;
+    try {
+        (void)segment::decode_segmentation(bytes);
+        ADD_FAILURE() << "a texture flag of 2 decoded";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("texture flag"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(SegmentCache, DamagedEntriesAreRefusedAndRedone)
 {
     const fs::path png = dir_ / "cartoon.png", cache = dir_ / "cache";
@@ -136,8 +155,8 @@ TEST_F(SegmentCache, DamagedEntriesAreRefusedAndRedone)
     // cached_segment segments again, warns once and rewrites the entry.
     std::vector<std::string> warnings;
     bool hit = true;
-    const segment::Segmentation redone = segment::cached_segment(
-        cache, png, image_, {}, ops::Exec::cpu(), {}, &hit, [&](const std::string& w) { warnings.push_back(w); });
+    const segment::Segmentation redone = segment::cached_segment(cache, png, image_, {}, ops::Exec::cpu(), {}, &hit,
+                                                                 [&](const std::string& w) { warnings.push_back(w); });
     EXPECT_FALSE(hit);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find(file.filename().string()), std::string::npos) << warnings[0];

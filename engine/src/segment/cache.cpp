@@ -152,13 +152,16 @@ Segmentation decode_segmentation(std::span<const char> payload)
             throw InvalidArgument("a region of no cluster");
         for (float& v : g.colour) v = r.get<float>();
         for (float& v : g.median) v = r.get<float>();
-        g.textured = r.get<std::uint8_t>() != 0;
+        const auto t = r.get<std::uint8_t>();
+        if (t > 1) throw InvalidArgument("a bad texture flag");  // the encoding is canonical: 0 or 1
+        g.textured = t != 0;
         s.regions.push_back(g);
     }
     if (!r.done()) throw InvalidArgument("bytes after the palette");
     for (const auto* im : {&s.labels, &s.dense_labels})
         for (const std::int32_t id : im->data())
-            if (id < 0 || static_cast<std::uint32_t>(id) > regions) throw InvalidArgument("a label outside the regions");
+            if (id < 0 || static_cast<std::uint32_t>(id) > regions)
+                throw InvalidArgument("a label outside the regions");
     return s;
 }
 
@@ -178,7 +181,8 @@ std::vector<char> encode_segmentation(const Segmentation& s)
     return std::move(w.bytes());
 }
 
-std::uint64_t segmentation_key(const std::filesystem::path& image_file, const SegmentParams& params, ops::Backend backend)
+std::uint64_t segmentation_key(const std::filesystem::path& image_file, const SegmentParams& params,
+                               ops::Backend backend)
 {
     std::uint64_t h = hash_bytes("celkit-segmentation-3 " CELKIT_VERSION_TEXT "\n");
     h = hash_bytes(describe(params), h);
@@ -209,7 +213,8 @@ std::optional<Segmentation> load_segmentation(const std::filesystem::path& dir, 
         if (problem) *problem = file.string() + ": " + why;
         return std::nullopt;
     };
-    if (bytes.size() < 24 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return bad("not a segmentation entry");
+    if (bytes.size() < 24 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+        return bad("not a segmentation entry");
     std::uint64_t stored_key, sum;
     std::memcpy(&stored_key, bytes.data() + 8, 8);
     std::memcpy(&sum, bytes.data() + 16, 8);
@@ -218,16 +223,17 @@ std::optional<Segmentation> load_segmentation(const std::filesystem::path& dir, 
     if (hash_words(std::as_bytes(payload)) != sum) return bad("its checksum does not match (damaged)");
     try {
         Segmentation s = decode_segmentation(payload);
-        s.times.push_back({"cache", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+        s.times.push_back(
+            {"cache", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
         return s;
     } catch (const std::exception& e) {
         return bad(std::string("inconsistent (") + e.what() + ")");
     }
 }
 
-Segmentation cached_segment(const std::filesystem::path& dir, const std::filesystem::path& image_file, const ImageF& image,
-                            const SegmentParams& params, const ops::Exec& exec, const Progress& progress, bool* hit,
-                            const std::function<void(const std::string&)>& warn)
+Segmentation cached_segment(const std::filesystem::path& dir, const std::filesystem::path& image_file,
+                            const ImageF& image, const SegmentParams& params, const ops::Exec& exec,
+                            const Progress& progress, bool* hit, const std::function<void(const std::string&)>& warn)
 {
     const std::uint64_t key = segmentation_key(image_file, params, exec.backend);
     std::string problem;
