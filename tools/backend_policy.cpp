@@ -43,10 +43,11 @@ constexpr std::array measures{
     CpuDeviceMeasure{"compose", 1.13, "celkit compose, beethoven/composition.json: 3859 vs 4344 ms"},
     CpuDeviceMeasure{"vectorize", 1.56, "celkit vectorize, the bundled cartoon: 829 vs 1293 ms"},
     // The viewer renders on the device and asks only where its frames' solves run (celkit-viewer --solves).
-    CpuDeviceMeasure{"render solves", 0.98,
-                     "celkit-viewer --bench, not-yet-cached frame: 494 ms with the solves on the device vs 502 ms "
-                     "on the host (first frame 960 vs 717 ms: the solver's pipelines); bench render 720x576 cold "
-                     "frame: normals + rounding solves 159 ms of device timestamps vs 288 ms of Eigen direct"},
+    CpuDeviceMeasure{"render solves", 1.05,
+                     "celkit-viewer --bench, not-yet-cached frame: 412 ms with the solves on the device vs 393 ms "
+                     "on the host (first frame 570 vs 453 ms: the solver's pipelines; 2026-12-22 after the "
+                     "four-pixel kernels and the skipped segments); bench render 720x576 cold frame: normals + "
+                     "rounding solves 124 ms of device timestamps vs 110 ms of Eigen direct"},
     CpuDeviceMeasure{"render", 3.46,
                      "celkit render, the bundled character frame 1: 351 vs 1215 ms (2026-12-22, after the heap "
                      "tuning and the four-pixel kernels); bench render 720x576 cold frame: 116-120 vs 204-217 ms "
