@@ -119,7 +119,7 @@ TEST_F(LaplaceGpu, MultigridMatchesDirectOnCartoonDomains)
 }
 
 // Two islands at opposite corners of their box: most of the level-0 pipe kernels' segments hold no
-// cell of the domain and skip their rows (laplace_active0.comp). Each solve must still match the
+// cell of the domain and skip their rows (laplace_active.comp). Each solve must still match the
 // direct one, in the usual number of cycles, through one cache: a full-box cartoon domain first (its
 // vectors are non-zero where the islands' skipped segments lie), then two island domains of the same
 // box (same layout, new operators: the skipped segments' vectors are zeroed with each).

@@ -49,10 +49,7 @@ void composite_gpu(gpu::Recorder& rec, const gpu::GpuImage& ink, const gpu::Buff
     using gpu::Access;
     using gpu::Binding;
     if (ink.channels() != 3) throw InvalidArgument("composite_gpu: the line art must have 3 channels");
-    if (labels.size() < gpu::planar4_bytes(depth.plane_elements()))
-        throw InvalidArgument(
-            "composite_gpu: the label buffer must hold one int32 per pixel in whole vec4s "
-            "(gpu::planar4_bytes)");
+    gpu::require_planar4(labels, depth.plane_elements(), "composite_gpu: the label buffer");
     const float len = std::sqrt(params.light[0] * params.light[0] + params.light[1] * params.light[1] +
                                 params.light[2] * params.light[2]);
     if (!(len > 0.0f)) throw InvalidArgument("composite: the light direction must not be zero");

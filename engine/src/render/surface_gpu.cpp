@@ -34,15 +34,6 @@ const gpu::Planar4Kernel<SurfacePush> compose_coords{"compose_coords", celkit_sp
 using gpu::Access;
 using gpu::Binding;
 
-// The kernels that read the labels four per lane (shaders/planar4.glsl) need them in whole vec4s.
-void check_labels(const gpu::Buffer& labels, const gpu::GpuImage& like)
-{
-    const VkDeviceSize need = gpu::planar4_bytes(like.plane_elements());
-    if (labels.size() < need)
-        throw InvalidArgument("render: the label buffer holds " + std::to_string(labels.size()) + " bytes, " +
-                              std::to_string(need) + " needed (one int32 per pixel, whole vec4s: gpu::planar4_bytes)");
-}
-
 void check(const gpu::GpuImage& image, const gpu::GpuImage& like, int channels, const char* what)
 {
     if (image.width() != like.width() || image.height() != like.height() || image.channels() != channels)
@@ -65,7 +56,7 @@ void complete_normals_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const g
 {
     check(nxy, normals, 2, "nxy");
     check(normals, normals, 3, "normals");
-    check_labels(labels, normals);
+    gpu::require_planar4(labels, normals.plane_elements(), "render: the label buffer");
     rec.dispatch(k::normals_complete.variant(normals.width()),
                  {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
                   Binding::buffer(nxy.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::write)},
@@ -79,7 +70,7 @@ void rounding_weights_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const g
     check(scale, weights, 1, "rounding scale");
     check(normals, weights, 3, "normals");
     check(weights, weights, 2, "rounding weights");
-    check_labels(labels, weights);
+    gpu::require_planar4(labels, weights.plane_elements(), "render: the label buffer");
     rec.dispatch(k::rounding_weights.variant(weights.width()),
                  {Binding::buffer(labels, Access::read), Binding::buffer(flags, Access::read),
                   Binding::buffer(scale.buffer(), Access::read), Binding::buffer(normals.buffer(), Access::read),
@@ -92,7 +83,7 @@ void compose_coords_gpu(gpu::Recorder& rec, const gpu::Buffer& labels, const gpu
                         const gpu::GpuImage* rounded, const gpu::GpuImage* coords, const gpu::GpuImage& uv)
 {
     check(uv, uv, 2, "uv");
-    check_labels(labels, uv);
+    gpu::require_planar4(labels, uv.plane_elements(), "render: the label buffer");
     if (rounded) check(*rounded, uv, 2, "rounded coordinate");
     if (coords) check(*coords, uv, 2, "carried coordinate");
     // An absent input binds the flags buffer in its place; the kernel does not read it then.

@@ -6,8 +6,11 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "celkit/core/error.hpp"
+#include "celkit/gpu/gpu_image.hpp"
 #include "celkit/gpu/kernel.hpp"
 
 namespace celkit::gpu {
@@ -15,6 +18,16 @@ namespace celkit::gpu {
 // Lanes per workgroup: llvmpipe runs each workgroup as one task of its thread pool, and tasks of 64
 // lanes cost it more in the pool's hand-over than in their work; a GPU is indifferent at 256.
 inline constexpr std::uint32_t kPlanar4Lanes = 256;
+
+// InvalidArgument unless `buffer` holds `elements` 32-bit values in whole vec4s (planar4_bytes), as a
+// buffer a planar4 kernel reads four per lane must; `what` names it, e.g. "render: the label buffer".
+inline void require_planar4(const Buffer& buffer, std::uint64_t elements, const std::string& what)
+{
+    const VkDeviceSize need = planar4_bytes(elements);
+    if (buffer.size() < need)
+        throw InvalidArgument(what + " holds " + std::to_string(buffer.size()) + " bytes, " + std::to_string(need) +
+                              " needed (one 32-bit value per pixel, whole vec4s: gpu::planar4_bytes)");
+}
 
 template <typename Push>
 struct Planar4Kernel {
