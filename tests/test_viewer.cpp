@@ -70,11 +70,10 @@ TEST_F(Viewer, ScreenshotShowsTheRenderedFrame)
         SCOPED_TRACE("frame " + std::to_string(frame));
         const fs::path shot = dir_ / ("shot" + std::to_string(frame) + ".png");
         const fs::path ref = dir_ / ("ref" + std::to_string(frame) + ".png");
-        const std::string viewer = xvfb() +
-                                   CELKIT_VIEWER_PATH + " " + scene + " --chain-backend gpu --frame " +
+        const std::string viewer = std::string(CELKIT_VIEWER_PATH) + " " + scene + " --chain-backend gpu --frame " +
                                    std::to_string(frame) + (frame == 3 ? " --solves gpu" : " --solves auto") +
-                                   " --screenshot " + shot.string() + log("viewer.txt");
-        ASSERT_EQ(run(viewer), 0) << viewer;
+                                   " --screenshot " + shot.string();
+        ASSERT_EQ(run_in_xvfb(viewer, "viewer.txt"), 0) << viewer << "\n" << text_of("viewer.txt");
         const std::string render = std::string("CELKIT_VALIDATION=1 ") + CELKIT_CLI_PATH + " render " + scene +
                                    " --backend gpu --frame " + std::to_string(frame) + " -o " + ref.string() + log("render.txt");
         ASSERT_EQ(run(render), 0) << render;
@@ -106,9 +105,8 @@ TEST_F(Viewer, ScriptedLightAndPassMatchTheEngine)
     }
     std::ofstream(dir_ / "script.txt") << "frame 1\nlight -0.6 0.3 0.75\nambient 0.4\nscreenshot " << (dir_ / "lit.png").string()
                                        << "\nresize 1100 760\npass normals\nscreenshot " << (dir_ / "normals.png").string() << "\nquit\n";
-    const std::string viewer = xvfb() + CELKIT_VIEWER_PATH +
-                               " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
-    ASSERT_EQ(run(viewer), 0) << viewer;
+    const std::string viewer = std::string(CELKIT_VIEWER_PATH) + " " + scene.string() + " --script " + (dir_ / "script.txt").string();
+    ASSERT_EQ(run_in_xvfb(viewer, "viewer.txt"), 0) << viewer << "\n" << text_of("viewer.txt");
     const std::string render = std::string("CELKIT_VALIDATION=1 ") + CELKIT_CLI_PATH + " render " +
                                (dir_ / "sample" / "relit.json").string() + " --backend gpu -o " + (dir_ / "ref.png").string() +
                                " --passes " + (dir_ / "passes").string() + log("render.txt");
@@ -158,9 +156,8 @@ TEST_F(Viewer, ScriptedScribbleRepaintsAndSaves)
     std::ofstream(dir_ / "script.txt") << "scribble shoes 200 385 215 392 230 398 244 404 238 418 222 420 206 412\nsave " << (dir_ / "sample" / "edited.json").string()
                                        << "\nsave " << (dir_ / "elsewhere" / "edited.json").string() << "\nscreenshot "
                                        << (dir_ / "edited.png").string() << "\nquit\n";
-    const std::string viewer = xvfb() + CELKIT_VIEWER_PATH +
-                               " " + scene.string() + " --script " + (dir_ / "script.txt").string() + log("viewer.txt");
-    ASSERT_EQ(run(viewer), 0) << viewer;
+    const std::string viewer = std::string(CELKIT_VIEWER_PATH) + " " + scene.string() + " --script " + (dir_ / "script.txt").string();
+    ASSERT_EQ(run_in_xvfb(viewer, "viewer.txt"), 0) << viewer << "\n" << text_of("viewer.txt");
     const ImageF shot = io::read_image(dir_ / "edited.png").pixels;
     for (const fs::path& edited : {dir_ / "sample" / "edited.json", dir_ / "elsewhere" / "edited.json"}) {
         SCOPED_TRACE(edited.string());

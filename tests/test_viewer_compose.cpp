@@ -33,9 +33,9 @@ protected:
     int viewer(const std::string& script, const char* composition = "comp.json", const char* extra = "")
     {
         std::ofstream(dir_ / "script.txt") << script;
-        const std::string command = "cd " + dir_.string() + " && " + xvfb() + CELKIT_VIEWER_PATH + " --composition " +
-                                    composition + " --canvas 300x220 --script script.txt " + extra + log("viewer.txt");
-        return run(command);
+        return run_in_xvfb("cd " + dir_.string() + " && " + CELKIT_VIEWER_PATH + " --composition " + composition +
+                               " --canvas 300x220 --script script.txt " + extra,
+                           "viewer.txt");
     }
 };
 

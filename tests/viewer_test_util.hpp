@@ -41,6 +41,24 @@ protected:
         std::ifstream in(dir_ / name);
         return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     }
+    // Runs `command` (a program and its arguments, without single quotes) under xvfb(), its output to
+    // dir_/LOG; the program's own exit status (as std::system gives it), not xvfb-run's: xvfb-run's
+    // clean-up of its temporary directory once failed in CI after the viewer had exited 1, and
+    // xvfb-run then exits 5. -1 when the program never ran (Xvfb did not start).
+    int run_in_xvfb(const std::string& command, const char* log_name) const
+    {
+        EXPECT_EQ(command.find('\''), std::string::npos) << command;
+        const std::filesystem::path status = dir_ / "xvfb_status.txt";
+        std::filesystem::remove(status);
+        const int xvfb_run = run(xvfb() + "sh -c '" + command + "; echo $? > " + status.string() + "'" + log(log_name));
+        std::ifstream in(status);
+        int code = -1;
+        if (!(in >> code)) {
+            ADD_FAILURE() << "the program did not run under xvfb-run (status " << xvfb_run << "): " << text_of(log_name);
+            return -1;
+        }
+        return code << 8;
+    }
     std::filesystem::path dir_;
 };
 
