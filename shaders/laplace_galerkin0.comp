@@ -1,21 +1,28 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Level 1's nine-point operator P^T A P from level 0's five-point one, one coarse cell (I, J) per
-// invocation: the fine cells i whose prolongation reaches (I, J) are the 3 x 3 around (2I, 2J), their
-// stencil neighbours j the 5 x 5 around it; each j's prolongation (laplace_pweights0.comp) adds
-// P(i, IJ) a_ij P(j, K) to the entry towards K when K - (I, J) is a stored direction (C, E, S, SE, SW;
-// the others are the neighbours' by symmetry). The words of the 6 x 6 fine cells (one more to the left
-// and above, for the diagonals) and the weights of the 5 x 5 are loaded once.
+// Level 1's nine-point operator P^T A P from level 0's five-point one. For a coarse cell (I, J), the
+// fine cells i whose prolongation reaches it are the 3 x 3 around (2I, 2J), their stencil neighbours j
+// the 5 x 5 around it; each j's prolongation (laplace_pweights0.comp) adds P(i, IJ) a_ij P(j, K) to
+// the entry towards K when K - (I, J) is a stored direction (C, E, S, SE, SW; the others are the
+// neighbours' by symmetry). One invocation per coarse quad (cells 4Q .. 4Q + 3 of row J): the words of
+// fine cells 8Q - 4 .. 8Q + 11 of rows 2J - 3 .. 2J + 2 load as 4 uvec4 per row, the weights of cells
+// 8Q - 2 .. 8Q + 9 of rows 2J - 2 .. 2J + 2 as 6 pairs per row, and the five entries store as vec4s:
+// 58 accesses for four cells instead of 264 (llvmpipe pays per access).
 #include "laplace_common.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer Coef { uint coef[]; };
-layout(std430, set = 0, binding = 1) readonly buffer P { uvec2 pw[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer AC { float ac[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Coef { uvec4 coef[]; };
+layout(std430, set = 0, binding = 1) readonly buffer P { uvec4 pw[]; };  // two cells' weights per uvec4
+layout(std430, set = 0, binding = 2) writeonly buffer AC { vec4 ac[]; };  // five planes of coarse quads
 
 #include "laplace_stencil9.glsl"
 
-uint words[6][6];  // fine cells (2I - 3 + u, 2J - 3 + v), [v][u]; 0 off the grid
-vec4 weights[5][5];  // prolongation of (2I - 2 + u, 2J - 2 + v)
+uint words[6][16];    // fine cells (8Q - 4 + u, 2J - 3 + v), [v][u]; 0 off the grid (padding included)
+vec4 weights[5][12];  // prolongation of (8Q - 2 + u, 2J - 2 + v); 0 off the grid
+
+// Whether a fine cell of that parity can have a weight towards base + (k & 1, k >> 1): an even
+// coordinate's cell lies on its base's line (laplace_pweights0.comp), so it never reaches past it. The
+// other terms are zero and skipped when compiling.
+bool weight_can_be_nonzero(bool x_odd, bool y_odd, int k) { return (x_odd || (k & 1) == 0) && (y_odd || (k >> 1) == 0); }
 
 int slot(int dx, int dy)
 {
@@ -26,54 +33,68 @@ int slot(int dx, int dy)
 
 void main()
 {
-    const int cx = int(gl_GlobalInvocationID.x), cy = int(gl_GlobalInvocationID.y);
-    if (cx >= 4 * quads_per_row(pc.cwidth) || cy >= pc.cheight) return;
-    const int cs = plane_cells(pc.cwidth, pc.cheight);
-    const int ci = cell_index(cx, cy, pc.cwidth);
-    float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
-    if (cx < pc.cwidth) {
-        // Every loop is unrolled: the windows stay in registers (llvmpipe spills dynamically indexed
-        // arrays to memory), and each term's coarse direction is a constant offset from (I, J), so its
-        // slot is known when compiling. Zero weights and cut couplings add zero terms instead of
-        // branching; the terms are summed in the order of the plain loops.
-        const int fx0 = 2 * cx - 3, fy0 = 2 * cy - 3;
-        [[unroll]] for (int v = 0; v < 6; ++v)
-            [[unroll]] for (int u = 0; u < 6; ++u) {
-                const int x = fx0 + u, y = fy0 + v;
-                const bool inside = x >= 0 && y >= 0 && x < pc.width && y < pc.height;
-                words[v][u] = inside ? coef[cell_index(x, y, pc.width)] : 0u;
-                if (u > 0 && v > 0) weights[v - 1][u - 1] = inside ? unpack_pweights(pw[cell_index(x, y, pc.width)]) : vec4(0.0);
-            }
-        const bool right_ok = cx + 1 < pc.cwidth, down_ok = cy + 1 < pc.cheight;
-        // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: words index (a + 2, b + 2), weights (a + 1, b + 1).
+    const int cq = int(gl_GlobalInvocationID.x), cy = int(gl_GlobalInvocationID.y);
+    if (cq >= quads_per_row(pc.cwidth) || cy >= pc.cheight) return;
+    const int nq = quads_per_row(pc.width);
+    // Every loop is unrolled: the windows stay in registers (llvmpipe spills dynamically indexed
+    // arrays to memory), and each term's coarse direction is a constant offset from (I, J), so its
+    // slot is known when compiling. Zero weights and cut couplings add zero terms instead of
+    // branching; the terms are summed in the order of the plain loops.
+    [[unroll]] for (int v = 0; v < 6; ++v) {
+        const int y = 2 * cy - 3 + v;
+        const bool row_ok = y >= 0 && y < pc.height;
+        [[unroll]] for (int m = 0; m < 4; ++m) {
+            const int fq = 2 * cq - 1 + m;
+            const uvec4 w4 = row_ok && fq >= 0 && fq < nq ? coef[y * nq + fq] : uvec4(0u);
+            [[unroll]] for (int k = 0; k < 4; ++k) words[v][4 * m + k] = 4 * fq + k < pc.width ? w4[k] : 0u;
+        }
+        if (v == 0) continue;
+        [[unroll]] for (int m = 0; m < 6; ++m) {
+            const int x = 8 * cq - 2 + 2 * m;  // the pair's first cell
+            const uvec4 p = row_ok && x >= 0 && x < 4 * nq ? pw[(y * 4 * nq + x) >> 1] : uvec4(0u);
+            weights[v - 1][2 * m] = x >= 0 && x < pc.width ? unpack_pweights(p.xy) : vec4(0.0);
+            weights[v - 1][2 * m + 1] = x + 1 < pc.width ? unpack_pweights(p.zw) : vec4(0.0);
+        }
+    }
+    const bool down_ok = cy + 1 < pc.cheight;
+    vec4 out_entries[5] = vec4[5](vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0));
+    [[unroll]] for (int c = 0; c < 4; ++c) {
+        const int cx = 4 * cq + c;
+        const bool right_ok = cx + 1 < pc.cwidth;
+        float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
+        // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: words index (2c + 3 + a, b + 2), weights (2c + 1 + a, b + 1).
         [[unroll]] for (int b = 0; b < 3; ++b)
             [[unroll]] for (int a = 0; a < 3; ++a) {
-                const vec4 wi = weights[b + 1][a + 1];
-                const uint word = words[b + 2][a + 2];
+                const int wu = 2 * c + 3 + a, pu = 2 * c + 1 + a;
+                const vec4 wi = weights[b + 1][pu];
+                const uint word = words[b + 2][wu];
                 // i's weight towards (I, J): its base is (I - 1, .) for a = 0, (I, .) otherwise.
                 const float p_i = is_free(word) ? wi[(a == 0 ? 1 : 0) + 2 * (b == 0 ? 1 : 0)] : 0.0;
                 const vec2 own = edge_weights(word);
-                const float wl = edge_weights(words[b + 2][a + 1]).x, wu = edge_weights(words[b + 1][a + 2]).y;
+                const float wl = edge_weights(words[b + 2][wu - 1]).x, wup = edge_weights(words[b + 1][wu]).y;
                 // j = i and its four neighbours: (dx, dy) and the entry a_ij.
                 const ivec2 offs[5] = ivec2[5](ivec2(0, 0), ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
-                const float entry[5] = float[5](own.x + own.y + wl + wu, -wl, -own.x, -wu, -own.y);
+                const float entry[5] = float[5](own.x + own.y + wl + wup, -wl, -own.x, -wup, -own.y);
                 [[unroll]] for (int n = 0; n < 5; ++n) {
-                    const int ua = a + 2 + offs[n].x, vb = b + 2 + offs[n].y;  // words index of j
                     // Only free neighbours are coupled.
-                    const float a_ij = n == 0 || is_free(words[vb][ua]) ? entry[n] : 0.0;
-                    const vec4 p_j = weights[vb - 1][ua - 1];
+                    const float a_ij = n == 0 || is_free(words[b + 2 + offs[n].y][wu + offs[n].x]) ? entry[n] : 0.0;
+                    const vec4 p_j = weights[b + 1 + offs[n].y][pu + offs[n].x];
                     // j's base cell relative to (I, J): j = 2I - 1 + a + dx, so floor((a + dx - 1) / 2).
                     const int bx = (a + offs[n].x + 1) / 2 - 1, by = (b + offs[n].y + 1) / 2 - 1;
+                    // j's parity: odd along x when a + dx is even (likewise y).
+                    const bool jx_odd = ((a + offs[n].x) & 1) == 0, jy_odd = ((b + offs[n].y) & 1) == 0;
                     [[unroll]] for (int k = 0; k < 4; ++k) {
                         const int kx = bx + (k & 1), ky = by + (k >> 1);
                         const int sl = slot(kx, ky);
-                        if (sl < 0) continue;
+                        if (sl < 0 || !weight_can_be_nonzero(jx_odd, jy_odd, k)) continue;
                         const bool inside = (kx < 1 || right_ok) && (ky < 1 || down_ok);
                         acc[sl] += inside ? p_i * a_ij * p_j[k] : 0.0;
                     }
                 }
             }
+        const bool live = cx < pc.cwidth && acc[A_C] > 0.0;
+        [[unroll]] for (int k = 0; k < 5; ++k) out_entries[k][c] = live ? acc[k] : 0.0;
     }
-    const bool live = acc[A_C] > 0.0;
-    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cs + ci] = live ? acc[k] : 0.0;
+    const int cplane = plane_quads(pc.cwidth, pc.cheight), o = cy * quads_per_row(pc.cwidth) + cq;
+    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cplane + o] = out_entries[k];
 }

@@ -1,18 +1,29 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The next coarser nine-point operator P^T A P from a coarse level's, one coarse cell (I, J) per
-// invocation: for each fine cell i whose prolongation reaches (I, J) (the 3 x 3 cells around (2I, 2J))
-// and each stencil neighbour j of i, P(i, IJ) a_ij P(j, K) is added to the entry of (I, J) towards K,
-// kept when K - (I, J) is one of the stored directions (C, E, S, SE, SW; the others are the
-// neighbours' by symmetry). Unrolled as laplace_galerkin0.comp is: the 5 x 5 prolongation weights stay
-// in registers and every term's coarse slot is a constant.
+// The next coarser nine-point operator P^T A P from a coarse level's: for each fine cell i whose
+// prolongation reaches the coarse cell (I, J) (the 3 x 3 cells around (2I, 2J)) and each stencil
+// neighbour j of i, P(i, IJ) a_ij P(j, K) is added to the entry of (I, J) towards K, kept when
+// K - (I, J) is one of the stored directions (C, E, S, SE, SW; the others are the neighbours' by
+// symmetry). One invocation per coarse quad (cells 4Q .. 4Q + 3 of row J), as laplace_galerkin0.comp:
+// the five planes of fine cells 8Q - 4 .. 8Q + 11 of rows 2J - 2 .. 2J + 1 load as vec4 quads and the
+// weights of cells 8Q - 2 .. 8Q + 9 of rows 2J - 2 .. 2J + 2 as pairs (102 accesses for four cells
+// instead of 444); every term's window position and coarse slot is a constant.
 #include "laplace_common.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer A { float a[]; };
-layout(std430, set = 0, binding = 1) readonly buffer P { uvec2 pw[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer AC { float ac[]; };
+layout(std430, set = 0, binding = 0) readonly buffer A { vec4 a9[]; };    // five planes of fine quads
+layout(std430, set = 0, binding = 1) readonly buffer P { uvec4 pw[]; };   // two cells' weights per uvec4
+layout(std430, set = 0, binding = 2) writeonly buffer AC { vec4 ac[]; };  // five planes of coarse quads
 
 #include "laplace_stencil9.glsl"
+
+float entries[5][4][16];  // plane k of fine cell (8Q - 4 + u, 2J - 2 + v), [k][v][u]
+bool row_in[5], col_in[16];  // rows 2J - 2 .. 2J + 2 and the window's columns on the fine grid (j reaches 2J + 2)
+vec4 weights[5][12];  // prolongation of (8Q - 2 + u, 2J - 2 + v); 0 off the grid
+
+// Whether a fine cell of that parity can have a weight towards base + (k & 1, k >> 1): an even
+// coordinate's cell lies on its base's line (laplace_pweights9.comp), so it never reaches past it. The
+// other terms are zero and skipped when compiling.
+bool weight_can_be_nonzero(bool x_odd, bool y_odd, int k) { return (x_odd || (k & 1) == 0) && (y_odd || (k >> 1) == 0); }
 
 int slot(int dx, int dy)
 {
@@ -21,62 +32,78 @@ int slot(int dx, int dy)
     return -1;
 }
 
-bool on_grid(int x, int y) { return x >= 0 && y >= 0 && x < pc.width && y < pc.height; }
-
-// Entry of fine cell (x, y) towards (x + dx, y + dy) in the stored symmetric form; 0 unless both are on
-// the grid.
-float fine_entry(int x, int y, int dx, int dy)
+// Entry of the fine cell at window (u, v) towards (u + dx, v + dy) in the stored symmetric form; 0
+// unless both are on the grid.
+float fine_entry(int u, int v, int dx, int dy)
 {
-    if (!on_grid(x, y) || !on_grid(x + dx, y + dy)) return 0.0;
-    const int s = plane_cells(pc.width, pc.height);
-    const int i = cell_index(x, y, pc.width);
-    if (dy == 0) {
-        if (dx == 0) return a[A_C * s + i];
-        return dx == 1 ? a[A_E * s + i] : a[A_E * s + i - 1];  // E, or W = E of x - 1
-    }
-    const int pitch = 4 * quads_per_row(pc.width);
-    if (dy == 1) return dx == 0 ? a[A_S * s + i] : dx == 1 ? a[A_SE * s + i] : a[A_SW * s + i];
+    if (!(row_in[v] && col_in[u] && row_in[v + dy] && col_in[u + dx])) return 0.0;
+    if (dy == 0) return dx == 0 ? entries[A_C][v][u] : dx == 1 ? entries[A_E][v][u] : entries[A_E][v][u - 1];
+    if (dy == 1) return dx == 0 ? entries[A_S][v][u] : dx == 1 ? entries[A_SE][v][u] : entries[A_SW][v][u];
     // dy == -1: N = S of the row above, NW = SE of (x - 1, y - 1), NE = SW of (x + 1, y - 1)
-    return dx == 0 ? a[A_S * s + i - pitch] : dx == -1 ? a[A_SE * s + i - pitch - 1] : a[A_SW * s + i - pitch + 1];
+    return dx == 0 ? entries[A_S][v - 1][u] : dx == -1 ? entries[A_SE][v - 1][u - 1] : entries[A_SW][v - 1][u + 1];
 }
-
-vec4 weights[5][5];  // prolongation of (2I - 2 + u, 2J - 2 + v); 0 off the grid
 
 void main()
 {
-    const int cx = int(gl_GlobalInvocationID.x), cy = int(gl_GlobalInvocationID.y);
-    if (cx >= 4 * quads_per_row(pc.cwidth) || cy >= pc.cheight) return;
-    const int cs = plane_cells(pc.cwidth, pc.cheight);
-    const int ci = cell_index(cx, cy, pc.cwidth);
-    float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
-    if (cx < pc.cwidth) {
-        [[unroll]] for (int v = 0; v < 5; ++v)
-            [[unroll]] for (int u = 0; u < 5; ++u) {
-                const int x = 2 * cx - 2 + u, y = 2 * cy - 2 + v;
-                weights[v][u] = on_grid(x, y) ? unpack_pweights(pw[cell_index(x, y, pc.width)]) : vec4(0.0);
+    const int cq = int(gl_GlobalInvocationID.x), cy = int(gl_GlobalInvocationID.y);
+    if (cq >= quads_per_row(pc.cwidth) || cy >= pc.cheight) return;
+    const int nq = quads_per_row(pc.width), plane = plane_quads(pc.width, pc.height);
+    [[unroll]] for (int u = 0; u < 16; ++u) {
+        const int x = 8 * cq - 4 + u;
+        col_in[u] = x >= 0 && x < pc.width;
+    }
+    [[unroll]] for (int v = 0; v < 5; ++v) {
+        const int y = 2 * cy - 2 + v;
+        const bool row_ok = y >= 0 && y < pc.height;
+        row_in[v] = row_ok;
+        if (v < 4) {
+            [[unroll]] for (int m = 0; m < 4; ++m) {
+                const int fq = 2 * cq - 1 + m;
+                const bool ok = row_ok && fq >= 0 && fq < nq;
+                [[unroll]] for (int k = 0; k < 5; ++k) {
+                    // C and E of the top row are never used (only its S, SE, SW: the next row's N, NW, NE).
+                    const vec4 e = ok && (v > 0 || k >= A_S) ? a9[k * plane + y * nq + fq] : vec4(0.0);
+                    [[unroll]] for (int c = 0; c < 4; ++c) entries[k][v][4 * m + c] = e[c];
+                }
             }
-        const bool right_ok = cx + 1 < pc.cwidth, down_ok = cy + 1 < pc.cheight;
-        // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: weights index (a + 1, b + 1).
+        }
+        [[unroll]] for (int m = 0; m < 6; ++m) {
+            const int x = 8 * cq - 2 + 2 * m;  // the pair's first cell
+            const uvec4 p = row_ok && x >= 0 && x < 4 * nq ? pw[(y * 4 * nq + x) >> 1] : uvec4(0u);
+            weights[v][2 * m] = x >= 0 && x < pc.width ? unpack_pweights(p.xy) : vec4(0.0);
+            weights[v][2 * m + 1] = x + 1 < pc.width ? unpack_pweights(p.zw) : vec4(0.0);
+        }
+    }
+    const bool down_ok = cy + 1 < pc.cheight;
+    vec4 out_entries[5] = vec4[5](vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0));
+    [[unroll]] for (int c = 0; c < 4; ++c) {
+        const int cx = 4 * cq + c;
+        const bool right_ok = cx + 1 < pc.cwidth;
+        float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
+        // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: window (2c + 3 + a, b + 1), weights (2c + 1 + a, b + 1).
         [[unroll]] for (int b = 0; b < 3; ++b)
             [[unroll]] for (int a = 0; a < 3; ++a) {
-                const int ix = 2 * cx - 1 + a, iy = 2 * cy - 1 + b;
-                const float p_i = weights[b + 1][a + 1][(a == 0 ? 1 : 0) + 2 * (b == 0 ? 1 : 0)];
+                const int u = 2 * c + 3 + a, v = b + 1, pu = 2 * c + 1 + a;
+                const float p_i = weights[b + 1][pu][(a == 0 ? 1 : 0) + 2 * (b == 0 ? 1 : 0)];
                 [[unroll]] for (int dy = -1; dy <= 1; ++dy)
                     [[unroll]] for (int dx = -1; dx <= 1; ++dx) {
-                        const float a_ij = fine_entry(ix, iy, dx, dy);
-                        const vec4 p_j = weights[b + 1 + dy][a + 1 + dx];
-                        // j's base cell relative to (I, J): floor((a + dx - 1) / 2).
+                        const float a_ij = fine_entry(u, v, dx, dy);
+                        const vec4 p_j = weights[b + 1 + dy][pu + dx];
+                        // j's base cell relative to (I, J): floor((a + dx - 1) / 2); j odd along x when a + dx is even.
                         const int bx = (a + dx + 1) / 2 - 1, by = (b + dy + 1) / 2 - 1;
+                        const bool jx_odd = ((a + dx) & 1) == 0, jy_odd = ((b + dy) & 1) == 0;
                         [[unroll]] for (int k = 0; k < 4; ++k) {
                             const int kx = bx + (k & 1), ky = by + (k >> 1);
                             const int sl = slot(kx, ky);
-                            if (sl < 0) continue;
+                            if (sl < 0 || !weight_can_be_nonzero(jx_odd, jy_odd, k)) continue;
                             const bool inside = (kx < 1 || right_ok) && (ky < 1 || down_ok);
                             acc[sl] += inside ? p_i * a_ij * p_j[k] : 0.0;
                         }
                     }
             }
+        const bool live = cx < pc.cwidth && acc[A_C] > 0.0;
+        [[unroll]] for (int k = 0; k < 5; ++k) out_entries[k][c] = live ? acc[k] : 0.0;
     }
-    const bool live = acc[A_C] > 0.0;
-    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cs + ci] = live ? acc[k] : 0.0;
+    const int cplane = plane_quads(pc.cwidth, pc.cheight), o = cy * quads_per_row(pc.cwidth) + cq;
+    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cplane + o] = out_entries[k];
 }

@@ -9,54 +9,80 @@
 //   even-odd:  the same vertically;
 //   odd-odd:   the harmonic mean of its four edge neighbours' interpolations, sum_k a_k P_k / d.
 // a_k = w_k for free neighbours, 0 otherwise. PWeightsMode_edges writes the first three kinds (0 at
-// odd-odd and cells that are not free), PWeightsMode_centres then the odd-odd cells. One invocation
-// per padded cell (padding: 0).
+// odd-odd cells and cells that are not free, padding included) over every row, PWeightsMode_centres
+// then the odd-odd cells over the odd rows (invocation row j is fine row 2j + 1). One invocation per
+// quad of four cells: its words load as one uvec4 (llvmpipe pays per access, not per byte).
 #include "laplace_common.glsl"
 
-layout(std430, set = 0, binding = 0) readonly buffer Coef { uint coef[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Coef { uvec4 coef[]; };
 layout(std430, set = 0, binding = 1) buffer P { uvec2 pw[]; };
 
-// Couplings (left, right, up, down) to free neighbours and the diagonal d of the cell at (x, y), index i.
-void couplings(int x, int y, int i, int pitch, out vec4 a, out float d)
+// A quad's couplings (left, right, up, down) to free neighbours, its diagonals d and its free cells
+// (0 in the padding), one cell per component.
+struct Couplings {
+    vec4 l, r, u, d, diag, on;
+};
+
+Couplings couplings(int q, int y, int nq)
 {
-    const uint word = coef[i];
-    const vec2 own = edge_weights(word);
-    const uint lw = x > 0 ? coef[i - 1] : 0u, uw = y > 0 ? coef[i - pitch] : 0u;
-    const uint rw = x + 1 < pc.width ? coef[i + 1] : 0u, dw = y + 1 < pc.height ? coef[i + pitch] : 0u;
-    const vec4 w = vec4(edge_weights(lw).x, own.x, edge_weights(uw).y, own.y);
-    d = w.x + w.y + w.z + w.w;
-    a = w * vec4(is_free(lw), is_free(rw), is_free(uw), is_free(dw));
+    const int o = y * nq + q;
+    const uvec4 cur = coef[o];
+    const uvec4 up = y > 0 ? coef[o - nq] : uvec4(0u), down = y + 1 < pc.height ? coef[o + nq] : uvec4(0u);
+    const uint left = q > 0 ? coef[o - 1].w : 0u, right = q + 1 < nq ? coef[o + 1].x : 0u;
+    const ivec4 x = 4 * q + ivec4(0, 1, 2, 3);
+    const vec4 inside = vec4(lessThan(x, ivec4(pc.width))), right_inside = vec4(lessThan(x + 1, ivec4(pc.width)));
+    const vec4 wr = right_weights(cur), wd = down_weights(cur), wu = down_weights(up);
+    const vec4 wl = vec4(edge_weights(left).x, wr.xyz);
+    const vec4 free_cur = free_mask(cur);
+    Couplings a;
+    a.diag = wl + wr + wu + wd;
+    a.l = wl * vec4(is_free(left) ? 1.0 : 0.0, free_cur.xyz);
+    a.r = wr * vec4(free_cur.yzw, is_free(right) ? 1.0 : 0.0) * right_inside;
+    a.u = wu * free_mask(up);
+    a.d = wd * free_mask(down);
+    a.on = free_cur * inside;
+    return a;
 }
 
 void main()
 {
-    const int x = int(gl_GlobalInvocationID.x), y = int(gl_GlobalInvocationID.y);
-    const int pitch = 4 * quads_per_row(pc.width);
-    if (x >= pitch || y >= pc.height) return;
-    const int i = cell_index(x, y, pc.width);
-    const bool odd_x = (x & 1) != 0, odd_y = (y & 1) != 0;
-    if (pc.mode == PWeightsMode_centres && !(odd_x && odd_y)) return;
-    vec4 w = vec4(0.0);
-    if (x < pc.width && is_free(coef[i])) {
-        vec4 a;
-        float d;
-        couplings(x, y, i, pitch, a, d);
-        if (!odd_x && !odd_y) {
-            w = vec4(1.0, 0.0, 0.0, 0.0);
-        } else if (odd_x && !odd_y) {
-            const float ac = d - a.z - a.w;
-            if (ac > 1e-6 * d) w = vec4(a.x, a.y, 0.0, 0.0) / ac;
-        } else if (!odd_x && odd_y) {
-            const float ac = d - a.x - a.y;
-            if (ac > 1e-6 * d) w = vec4(a.z, 0.0, a.w, 0.0) / ac;
-        } else if (pc.mode == PWeightsMode_centres && d > 0.0) {
-            // Left and up share this cell's base; right and down are one coarse cell over.
-            const vec4 pl = x > 0 ? unpack_pweights(pw[i - 1]) : vec4(0.0);
-            const vec4 pr = x + 1 < pc.width ? unpack_pweights(pw[i + 1]) : vec4(0.0);
-            const vec4 pu = y > 0 ? unpack_pweights(pw[i - pitch]) : vec4(0.0);
-            const vec4 pd = y + 1 < pc.height ? unpack_pweights(pw[i + pitch]) : vec4(0.0);
-            w = vec4(a.x * pl.x + a.z * pu.x, a.y * pr.x + a.z * pu.y, a.x * pl.z + a.w * pd.x, a.y * pr.z + a.w * pd.y) / d;
+    const int q = int(gl_GlobalInvocationID.x), nq = quads_per_row(pc.width);
+    const bool centres = pc.mode == PWeightsMode_centres;
+    const int y = centres ? 2 * int(gl_GlobalInvocationID.y) + 1 : int(gl_GlobalInvocationID.y);
+    if (q >= nq || y >= pc.height) return;
+    const Couplings a = couplings(q, y, nq);
+    const int i = cell_index(4 * q, y, pc.width), pitch = 4 * nq;
+    const bool odd_y = (y & 1) != 0;
+    if (!centres) {
+        [[unroll]] for (int j = 0; j < 4; ++j) {
+            vec4 w = vec4(0.0);
+            if (a.on[j] != 0.0) {
+                const bool odd_x = (j & 1) != 0;
+                if (!odd_x && !odd_y) {
+                    w = vec4(1.0, 0.0, 0.0, 0.0);
+                } else if (odd_x && !odd_y) {
+                    const float ac = a.diag[j] - a.u[j] - a.d[j];
+                    if (ac > 1e-6 * a.diag[j]) w = vec4(a.l[j], a.r[j], 0.0, 0.0) / ac;
+                } else if (!odd_x && odd_y) {
+                    const float ac = a.diag[j] - a.l[j] - a.r[j];
+                    if (ac > 1e-6 * a.diag[j]) w = vec4(a.u[j], 0.0, a.d[j], 0.0) / ac;
+                }
+            }
+            pw[i + j] = pack_pweights(w);
         }
+        return;
     }
-    pw[i] = pack_pweights(w);
+    // Odd-odd cells j = 1, 3. Left and up share the cell's base; right and down are one coarse cell over.
+    [[unroll]] for (int j = 1; j < 4; j += 2) {
+        const int x = 4 * q + j;
+        const vec4 pl = unpack_pweights(pw[i + j - 1]);
+        const vec4 pr = x + 1 < pc.width ? unpack_pweights(pw[i + j + 1]) : vec4(0.0);
+        const vec4 pu = unpack_pweights(pw[i + j - pitch]);
+        const vec4 pd = y + 1 < pc.height ? unpack_pweights(pw[i + j + pitch]) : vec4(0.0);
+        vec4 w = vec4(0.0);
+        if (a.on[j] != 0.0 && a.diag[j] > 0.0)
+            w = vec4(a.l[j] * pl.x + a.u[j] * pu.x, a.r[j] * pr.x + a.u[j] * pu.y, a.l[j] * pl.z + a.d[j] * pd.x,
+                     a.r[j] * pr.z + a.d[j] * pd.y) / a.diag[j];
+        pw[i + j] = pack_pweights(w);
+    }
 }

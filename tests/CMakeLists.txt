@@ -29,6 +29,7 @@ add_executable(celkit_tests
   test_laplace_cpu.cpp
   test_laplace_cpu_methods.cpp
   test_laplace_conformance.cpp
+  test_laplace_setup.cpp
   test_distance_cpu.cpp
   test_distance_conformance.cpp
   test_chain.cpp
@@ -54,7 +55,7 @@ add_executable(celkit_tests
 celkit_add_shaders(celkit_test_shaders shaders/sample_image.comp)
 # Eigen: dense reference solves in the Laplace tests.
 # Unit tests of engine internals (e.g. paint/cut_graph.hpp) include them from engine/src.
-target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_include_directories(celkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(celkit_tests PRIVATE celkit celkit_test_shaders GTest::gtest Eigen3::Eigen nlohmann_json::nlohmann_json)
 # End-to-end tests run the command line (and the viewer, when it is built).
 add_dependencies(celkit_tests celkit_cli celkit_make_sample)

@@ -22,6 +22,12 @@ std::array<std::uint32_t, 3> cell_groups(const gpu::KernelDecl& decl, const Grid
     return gpu::groups_for(decl, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(g.height));
 }
 
+// Workgroups of a kernel with one quad per invocation.
+std::array<std::uint32_t, 3> quad_groups1(const gpu::KernelDecl& decl, const Grid& g)
+{
+    return gpu::groups_for(decl, static_cast<std::uint32_t>(g.quads_per_row()), static_cast<std::uint32_t>(g.height));
+}
+
 bool pipe_supported(const gpu::Context& context)
 {
     const auto& caps = context.caps();
@@ -118,9 +124,14 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
         // Edge points first, then the centres that average them.
         for (PWeightsMode mode : {PWeightsMode::edges, PWeightsMode::centres}) {
             const auto m = static_cast<int>(mode);
-            if (l == 0)
+            if (l == 0)  // a quad per invocation; the centres are on the odd rows only
                 run(rec, pweights0, {Binding::buffer(coef, Access::read), Binding::buffer(fine.pw, Access::read_write)},
-                    push(li, m), cell_groups(pweights0.decl, fine.grid, true), "mg_setup_pweights");
+                    push(li, m),
+                    gpu::groups_for(pweights0.decl, static_cast<std::uint32_t>(fine.grid.quads_per_row()),
+                                    static_cast<std::uint32_t>(mode == PWeightsMode::centres
+                                                                   ? std::max(fine.grid.height / 2, 1)
+                                                                   : fine.grid.height)),
+                    "mg_setup_pweights");
             else
                 run(rec, pweights9,
                     {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.pw, Access::read_write)}, push(li, m),
@@ -130,7 +141,8 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
         run(rec, galerkin,
             {Binding::buffer(l == 0 ? coef : fine.a9, Access::read), Binding::buffer(fine.pw, Access::read),
              Binding::buffer(coarse.a9, Access::write)},
-            push(li), cell_groups(galerkin.decl, coarse.grid, true), "mg_setup_galerkin");
+            push(li), quad_groups1(galerkin.decl, coarse.grid),
+            "mg_setup_galerkin");
     }
     for (std::size_t l = 1; l + 1 < levels_.size(); ++l) record_active(rec, l, levels_[l].a9);
     const Level& last = levels_.back();

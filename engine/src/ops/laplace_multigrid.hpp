@@ -96,6 +96,11 @@ public:
     void record_vcycle(gpu::Recorder& rec, const gpu::Buffer& coef, const Vectors& v, bool fold,
                        const gpu::Buffer* args = nullptr) const;
     const PipeShape& pipe() const { return pipe_; }
+    // What record_setup wrote, for the tests: level l's grid, its prolongation weights from level l + 1
+    // (two packHalf2x16 words per padded cell; l + 1 < levels()) and, l >= 1, its nine-point operator.
+    const Grid& level_grid(int l) const { return levels_[static_cast<std::size_t>(l)].grid; }
+    const gpu::Buffer& prolongation(int l) const { return levels_[static_cast<std::size_t>(l)].pw; }
+    const gpu::Buffer& operator9(int l) const { return levels_[static_cast<std::size_t>(l)].a9; }
     // Per level-0 segment whether it holds part of the domain (laplace_active.comp, written by
     // record_setup); the level-0 pipe kernels bind it (the coarse ones their level's).
     const gpu::Buffer& active0() const { return levels_[0].active; }
