@@ -1,7 +1,8 @@
 // The GPU multigrid's setup (ops/laplace_multigrid.hpp: laplace_pweights*.comp, laplace_galerkin*.comp)
 // against the host, with the validation layer on, on grids of odd sizes (not multiples of a quad or of
 // a workgroup, one wider than a workgroup's 64 quads):
-// - level 0's prolongation weights against their formulas (laplace_pweights0.comp's header) in fp64,
+// - every level's prolongation weights against their formulas (laplace_pweights0.comp's and
+//   laplace_pweights9.comp's headers, the latter from the device's operator of that level) in fp64,
 //   within the fp16 rounding they are stored with (2^-10 relative, 1e-7 absolute);
 // - every coarse operator against the Galerkin product P^T A P of the level above it, in fp64 from the
 //   device's own weights and finer operator, so each level is checked on its own: every entry within
@@ -189,6 +190,16 @@ Operator9 galerkin(const Operator9& a, const Weights& p, const Grid& coarse)
     return c;
 }
 
+// v rounded to the nearest fp16 as packHalf2x16 does (in the range the weights take).
+double fp16(double v)
+{
+    if (v == 0.0) return 0.0;
+    int e;
+    std::frexp(v, &e);
+    const double ulp = std::ldexp(1.0, std::max(e - 11, -24));
+    return std::nearbyint(v / ulp) * ulp;
+}
+
 // Level 0's weights by laplace_pweights0.comp's formulas.
 Weights expected_weights0(const Level0& p)
 {
@@ -198,13 +209,6 @@ Weights expected_weights0(const Level0& p)
         d = wl + wr + wu + wd;
         l = p.free(x - 1, y) ? wl : 0.0, r = p.free(x + 1, y) ? wr : 0.0;
         u = p.free(x, y - 1) ? wu : 0.0, dn = p.free(x, y + 1) ? wd : 0.0;
-    };
-    auto fp16 = [](double v) {  // round to the nearest fp16 (normal range) as packHalf2x16 does
-        if (v == 0.0) return 0.0;
-        int e;
-        std::frexp(v, &e);
-        const double ulp = std::ldexp(1.0, std::max(e - 11, -24));
-        return std::nearbyint(v / ulp) * ulp;
     };
     for (int y = 0; y < p.h; ++y)
         for (int x = 0; x < p.w; ++x) {
@@ -237,11 +241,73 @@ Weights expected_weights0(const Level0& p)
     return w;
 }
 
+// A coarse level's weights by laplace_pweights9.comp's formulas, from its operator.
+Weights expected_weights9(const Operator9& a)
+{
+    Weights w(std::size_t(a.w) * a.h, std::array<double, 4>{});
+    auto c_of = [](double entry) { return std::max(-entry, 0.0); };
+    for (int pass = 0; pass < 2; ++pass)  // the edge points, then the centres that average them
+        for (int y = 0; y < a.h; ++y)
+            for (int x = 0; x < a.w; ++x) {
+                const bool odd_x = (x & 1) != 0, odd_y = (y & 1) != 0;
+                if ((pass == 1) != (odd_x && odd_y)) continue;
+                const double c = a.get(x, y, 0, 0);
+                if (c <= 0.0) continue;
+                const double cw = c_of(a.get(x, y, -1, 0)), ce = c_of(a.get(x, y, 1, 0));
+                const double cn = c_of(a.get(x, y, 0, -1)), cs = c_of(a.get(x, y, 0, 1));
+                const double cnw = c_of(a.get(x, y, -1, -1)), cse = c_of(a.get(x, y, 1, 1));
+                const double cne = c_of(a.get(x, y, 1, -1)), csw = c_of(a.get(x, y, -1, 1));
+                auto& o = w[std::size_t(y) * a.w + x];
+                // Whether the diagonal (x + dx, y + dy)'s link to the coarse neighbour on its side exists.
+                auto vertical_link = [&](int dx, int dy) { return a.get(x + dx, y + dy, 0, dy < 0 ? 1 : -1) != 0.0; };
+                auto horizontal_link = [&](int dx, int dy) { return a.get(x + dx, y + dy, dx < 0 ? 1 : -1, 0) != 0.0; };
+                // A linked diagonal joins its coarse neighbour; else it is cancelled like the couplings across the line.
+                auto join = [](bool linked, double coupling, double& num, double& den) {
+                    if (linked) num += coupling;
+                    else den -= coupling;
+                };
+                if (!odd_x && !odd_y) {
+                    o = {1.0, 0.0, 0.0, 0.0};
+                } else if (odd_x && !odd_y) {
+                    double num_w = cw, num_e = ce, den = c - cn - cs;
+                    join(vertical_link(-1, -1), cnw, num_w, den);
+                    join(vertical_link(-1, 1), csw, num_w, den);
+                    join(vertical_link(1, -1), cne, num_e, den);
+                    join(vertical_link(1, 1), cse, num_e, den);
+                    if (den > 1e-6 * c) o = {fp16(num_w / den), fp16(num_e / den), 0.0, 0.0};
+                } else if (!odd_x && odd_y) {
+                    double num_n = cn, num_s = cs, den = c - cw - ce;
+                    join(horizontal_link(-1, -1), cnw, num_n, den);
+                    join(horizontal_link(1, -1), cne, num_n, den);
+                    join(horizontal_link(-1, 1), csw, num_s, den);
+                    join(horizontal_link(1, 1), cse, num_s, den);
+                    if (den > 1e-6 * c) o = {fp16(num_n / den), 0.0, fp16(num_s / den), 0.0};
+                } else {
+                    auto at = [&](int cx, int cy) {
+                        return cx < a.w && cy < a.h ? w[std::size_t(cy) * a.w + cx] : std::array<double, 4>{};
+                    };
+                    const auto pw_w = at(x - 1, y), pw_e = at(x + 1, y), pw_n = at(x, y - 1), pw_s = at(x, y + 1);
+                    o = {(cw * pw_w[0] + cn * pw_n[0] + cnw) / c, (ce * pw_e[0] + cn * pw_n[1] + cne) / c,
+                         (cw * pw_w[2] + cs * pw_s[0] + csw) / c, (ce * pw_e[2] + cs * pw_s[1] + cse) / c};
+                }
+            }
+    return w;
+}
+
+// Weights that differ from the formulas' by more than the fp16 rounding.
+long weight_errors(const Weights& got, const Weights& want)
+{
+    long errors = 0;
+    for (std::size_t i = 0; i < got.size(); ++i)
+        for (int k = 0; k < 4; ++k) errors += std::abs(got[i][k] - want[i][k]) > std::ldexp(std::abs(want[i][k]), -10) + 1e-7;
+    return errors;
+}
+
 class LaplaceSetup : public GpuTest {};
 
 TEST_F(LaplaceSetup, CoarseOperatorsAreTheGalerkinProductsOfTheDevicesWeights)
 {
-    for (const auto [w, h] : {std::pair{77, 53}, std::pair{521, 37}}) {
+    for (const auto& [w, h] : {std::pair{77, 53}, std::pair{521, 37}}) {
         SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
         const Level0 p = make_level0(w, h, static_cast<unsigned>(w * h));
         ops::laplace::Multigrid mg(context(), {w, h}, 1);
@@ -267,18 +333,17 @@ TEST_F(LaplaceSetup, CoarseOperatorsAreTheGalerkinProductsOfTheDevicesWeights)
             rec.submit();
         }
         // Level 0's weights by their formulas.
-        const Weights got0 = weights_of(pw[0], mg.level_grid(0)), want0 = expected_weights0(p);
-        long weight_errors = 0;
-        for (std::size_t i = 0; i < got0.size(); ++i)
-            for (int k = 0; k < 4; ++k)
-                weight_errors += std::abs(got0[i][k] - want0[i][k]) > std::ldexp(std::abs(want0[i][k]), -10) + 1e-7;
-        EXPECT_EQ(weight_errors, 0);
+        EXPECT_EQ(weight_errors(weights_of(pw[0], mg.level_grid(0)), expected_weights0(p)), 0);
         // Each coarse operator from the level above it.
         Operator9 fine = operator_of(p);
         for (int l = 0; l + 1 < mg.levels(); ++l) {
             SCOPED_TRACE("level " + std::to_string(l + 1));
             const Grid& cg = mg.level_grid(l + 1);
-            const Operator9 want = galerkin(fine, weights_of(pw[std::size_t(l)], mg.level_grid(l)), cg);
+            const Weights weights = weights_of(pw[std::size_t(l)], mg.level_grid(l));
+            if (l > 0) {
+                EXPECT_EQ(weight_errors(weights, expected_weights9(fine)), 0) << "the weights of level " << l;
+            }
+            const Operator9 want = galerkin(fine, weights, cg);
             const Operator9 got = operator_of(a9[std::size_t(l + 1)], cg);
             long errors = 0, live = 0;
             double worst = 0.0;

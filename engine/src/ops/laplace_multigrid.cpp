@@ -16,13 +16,6 @@ std::array<std::uint32_t, 3> quad_groups(const gpu::KernelDecl& decl, const Grid
                            {kBlock, 1, 1});
 }
 
-std::array<std::uint32_t, 3> cell_groups(const gpu::KernelDecl& decl, const Grid& g, bool padded)
-{
-    const int w = padded ? 4 * g.quads_per_row() : g.width;
-    return gpu::groups_for(decl, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(g.height));
-}
-
-// Workgroups of a kernel with one quad per invocation.
 std::array<std::uint32_t, 3> quad_groups1(const gpu::KernelDecl& decl, const Grid& g)
 {
     return gpu::groups_for(decl, static_cast<std::uint32_t>(g.quads_per_row()), static_cast<std::uint32_t>(g.height));
@@ -124,18 +117,14 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
         // Edge points first, then the centres that average them.
         for (PWeightsMode mode : {PWeightsMode::edges, PWeightsMode::centres}) {
             const auto m = static_cast<int>(mode);
-            if (l == 0)  // a quad per invocation; the centres are on the odd rows only
-                run(rec, pweights0, {Binding::buffer(coef, Access::read), Binding::buffer(fine.pw, Access::read_write)},
-                    push(li, m),
-                    gpu::groups_for(pweights0.decl, static_cast<std::uint32_t>(fine.grid.quads_per_row()),
-                                    static_cast<std::uint32_t>(mode == PWeightsMode::centres
-                                                                   ? std::max(fine.grid.height / 2, 1)
-                                                                   : fine.grid.height)),
-                    "mg_setup_pweights");
-            else
-                run(rec, pweights9,
-                    {Binding::buffer(fine.a9, Access::read), Binding::buffer(fine.pw, Access::read_write)}, push(li, m),
-                    cell_groups(pweights9.decl, fine.grid, true), "mg_setup_pweights");
+            // A quad per invocation; the centres are on the odd rows only.
+            const auto rows = static_cast<std::uint32_t>(mode == PWeightsMode::centres ? std::max(fine.grid.height / 2, 1)
+                                                                                      : fine.grid.height);
+            const Kernel<GridPush>& pweights = l == 0 ? pweights0 : pweights9;
+            run(rec, pweights,
+                {Binding::buffer(l == 0 ? coef : fine.a9, Access::read), Binding::buffer(fine.pw, Access::read_write)},
+                push(li, m), gpu::groups_for(pweights.decl, static_cast<std::uint32_t>(fine.grid.quads_per_row()), rows),
+                "mg_setup_pweights");
         }
         const Kernel<GridPush>& galerkin = l == 0 ? galerkin0 : galerkin9;
         run(rec, galerkin,
