@@ -16,20 +16,9 @@ layout(std430, set = 0, binding = 2) writeonly buffer AC { vec4 ac[]; };  // fiv
 
 #include "laplace_stencil9.glsl"
 
-uint words[6][16];    // fine cells (8Q - 4 + u, 2J - 3 + v), [v][u]; 0 off the grid (padding included)
-vec4 weights[5][12];  // prolongation of (8Q - 2 + u, 2J - 2 + v); 0 off the grid
+#include "laplace_galerkin.glsl"
 
-// Whether a fine cell of that parity can have a weight towards base + (k & 1, k >> 1): an even
-// coordinate's cell lies on its base's line (laplace_pweights0.comp), so it never reaches past it. The
-// other terms are zero and skipped when compiling.
-bool weight_can_be_nonzero(bool x_odd, bool y_odd, int k) { return (x_odd || (k & 1) == 0) && (y_odd || (k >> 1) == 0); }
-
-int slot(int dx, int dy)
-{
-    if (dy == 0) return dx == 0 ? A_C : dx == 1 ? A_E : -1;
-    if (dy == 1) return dx == 0 ? A_S : dx == 1 ? A_SE : dx == -1 ? A_SW : -1;
-    return -1;
-}
+uint words[6][16];  // fine cells (8Q - 4 + u, 2J - 3 + v), [v][u]; 0 off the grid (padding included)
 
 void main()
 {
@@ -48,20 +37,13 @@ void main()
             const uvec4 w4 = row_ok && fq >= 0 && fq < nq ? coef[y * nq + fq] : uvec4(0u);
             [[unroll]] for (int k = 0; k < 4; ++k) words[v][4 * m + k] = 4 * fq + k < pc.width ? w4[k] : 0u;
         }
-        if (v == 0) continue;
-        [[unroll]] for (int m = 0; m < 6; ++m) {
-            const int x = 8 * cq - 2 + 2 * m;  // the pair's first cell
-            const uvec4 p = row_ok && x >= 0 && x < 4 * nq ? pw[(y * 4 * nq + x) >> 1] : uvec4(0u);
-            weights[v - 1][2 * m] = x >= 0 && x < pc.width ? unpack_pweights(p.xy) : vec4(0.0);
-            weights[v - 1][2 * m + 1] = x + 1 < pc.width ? unpack_pweights(p.zw) : vec4(0.0);
-        }
     }
+    load_weights(cq, cy, nq);
     const bool down_ok = cy + 1 < pc.cheight;
-    vec4 out_entries[5] = vec4[5](vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0));
+    [[unroll]] for (int k = 0; k < 5; ++k) acc[k] = 0.0;
     [[unroll]] for (int c = 0; c < 4; ++c) {
         const int cx = 4 * cq + c;
         const bool right_ok = cx + 1 < pc.cwidth;
-        float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
         // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: words index (2c + 3 + a, b + 2), weights (2c + 1 + a, b + 1).
         [[unroll]] for (int b = 0; b < 3; ++b)
             [[unroll]] for (int a = 0; a < 3; ++a) {
@@ -79,22 +61,10 @@ void main()
                     // Only free neighbours are coupled.
                     const float a_ij = n == 0 || is_free(words[b + 2 + offs[n].y][wu + offs[n].x]) ? entry[n] : 0.0;
                     const vec4 p_j = weights[b + 1 + offs[n].y][pu + offs[n].x];
-                    // j's base cell relative to (I, J): j = 2I - 1 + a + dx, so floor((a + dx - 1) / 2).
-                    const int bx = (a + offs[n].x + 1) / 2 - 1, by = (b + offs[n].y + 1) / 2 - 1;
-                    // j's parity: odd along x when a + dx is even (likewise y).
-                    const bool jx_odd = ((a + offs[n].x) & 1) == 0, jy_odd = ((b + offs[n].y) & 1) == 0;
-                    [[unroll]] for (int k = 0; k < 4; ++k) {
-                        const int kx = bx + (k & 1), ky = by + (k >> 1);
-                        const int sl = slot(kx, ky);
-                        if (sl < 0 || !weight_can_be_nonzero(jx_odd, jy_odd, k)) continue;
-                        const bool inside = (kx < 1 || right_ok) && (ky < 1 || down_ok);
-                        acc[sl] += inside ? p_i * a_ij * p_j[k] : 0.0;
-                    }
+                    add_terms(a, b, offs[n].x, offs[n].y, p_i, a_ij, p_j, right_ok, down_ok);
                 }
             }
-        const bool live = cx < pc.cwidth && acc[A_C] > 0.0;
-        [[unroll]] for (int k = 0; k < 5; ++k) out_entries[k][c] = live ? acc[k] : 0.0;
+        finish_cell(c, cx);
     }
-    const int cplane = plane_quads(pc.cwidth, pc.cheight), o = cy * quads_per_row(pc.cwidth) + cq;
-    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cplane + o] = out_entries[k];
+    store_entries(cq, cy);
 }

@@ -15,22 +15,10 @@ layout(std430, set = 0, binding = 1) readonly buffer P { uvec4 pw[]; };   // two
 layout(std430, set = 0, binding = 2) writeonly buffer AC { vec4 ac[]; };  // five planes of coarse quads
 
 #include "laplace_stencil9.glsl"
+#include "laplace_galerkin.glsl"
 
 float entries[5][4][16];  // plane k of fine cell (8Q - 4 + u, 2J - 2 + v), [k][v][u]
 bool row_in[5], col_in[16];  // rows 2J - 2 .. 2J + 2 and the window's columns on the fine grid (j reaches 2J + 2)
-vec4 weights[5][12];  // prolongation of (8Q - 2 + u, 2J - 2 + v); 0 off the grid
-
-// Whether a fine cell of that parity can have a weight towards base + (k & 1, k >> 1): an even
-// coordinate's cell lies on its base's line (laplace_pweights9.comp), so it never reaches past it. The
-// other terms are zero and skipped when compiling.
-bool weight_can_be_nonzero(bool x_odd, bool y_odd, int k) { return (x_odd || (k & 1) == 0) && (y_odd || (k >> 1) == 0); }
-
-int slot(int dx, int dy)
-{
-    if (dy == 0) return dx == 0 ? A_C : dx == 1 ? A_E : -1;
-    if (dy == 1) return dx == 0 ? A_S : dx == 1 ? A_SE : dx == -1 ? A_SW : -1;
-    return -1;
-}
 
 // Entry of the fine cell at window (u, v) towards (u + dx, v + dy) in the stored symmetric form; 0
 // unless both are on the grid.
@@ -67,19 +55,13 @@ void main()
                 }
             }
         }
-        [[unroll]] for (int m = 0; m < 6; ++m) {
-            const int x = 8 * cq - 2 + 2 * m;  // the pair's first cell
-            const uvec4 p = row_ok && x >= 0 && x < 4 * nq ? pw[(y * 4 * nq + x) >> 1] : uvec4(0u);
-            weights[v][2 * m] = x >= 0 && x < pc.width ? unpack_pweights(p.xy) : vec4(0.0);
-            weights[v][2 * m + 1] = x + 1 < pc.width ? unpack_pweights(p.zw) : vec4(0.0);
-        }
     }
+    load_weights(cq, cy, nq);
     const bool down_ok = cy + 1 < pc.cheight;
-    vec4 out_entries[5] = vec4[5](vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0));
+    [[unroll]] for (int k = 0; k < 5; ++k) acc[k] = 0.0;
     [[unroll]] for (int c = 0; c < 4; ++c) {
         const int cx = 4 * cq + c;
         const bool right_ok = cx + 1 < pc.cwidth;
-        float acc[5] = float[5](0.0, 0.0, 0.0, 0.0, 0.0);
         // Fine cell i = (2I - 1 + a, 2J - 1 + b), a, b in 0..2: window (2c + 3 + a, b + 1), weights (2c + 1 + a, b + 1).
         [[unroll]] for (int b = 0; b < 3; ++b)
             [[unroll]] for (int a = 0; a < 3; ++a) {
@@ -87,23 +69,11 @@ void main()
                 const float p_i = weights[b + 1][pu][(a == 0 ? 1 : 0) + 2 * (b == 0 ? 1 : 0)];
                 [[unroll]] for (int dy = -1; dy <= 1; ++dy)
                     [[unroll]] for (int dx = -1; dx <= 1; ++dx) {
-                        const float a_ij = fine_entry(u, v, dx, dy);
-                        const vec4 p_j = weights[b + 1 + dy][pu + dx];
-                        // j's base cell relative to (I, J): floor((a + dx - 1) / 2); j odd along x when a + dx is even.
-                        const int bx = (a + dx + 1) / 2 - 1, by = (b + dy + 1) / 2 - 1;
-                        const bool jx_odd = ((a + dx) & 1) == 0, jy_odd = ((b + dy) & 1) == 0;
-                        [[unroll]] for (int k = 0; k < 4; ++k) {
-                            const int kx = bx + (k & 1), ky = by + (k >> 1);
-                            const int sl = slot(kx, ky);
-                            if (sl < 0 || !weight_can_be_nonzero(jx_odd, jy_odd, k)) continue;
-                            const bool inside = (kx < 1 || right_ok) && (ky < 1 || down_ok);
-                            acc[sl] += inside ? p_i * a_ij * p_j[k] : 0.0;
-                        }
+                        add_terms(a, b, dx, dy, p_i, fine_entry(u, v, dx, dy), weights[b + 1 + dy][pu + dx], right_ok,
+                                  down_ok);
                     }
             }
-        const bool live = cx < pc.cwidth && acc[A_C] > 0.0;
-        [[unroll]] for (int k = 0; k < 5; ++k) out_entries[k][c] = live ? acc[k] : 0.0;
+        finish_cell(c, cx);
     }
-    const int cplane = plane_quads(pc.cwidth, pc.cheight), o = cy * quads_per_row(pc.cwidth) + cq;
-    [[unroll]] for (int k = 0; k < 5; ++k) ac[k * cplane + o] = out_entries[k];
+    store_entries(cq, cy);
 }

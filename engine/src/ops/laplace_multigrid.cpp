@@ -16,9 +16,9 @@ std::array<std::uint32_t, 3> quad_groups(const gpu::KernelDecl& decl, const Grid
                            {kBlock, 1, 1});
 }
 
-std::array<std::uint32_t, 3> quad_groups1(const gpu::KernelDecl& decl, const Grid& g)
+std::array<std::uint32_t, 3> quad_lane_groups(const gpu::KernelDecl& decl, const Grid& g, int rows)
 {
-    return gpu::groups_for(decl, static_cast<std::uint32_t>(g.quads_per_row()), static_cast<std::uint32_t>(g.height));
+    return gpu::groups_for(decl, static_cast<std::uint32_t>(g.quads_per_row()), static_cast<std::uint32_t>(rows));
 }
 
 bool pipe_supported(const gpu::Context& context)
@@ -117,21 +117,18 @@ void Multigrid::record_setup(gpu::Recorder& rec, const gpu::Buffer& coef) const
         // Edge points first, then the centres that average them.
         for (PWeightsMode mode : {PWeightsMode::edges, PWeightsMode::centres}) {
             const auto m = static_cast<int>(mode);
-            // A quad per invocation; the centres are on the odd rows only.
-            const auto rows = static_cast<std::uint32_t>(mode == PWeightsMode::centres ? std::max(fine.grid.height / 2, 1)
-                                                                                      : fine.grid.height);
+            // The centres are on the odd rows only.
+            const int rows = mode == PWeightsMode::centres ? std::max(fine.grid.height / 2, 1) : fine.grid.height;
             const Kernel<GridPush>& pweights = l == 0 ? pweights0 : pweights9;
             run(rec, pweights,
                 {Binding::buffer(l == 0 ? coef : fine.a9, Access::read), Binding::buffer(fine.pw, Access::read_write)},
-                push(li, m), gpu::groups_for(pweights.decl, static_cast<std::uint32_t>(fine.grid.quads_per_row()), rows),
-                "mg_setup_pweights");
+                push(li, m), quad_lane_groups(pweights.decl, fine.grid, rows), "mg_setup_pweights");
         }
         const Kernel<GridPush>& galerkin = l == 0 ? galerkin0 : galerkin9;
         run(rec, galerkin,
             {Binding::buffer(l == 0 ? coef : fine.a9, Access::read), Binding::buffer(fine.pw, Access::read),
              Binding::buffer(coarse.a9, Access::write)},
-            push(li), quad_groups1(galerkin.decl, coarse.grid),
-            "mg_setup_galerkin");
+            push(li), quad_lane_groups(galerkin.decl, coarse.grid, coarse.grid.height), "mg_setup_galerkin");
     }
     for (std::size_t l = 1; l + 1 < levels_.size(); ++l) record_active(rec, l, levels_[l].a9);
     const Level& last = levels_.back();

@@ -32,8 +32,8 @@ struct Grid {
 
 // Workgroups of a quad kernel over a grid (kBlock quads of a row per lane).
 std::array<std::uint32_t, 3> quad_groups(const gpu::KernelDecl& decl, const Grid& g);
-// Workgroups of a kernel with one quad per invocation over a grid's rows.
-std::array<std::uint32_t, 3> quad_groups1(const gpu::KernelDecl& decl, const Grid& g);
+// Workgroups of a kernel with one quad per invocation over `rows` rows of a grid's quads (the setup kernels).
+std::array<std::uint32_t, 3> quad_lane_groups(const gpu::KernelDecl& decl, const Grid& g, int rows);
 
 // The dispatch of the level-0 pipe kernels (laplace_pipe0.glsl) on a device: rows per workgroup and
 // workgroups; subgroups step by S - 2 quads.
